@@ -1,0 +1,9 @@
+# One Google Benchmark executable per bench/*_bench.cc. Not part of ctest.
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
+foreach(src ${bench_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  binpick_set_warnings(${name})
+  target_link_libraries(${name} PRIVATE binpick_eval benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE BINPICK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

@@ -1,0 +1,74 @@
+// Stable two-finger grasps on a silhouette (paper section III and appendix).
+//
+// Frames and conventions (see README "Planner conventions"):
+// - A grasp at orientation theta has finger 1 with contact edge along u = (cos, sin)(theta),
+//   closing along its left normal n = (-sin, cos)(theta); finger 2 faces it (theta + pi)
+//   and closes along -n. The jaws are segments of length finger_length centred on the
+//   line through `center` along n.
+// - delta = center . u(theta): the lateral coordinate of the jaws' midpoints in the frame
+//   turned by theta (the paper's delta_1; delta_2 = -delta_1).
+// - aperture: the distance between the two contact lines, > 0.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/geometry.h"
+#include "core/silhouette.h"
+
+namespace binpick::core {
+
+/// The two-finger parallel grasper.
+struct Grasper {
+  double finger_length = 0.03;     ///< L: length of the contact edge, m.
+  double finger_thickness = 0.01;  ///< jaw thickness behind the contact edge, m.
+  double max_opening = 0.12;       ///< largest aperture, m.
+  double friction = 0.0;           ///< Coulomb mu >= 0 between pad and part; 0 = paper.
+};
+
+/// Throws InputError unless every field is finite and finger_length, finger_thickness
+/// and max_opening are > 0 and friction >= 0.
+void ValidateGrasper(const Grasper& grasper);
+
+enum class PrimitiveType { kStraight, kConvex, kConcave };  // S, V, C
+
+/// A primitive of the segmented silhouette with its associated oriented segment and the
+/// paper's parameters (l, a, d, h) of that segment: d = M.u(a), h = M.v(a), M the midpoint.
+struct Primitive {
+  PrimitiveType type = PrimitiveType::kStraight;
+  int contour = 0;  ///< index into Silhouette::contours.
+  int vertex = 0;   ///< S: index of the edge's first vertex; V, C: index of the vertex.
+  Segment2 segment;  ///< associated oriented segment.
+  double l = 0.0, a = 0.0, d = 0.0, h = 0.0;
+};
+
+/// Segments a normalised silhouette into S, V and C primitives (section III.1).
+std::vector<Primitive> SegmentPrimitives(const Silhouette& silhouette, const Grasper& grasper);
+
+enum class GraspType { kTrapezoid, kTriangle, kButterfly, kTunnel };
+
+const char* GraspTypeName(GraspType type);  ///< "trapezoid", "triangle", ...
+
+struct Grasp {
+  GraspType type = GraspType::kTrapezoid;
+  std::array<int, 2> primitives{};  ///< indices into the primitive list, finger 1 then 2.
+  Interval theta_range;  ///< allowed theta (tolerance Delta theta = width).
+  Interval delta_range;  ///< allowed delta at the representative theta (Delta delta).
+  double theta = 0.0;    ///< representative orientation.
+  double delta = 0.0;    ///< representative lateral offset.
+  Vec2 center = Vec2::Zero();  ///< midpoint between the two contact lines at (theta, delta).
+  double aperture = 0.0;       ///< jaw distance at the representative pose, m.
+  std::array<Segment2, 2> contacts;  ///< contact of finger 1 and finger 2 on the part.
+  double score = 0.0;                ///< filled by a ranking criterion; higher is better.
+};
+
+/// Every stable grasp, each listed once, in a deterministic order. O(n log n): the
+/// primitives are sorted by orientation and only pairs inside the allowed angular window
+/// are tested. Expects a normalised silhouette.
+std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasper);
+
+/// The same grasps by testing all pairs, O(n^2); the reference for tests and benchmarks.
+std::vector<Grasp> FindGraspsAllPairs(const Silhouette& silhouette, const Grasper& grasper);
+
+}  // namespace binpick::core

@@ -1,0 +1,5 @@
+add_subdirectory(core)
+if(TARGET binpick_sim)
+  add_subdirectory(sim)
+endif()
+add_subdirectory(eval)
