@@ -1,0 +1,27 @@
+// The silhouette file format shared by `binpick grasps` (input) and `binpick silhouette`
+// (output), so the two pipe together:
+//   {"contours": [{"points": [[x, y], ...], "closed": true}, ...]}
+// Coordinates in metres, y up, the part on the left of each oriented contour.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/silhouette.h"
+
+namespace binpick::eval {
+
+/// Parses and validates a silhouette document. `file` names the source in errors.
+/// Throws core::InputError naming the file, the JSON path and the value for malformed
+/// JSON, unknown keys, wrong types, non-finite numbers or a point that is not [x, y].
+/// The keys `measurements`, `origin` and `status` written by `binpick silhouette` are
+/// accepted and ignored. The result is not normalised (see core::NormalizeSilhouette).
+core::Silhouette ParseSilhouetteJson(const std::string& text, const std::string& file);
+
+/// Reads `path` ("-" or /dev/stdin for standard input) and parses it.
+core::Silhouette ReadSilhouetteFile(const std::string& path);
+
+/// {"contours": [...]} for `silhouette`; other keys can be added to the returned object.
+nlohmann::json SilhouetteToJson(const core::Silhouette& silhouette);
+
+}  // namespace binpick::eval
