@@ -3,10 +3,16 @@
 #include <iostream>
 #include <iterator>
 
-#include "eval/json_checks.h"
+#include "sim/json_checks.h"
 #include "eval/output_file.h"
 
 namespace binpick::eval {
+
+using sim::JsonPath;
+using sim::ParseJsonOrThrow;
+using sim::RequireFiniteNumber;
+using sim::RequireObjectWithKeys;
+using sim::ThrowJsonError;
 
 core::Silhouette ParseSilhouetteJson(const std::string& text, const std::string& file) {
   const nlohmann::json root = ParseJsonOrThrow(text, file);

@@ -1,10 +1,10 @@
-#include "eval/json_checks.h"
+#include "sim/json_checks.h"
 
 #include <cmath>
 
 #include "core/errors.h"
 
-namespace binpick::eval {
+namespace binpick::sim {
 
 void ThrowJsonError(const std::string& file, const std::string& path, const std::string& what,
                     const nlohmann::json& value) {
@@ -58,4 +58,4 @@ std::string JsonPath(const std::string& parent, size_t index) {
   return parent + "[" + std::to_string(index) + "]";
 }
 
-}  // namespace binpick::eval
+}  // namespace binpick::sim

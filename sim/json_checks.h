@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-namespace binpick::eval {
+namespace binpick::sim {
 
 /// Throws core::InputError "<file>: <path>: <what>, got <value>".
 [[noreturn]] void ThrowJsonError(const std::string& file, const std::string& path,
@@ -27,4 +27,4 @@ double RequireFiniteNumber(const nlohmann::json& j, const std::string& file,
 std::string JsonPath(const std::string& parent, const std::string& key);
 std::string JsonPath(const std::string& parent, size_t index);
 
-}  // namespace binpick::eval
+}  // namespace binpick::sim

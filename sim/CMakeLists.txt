@@ -1,0 +1,14 @@
+# binpick_sim: everything that touches MuJoCo, OSMesa and assimp; scenario files.
+# Debian's mujocoConfig.cmake names /usr/include/libqhull_r/, which no package needed here
+# installs, so the library is found directly.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+find_package(assimp REQUIRED)
+file(GLOB sim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_library(binpick_sim STATIC ${sim_sources})
+add_library(binpick::sim ALIAS binpick_sim)
+target_include_directories(binpick_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(binpick_sim SYSTEM PUBLIC ${MUJOCO_INCLUDE_DIR})
+target_link_libraries(binpick_sim PUBLIC binpick_core nlohmann_json::nlohmann_json ${MUJOCO_LIBRARY}
+                      PRIVATE assimp::assimp)
+binpick_set_warnings(binpick_sim)
