@@ -1,0 +1,114 @@
+// Scenarios: the bin, the workpieces, how they are dropped, the physics settings, and the
+// sections later stages read (sensor, gripper, planner, trials). A scenario file is JSON,
+// loaded and validated ONCE; afterwards the structs below are passed by value.
+//
+// Units: metres, kilograms, seconds, radians. World frame: right-handed, z up, the bin's
+// inner floor at z = 0, the bin axis the vertical line x = y = 0.
+//
+// Every key is optional and defaults to the values below (the paper's cell); an unknown
+// key, a wrong type or an out-of-range value throws core::InputError naming the file,
+// the JSON path (e.g. `workpieces[2].density`) and the value.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "sim/sensor_def.h"
+
+namespace binpick::sim {
+
+/// `bin`: an open box standing on the ground.
+struct BinDef {
+  std::array<double, 2> inner_size = {0.75, 0.75};  ///< inner x and y extent, m.
+  double height = 0.75;          ///< inner wall height above the floor, m.
+  double wall_thickness = 0.02;  ///< walls and floor, m.
+  double friction = 0.4;         ///< sliding friction of the bin's surfaces.
+};
+
+/// `workpieces[i]`: `count` copies of one part.
+struct WorkpieceDef {
+  std::string model;         ///< built-in model name (models/<model>.obj); or empty.
+  std::string mesh;          ///< mesh file path, absolute after loading (relative paths
+                             ///< are resolved against the scenario's folder); or empty.
+  double unit_scale = 1.0;   ///< mesh units -> metres (0.001 for a file in mm).
+  int count = 1;             ///< copies, >= 0.
+  double density = 7850.0;   ///< kg/m^3 (steel).
+  double friction = 0.4;     ///< sliding friction; MuJoCo uses the larger of two geoms'.
+};
+
+/// `drop.settle`: when a pile counts as settled.
+struct SettleDef {
+  double velocity_threshold = 0.01;  ///< every point of every part slower than this, m/s.
+  double still_time = 0.2;           ///< ... for this long, s.
+  double timeout = 5.0;              ///< simulated time limit, s; then status not_settled.
+};
+
+/// `drop`: parts start at seeded random poses without overlap and fall together.
+struct DropDef {
+  std::array<double, 2> height = {0.05, 0.6};  ///< [lo, hi] height of the lowest point
+                                               ///< of each part above the floor, m.
+  std::array<double, 2> region = {0.6, 0.6};   ///< x, y extent of the area the parts'
+                                               ///< centres start in, centred on the axis.
+  double max_speed = 0.0;  ///< initial speed, uniform in [0, max_speed] (m/s).
+  SettleDef settle;
+};
+
+/// `physics`: MuJoCo options (see the README's solver comparison).
+struct PhysicsDef {
+  double timestep = 0.004;
+  std::string integrator = "Euler";  ///< "Euler", "RK4" or "implicit".
+  std::string solver = "PGS";        ///< "PGS", "CG" or "Newton".
+  int iterations = 20;
+  double tolerance = 1e-8;
+  std::string cone = "pyramidal";    ///< "pyramidal" or "elliptic".
+  double impratio = 1.0;
+  int condim = 3;                    ///< 1, 3, 4 or 6 (parts and bin).
+  int noslip_iterations = 0;
+  int nconmax = 0;   ///< contact buffer; 0 = sized from the parts (see scene.h).
+  int njmax = 0;     ///< constraint rows; 0 = sized from the parts.
+  int nstack = 0;    ///< arena, mjtNums; 0 = sized from the parts.
+};
+
+/// `planner`: grasp ranking. (`planner.silhouette` is added once the break-point
+/// follower's parameters exist.)
+struct PlannerDef {
+  std::string criterion = "paper";  ///< ranking criterion name.
+};
+
+/// `trials`: Monte-Carlo runs.
+struct TrialsDef {
+  int count = 200;
+  std::uint64_t seed = 1;
+  int threads = 0;  ///< 0 = one per hardware thread.
+};
+
+struct Scenario {
+  std::string file;         ///< the file it was loaded from ("" when built in code).
+  std::string description;  ///< free text.
+  BinDef bin;
+  std::vector<WorkpieceDef> workpieces;  ///< default: scenarios/paper.json's mix.
+  DropDef drop;
+  PhysicsDef physics;
+  SensorDef sensor;
+  PlannerDef planner;
+  TrialsDef trials;
+  nlohmann::json gripper_json = nlohmann::json::object();  ///< until GripperDef exists.
+  /// Total part count.
+  int PartCount() const;
+};
+
+/// Reads, parses and validates a scenario file. Mesh paths become absolute (relative to
+/// the file's folder); built-in model names are checked against models/.
+Scenario LoadScenario(const std::string& path);
+
+/// Parses an already-read JSON document; `file` names it in messages and is the base
+/// for relative mesh paths (its folder). Same validation as LoadScenario.
+Scenario ParseScenario(const nlohmann::json& j, const std::string& file);
+
+/// scenarios/paper.json, found with FindDataDir("scenarios") (see workpiece.h).
+std::string DefaultScenarioPath();
+
+}  // namespace binpick::sim
