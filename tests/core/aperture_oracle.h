@@ -1,0 +1,145 @@
+// A brute-force evaluator of the closing aperture w(theta, delta) of two finite parallel
+// jaws on a silhouette: the numeric oracle the analytic grasp planner is checked against.
+//
+// It shares no code with the analytic conditions (core/grasp*.cc, core/silhouette.cc): it
+// only reads the public input types (Silhouette, Contour, Grasper, Vec2). The model is the
+// one of GRASP-MODEL (README "Planner conventions"), evaluated by exact segment geometry:
+// - pose (theta, delta): u = (cos, sin)(theta), n = (-sin, cos)(theta); both jaws span the
+//   strip |p.u - delta| <= L/2; a jaw at height t is the segment {p.n = t} in the strip.
+// - the blocked set B = {t : the jaw at t meets the part}: every boundary segment clipped to
+//   the strip and projected onto n, merged; a bounded gap between two blocked pieces is
+//   inside the part (blocked too) when the jaw's midpoint at the gap's mid-height is inside
+//   a closed contour (even-odd rule, so contour orientation does not matter here).
+// - finger 1 sits in a free gap at least finger_thickness wide and closes (+n) to its top
+//   t1; finger 2 sits in a higher such gap and closes (-n) to its bottom t2; w = t2 - t1.
+// Open chains block the jaws but enclose nothing.
+//
+// Tolerances (all stated, in metres unless noted; see OracleTolerances): they are far
+// above double rounding of centimetre-sized parts (~1e-17 m) and far below any geometric
+// feature the tests generate (>= 1e-4 m).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/geometry.h"
+#include "core/grasp.h"
+#include "core/silhouette.h"
+
+namespace binpick::core::oracle {
+
+/// One admissible-or-not way of closing the two jaws at a pose.
+struct Candidate {
+  double t1 = 0.0;  ///< finger 1 contact height p.n (world frame), top of its free gap.
+  double t2 = 0.0;  ///< finger 2 contact height p.n, bottom of its free gap; t2 > t1.
+  double w = 0.0;   ///< aperture t2 - t1 > 0.
+  int gap1 = 0;     ///< index of finger 1's free gap, bottom-up (0 = the lower infinite gap).
+  int gap2 = 0;     ///< index of finger 2's free gap (last = the upper infinite gap).
+  bool within_opening = true;  ///< w <= max_opening.
+};
+
+/// What the jaws see at one pose.
+struct PoseEvaluation {
+  std::vector<Interval> blocked;    ///< merged blocked intervals of t, bottom-up.
+  std::vector<Interval> free_gaps;  ///< free gaps of t, bottom-up; first lo = -inf, last hi = +inf.
+  std::vector<Candidate> candidates;  ///< every finger placement, w not yet limited.
+};
+
+struct OracleTolerances {
+  /// A candidate at a pose "is" the planner's grasp when both contact heights agree
+  /// within this.
+  double height = 1e-9;
+  /// Local minimum check: every continued candidate near the pose has w >= w0 - this.
+  double aperture = 1e-9;
+  /// Grid: a strict minimum has w < w(neighbour) - this for all 8 neighbours (flat
+  /// valleys, where w is constant up to rounding, are not strict).
+  double strict = 1e-10;
+};
+
+/// Result of "is this pose a local minimum of w with aperture w0?".
+struct LocalMinimumCheck {
+  bool candidate_found = false;  ///< a candidate with the given contact heights exists.
+  bool is_local_minimum = false;
+  double w = 0.0;              ///< oracle aperture at the pose (when found).
+  int neighbours_tested = 0;   ///< neighbour poses where the candidate continues.
+  int neighbours_missing = 0;  ///< neighbour poses where it does not exist.
+  double worst_theta = 0.0, worst_delta = 0.0, worst_w = 0.0;  ///< lowest neighbour.
+  std::string Describe() const;
+};
+
+/// A strict local minimum of w found on the (theta, delta) grid.
+struct GridMinimum {
+  double theta = 0.0;  ///< in [0, pi): each physical pose once (finger swap folded).
+  double delta = 0.0;
+  double t1 = 0.0, t2 = 0.0, w = 0.0;
+  Vec2 center = Vec2::Zero();  ///< midpoint between the contact lines on the jaw axis.
+};
+
+struct GridSettings {
+  int theta_steps = 180;  ///< samples of theta over [0, pi).
+  int delta_steps = 96;   ///< samples of delta across the silhouette's extent.
+};
+
+struct GridResult {
+  std::vector<GridMinimum> strict_minima;  ///< interior strict minima, w <= max_opening.
+  /// Grid points lower than every neighbour where the candidate continues but with some
+  /// neighbour where it ceases to exist (the strip leaves the part, a gap becomes narrower
+  /// than a finger): minima at the edge of the domain, not stable grasps; counted only.
+  int boundary_minima = 0;
+  double theta_step = 0.0;  ///< rad.
+  double delta_step = 0.0;  ///< m.
+  double radius = 0.0;      ///< extent of the silhouette around its bounding-box centre.
+};
+
+class ApertureOracle {
+ public:
+  ApertureOracle(const Silhouette& silhouette, const Grasper& grasper,
+                 OracleTolerances tolerances = {});
+
+  /// Exact evaluation at one pose.
+  PoseEvaluation Evaluate(double theta, double delta) const;
+
+  /// Candidates with w <= max_opening.
+  std::vector<Candidate> AdmissibleCandidates(double theta, double delta) const;
+
+  /// Is the pose (theta, delta), with finger 1 at height t1 and finger 2 at t2, a local
+  /// minimum of w? The candidate is followed to exact evaluations at 16 directions on 3
+  /// radii around the pose (rotation about the grasp centre by 1e-7, 1e-5, 1e-3 rad
+  /// combined with lateral shifts of the same multiples of L), matched by contact heights.
+  LocalMinimumCheck CheckLocalMinimum(double theta, double delta, double t1, double t2) const;
+
+  /// Every strict local minimum of w on a regular grid over theta in [0, pi) (theta + pi is
+  /// the finger swap: delta -> -delta, (t1, t2) -> (-t2, -t1)) and delta = c.u + e with c
+  /// the bounding-box centre and e over [-R - L/2, R + L/2].
+  GridResult GridMinima(const GridSettings& settings) const;
+
+  /// Bounding-box centre and the radius of the silhouette around it.
+  const Vec2& Centre() const { return centre_; }
+  double Radius() const { return radius_; }
+
+ private:
+  struct Segment {
+    int a = 0, b = 0;  // vertex indices
+  };
+  // Evaluation in a frame whose vertices have been projected: pu[k] = (p_k - c).u,
+  // pn[k] = (p_k - c).n. Heights returned relative to c (add c.n for world).
+  void EvaluateProjected(const std::vector<double>& pu, const std::vector<double>& pn, double e,
+                         PoseEvaluation* out) const;
+  bool InsideProjected(const std::vector<double>& pu, const std::vector<double>& pn, double x,
+                       double y) const;
+  void Project(double theta, std::vector<double>* pu, std::vector<double>* pn) const;
+  // Nearest candidate (heights relative to the same reference) within `tolerance`, or -1.
+  static int Match(const std::vector<Candidate>& candidates, double t1, double t2,
+                   double tolerance);
+
+  Grasper grasper_;
+  OracleTolerances tolerances_;
+  Vec2 centre_ = Vec2::Zero();
+  double radius_ = 0.0;
+  std::vector<Vec2> points_;              // relative to centre_
+  std::vector<Segment> segments_;         // every boundary segment
+  std::vector<std::vector<int>> closed_;  // vertex loops of closed contours
+};
+
+}  // namespace binpick::core::oracle
