@@ -350,4 +350,112 @@ GridResult ApertureOracle::GridMinima(const GridSettings& settings) const {
   return result;
 }
 
+GridMinimum ApertureOracle::Refine(const GridMinimum& start, double theta_step,
+                                   double delta_step) const {
+  GridMinimum best = start;
+  double step_theta = theta_step, step_delta = delta_step;
+  for (int iteration = 0; iteration < 4000 && step_theta > 1e-11; ++iteration) {
+    const Vec2 centre = best.center;
+    const double r1 = best.t1 - centre.dot(LeftNormal(best.theta));
+    const double r2 = best.t2 - centre.dot(LeftNormal(best.theta));
+    const double tolerance = std::min(0.45 * grasper_.finger_thickness,
+                                      4.0 * (radius_ * step_theta + step_delta) + 1e-9);
+    GridMinimum next = best;
+    for (int k = 0; k < 8; ++k) {
+      const double phi = 2.0 * M_PI * k / 8;
+      const double theta = best.theta + step_theta * std::cos(phi);
+      const double delta = centre.dot(Direction(theta)) + step_delta * std::sin(phi);
+      const PoseEvaluation there = Evaluate(theta, delta);
+      const double ref = centre.dot(LeftNormal(theta));
+      const int m = Match(there.candidates, ref + r1, ref + r2, tolerance);
+      if (m < 0) continue;
+      const Candidate& c = there.candidates[static_cast<size_t>(m)];
+      if (c.w < next.w) {
+        next.theta = theta;
+        next.delta = delta;
+        next.t1 = c.t1;
+        next.t2 = c.t2;
+        next.w = c.w;
+        next.center = delta * Direction(theta) + 0.5 * (c.t1 + c.t2) * LeftNormal(theta);
+      }
+    }
+    if (next.w < best.w) {
+      best = next;
+    } else {
+      step_theta *= 0.5;
+      step_delta *= 0.5;
+    }
+  }
+  return best;
+}
+
+ContactKind ApertureOracle::ClassifyContact(double theta, double delta, int finger, double height,
+                                            double tolerance) const {
+  (void)finger;  // both fingers touch at their contact height; kept for the diagnostics
+  const Vec2 u = Direction(theta), n = LeftNormal(theta);
+  const double e = delta - centre_.dot(u);
+  const double h = height - centre_.dot(n);
+  const double half = 0.5 * grasper_.finger_length;
+  struct Touch {
+    double s;
+    bool clip;
+  };
+  std::vector<Touch> touches;
+  bool flush = false;
+  for (const Segment& segment : segments_) {
+    const Vec2& pa = points_[static_cast<size_t>(segment.a)];
+    const Vec2& pb = points_[static_cast<size_t>(segment.b)];
+    const double sa = pa.dot(u) - e, sb = pb.dot(u) - e;
+    double lo = 0.0, hi = 1.0;
+    if (sa == sb) {
+      if (std::abs(sa) > half) continue;
+    } else {
+      const double lm = (-half - sa) / (sb - sa), lp = (half - sa) / (sb - sa);
+      lo = std::max(0.0, std::min(lm, lp));
+      hi = std::min(1.0, std::max(lm, lp));
+      if (lo > hi) continue;
+    }
+    const double na = pa.dot(n), nb = pb.dot(n);
+    const double h_lo = na + lo * (nb - na), h_hi = na + hi * (nb - na);
+    const bool near_lo = std::abs(h_lo - h) <= tolerance, near_hi = std::abs(h_hi - h) <= tolerance;
+    if (near_lo && near_hi && hi > lo) flush = true;
+    if (near_lo) touches.push_back({sa + lo * (sb - sa), lo > 0.0});
+    if (near_hi) touches.push_back({sa + hi * (sb - sa), hi < 1.0});
+  }
+  if (flush) return ContactKind::kFlush;
+  std::vector<Touch> distinct;
+  for (const Touch& t : touches) {
+    bool seen = false;
+    for (Touch& d : distinct) {
+      if (std::abs(d.s - t.s) <= 1e-9) {
+        seen = true;
+        d.clip = d.clip && t.clip;  // a vertex on the strip edge counts as a vertex
+      }
+    }
+    if (!seen) distinct.push_back(t);
+  }
+  if (distinct.size() == 1) return distinct[0].clip ? ContactKind::kEnd : ContactKind::kVertex;
+  if (distinct.size() == 2 && distinct[0].clip && distinct[1].clip &&
+      distinct[0].s * distinct[1].s < 0.0) {
+    return ContactKind::kBridge;
+  }
+  return ContactKind::kOther;
+}
+
+const char* ContactKindName(ContactKind kind) {
+  switch (kind) {
+    case ContactKind::kFlush:
+      return "S";
+    case ContactKind::kVertex:
+      return "V";
+    case ContactKind::kBridge:
+      return "C";
+    case ContactKind::kEnd:
+      return "end";
+    case ContactKind::kOther:
+      return "other";
+  }
+  return "?";
+}
+
 }  // namespace binpick::core::oracle

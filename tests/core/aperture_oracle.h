@@ -76,6 +76,16 @@ struct GridMinimum {
   Vec2 center = Vec2::Zero();  ///< midpoint between the contact lines on the jaw axis.
 };
 
+/// How one finger touches the part at its contact height (diagnostics for minima).
+enum class ContactKind {
+  kFlush,   ///< a boundary segment lies along the jaw (S).
+  kVertex,  ///< the jaw touches one vertex inside the strip (V).
+  kBridge,  ///< the jaw's two ends rest on the boundary, nothing between (C, a bridge).
+  kEnd,     ///< only one jaw end touches an edge (a sliding contact).
+  kOther,   ///< anything else (several vertices, vertex and jaw end, ...).
+};
+const char* ContactKindName(ContactKind kind);
+
 struct GridSettings {
   int theta_steps = 180;  ///< samples of theta over [0, pi).
   int delta_steps = 96;   ///< samples of delta across the silhouette's extent.
@@ -113,6 +123,16 @@ class ApertureOracle {
   /// the finger swap: delta -> -delta, (t1, t2) -> (-t2, -t1)) and delta = c.u + e with c
   /// the bounding-box centre and e over [-R - L/2, R + L/2].
   GridResult GridMinima(const GridSettings& settings) const;
+
+  /// Descends from a pose along the candidate with heights (t1, t2) by a compass search
+  /// over exact evaluations (rotation about the grasp centre and lateral shift, starting
+  /// at the given steps, down to 1e-11 rad), to locate a strict minimum found on the grid.
+  GridMinimum Refine(const GridMinimum& start, double theta_step, double delta_step) const;
+
+  /// How finger 1 (finger = 1, contact height t1) or finger 2 touches the part at a pose:
+  /// boundary points in the strip within `tolerance` of the contact height.
+  ContactKind ClassifyContact(double theta, double delta, int finger, double height,
+                              double tolerance) const;
 
   /// Bounding-box centre and the radius of the silhouette around it.
   const Vec2& Centre() const { return centre_; }

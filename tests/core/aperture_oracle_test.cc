@@ -153,6 +153,28 @@ TEST(ApertureOracleTest, NotchGivesAStrictMinimumWhereTheBridgeIsSymmetric) {
     }
   }
   EXPECT_EQ(near, 1);
+
+  // Refining a grid minimum lands on the symmetric bridge; the contacts are S and C.
+  for (const GridMinimum& m : grid.strict_minima) {
+    if (std::abs(m.center.x()) > 0.005 || std::min(m.theta, M_PI - m.theta) > 0.05) continue;
+    const GridMinimum r = oracle.Refine(m, grid.theta_step, grid.delta_step);
+    EXPECT_NEAR(r.w, 0.0375, 1e-9);
+    EXPECT_NEAR(r.center.x(), 0.0, 1e-6);
+    EXPECT_NEAR(std::sin(r.theta), 0.0, 1e-6);
+    const bool upright = std::cos(r.theta) > 0;  // else the fingers are swapped
+    const ContactKind bottom =
+        oracle.ClassifyContact(r.theta, r.delta, 1, upright ? r.t1 : r.t2, 1e-8);
+    const ContactKind top =
+        oracle.ClassifyContact(r.theta, r.delta, 2, upright ? r.t2 : r.t1, 1e-8);
+    EXPECT_EQ(bottom, ContactKind::kFlush) << ContactKindName(bottom);
+    EXPECT_EQ(top, ContactKind::kBridge) << ContactKindName(top);
+  }
+  // A vertex contact: the apex of the notch seen from below by a jaw inside it is not
+  // reachable, but a square's corner is: at theta = pi/4 the jaw touches one vertex.
+  const ApertureOracle square(Rectangle(0.04, 0.04), MakeGrasper(0.03, 0.01, 0.12));
+  const Candidate corner = square.Evaluate(M_PI / 4, 0.0).candidates.at(0);
+  EXPECT_NEAR(corner.w, 0.04 * std::sqrt(2.0), kTol);
+  EXPECT_EQ(square.ClassifyContact(M_PI / 4, 0.0, 1, corner.t1, 1e-9), ContactKind::kVertex);
 }
 
 TEST(ApertureOracleTest, RingWallIsGraspedWithOneFingerInTheHole) {
@@ -230,8 +252,9 @@ TEST(RandomPolygonsTest, GeneratorsAreSimpleNormalisedAndDeterministic) {
       const Silhouette s = MakeRandomPolygon(family, seed);
       ASSERT_FALSE(s.contours.empty());
       EXPECT_TRUE(IsSimpleSilhouette(s)) << PolygonFamilyName(family) << " " << seed;
-      EXPECT_GT(SignedArea(s.contours[0]), 0.0);
-      for (size_t c = 1; c < s.contours.size(); ++c) EXPECT_LT(SignedArea(s.contours[c]), 0.0);
+      EXPECT_GT(ContourSignedArea(s.contours[0]), 0.0);
+      for (size_t c = 1; c < s.contours.size(); ++c)
+        EXPECT_LT(ContourSignedArea(s.contours[c]), 0.0);
       const Silhouette again = MakeRandomPolygon(family, seed);
       ASSERT_EQ(again.contours.size(), s.contours.size());
       EXPECT_EQ(again.contours[0].points, s.contours[0].points);

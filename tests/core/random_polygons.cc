@@ -292,7 +292,7 @@ const char* PolygonFamilyName(PolygonFamily family) {
   return "?";
 }
 
-double SignedArea(const Contour& contour) {
+double ContourSignedArea(const Contour& contour) {
   double area = 0.0;
   const size_t n = contour.points.size();
   for (size_t k = 0; k < n; ++k) area += Cross(contour.points[k], contour.points[(k + 1) % n]);

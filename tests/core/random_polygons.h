@@ -50,6 +50,6 @@ Silhouette MakeRandomPolygon(PolygonFamily family, uint64_t seed);
 bool IsSimpleSilhouette(const Silhouette& silhouette);
 
 /// Signed area of a closed contour (> 0 counter-clockwise).
-double SignedArea(const Contour& contour);
+double ContourSignedArea(const Contour& contour);
 
 }  // namespace binpick::core::oracle
