@@ -28,4 +28,24 @@ struct Silhouette {
 /// polylines (within one contour or between two).
 Silhouette NormalizeSilhouette(const Silhouette& input);
 
+/// Signed area of a closed contour, > 0 when counter-clockwise (open contours: as if closed).
+double SignedArea(const Contour& contour);
+
+/// Winding test: true when `p` lies strictly inside the closed contour (even-odd rule;
+/// points on the boundary give either answer).
+bool ContourContains(const Contour& contour, const Vec2& p);
+
+/// Area moments of the region bounded by the closed contours of a normalised silhouette
+/// (holes subtract). Open chains do not bound area and are ignored.
+struct AreaMoments {
+  double area = 0.0;                       ///< m^2, > 0 for a non-empty part.
+  Vec2 centroid = Vec2::Zero();            ///< area centroid, m.
+  double ixx = 0.0, iyy = 0.0, ixy = 0.0;  ///< central second moments: integrals of
+                                           ///< (y-cy)^2, (x-cx)^2 and (x-cx)(y-cy), m^4.
+  /// Direction (radians, in (-pi/2, pi/2]) of the principal axis of least inertia: the
+  /// axis the part is longest along. 0 when the moments are isotropic.
+  double principal_axis = 0.0;
+};
+AreaMoments ComputeAreaMoments(const Silhouette& silhouette);
+
 }  // namespace binpick::core

@@ -1,0 +1,75 @@
+// Planner-internal geometry of the primitives (core/grasp.h has the public Primitive):
+// the orientation set of each primitive, its contact region, and the local contact of one
+// jaw on it at a given orientation. Used by core/grasp.cc; tested in primitives_test.cc.
+//
+// A jaw at finger orientation phi has direction u = u(phi), closes along n = n(phi) and
+// spans the lateral window [c - L/2, c + L/2] of s = p.u. Its contact height is y = p.n
+// of the first material it meets. Finger 1 of a grasp at theta is the jaw at phi = theta,
+// c = delta; finger 2 is the jaw at phi = theta + pi, c = -delta, height -t2.
+#pragma once
+
+#include <vector>
+
+#include "core/grasp.h"
+#include "core/segment_grid.h"
+
+namespace binpick::core::planner {
+
+/// Planner data of one primitive, parallel to the Primitive list.
+struct PrimitiveGeometry {
+  /// Finger orientations phi at which the primitive can carry the contact: S: [a - atan mu,
+  /// a + atan mu]; V: between its two edge directions; C: an interval containing every
+  /// orientation at which the bridge exists (the exact test is BridgeAt). lo in (-pi, pi].
+  Interval orientation;
+  Box2 region;  ///< bounding box of every point the jaw can touch on the primitive.
+  // C only: the two legs, each from its start to its end in contour order, and the
+  // vertices strictly between the bridge ends (the chain that must stay above the jaw).
+  Segment2 leg1, leg2;
+  std::vector<Vec2> chain;
+};
+
+struct PrimitiveSet {
+  std::vector<Primitive> primitives;
+  std::vector<PrimitiveGeometry> geometry;
+};
+
+/// Segments the silhouette (SegmentPrimitives is BuildPrimitives(...).primitives).
+PrimitiveSet BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper);
+
+/// Largest number of edges a slot bridge (S chord) spans, and of edges between the two
+/// legs of a C primitive plus one. Longer slots and notches are not bridged.
+constexpr int kMaxBridgeSpan = 8;
+constexpr int kMaxNotchSpan = 4;
+
+/// A jaw resting on a notch: its ends on the two legs.
+struct Bridge {
+  bool defined = false;  ///< the leg lines admit a bridge (legs lean outwards); values set.
+  bool valid = false;    ///< and its ends fall within the legs, the chain above the jaw.
+  double height = 0.0;   ///< y of the jaw line, frame phi.
+  double center = 0.0;   ///< c of the jaw (lateral coordinate of its midpoint), frame phi.
+  Vec2 end1 = Vec2::Zero(), end2 = Vec2::Zero();  ///< world points on leg1 and leg2.
+};
+
+/// The jaw of length L at orientation phi resting with its two ends on the legs of C
+/// primitive `g`, in closed form: with c_k = b_k.u / b_k.n for the leg directions b_k,
+/// the end on leg k at height t has s_k(t) = A_k.u + (t - A_k.n) c_k, and s_2 - s_1 = L is
+/// linear in t. Valid when both legs lean outwards (b.u > 0, the lower parts of the legs
+/// outside the window), the ends fall within the legs, and the chain lies above the jaw.
+Bridge BridgeAt(const PrimitiveGeometry& g, double phi, double finger_length);
+
+/// The jaw at (phi, c) resting on straight primitive segment `seg`: height = min p.n over
+/// the part of the segment inside the window; the contact is that part. valid = false when
+/// the segment is outside the window.
+struct StraightContact {
+  bool valid = false;
+  double height = 0.0;
+  Segment2 contact;
+  double s_lo = 0.0, s_hi = 0.0;  ///< lateral extent of the contact, frame phi.
+};
+StraightContact StraightAt(const Segment2& seg, double phi, double c, double finger_length);
+
+/// Intersection of circular intervals a and b (widths < 2 pi each, sum < 2 pi): the result
+/// is expressed near a; Empty() when they do not meet.
+Interval IntersectCircular(const Interval& a, const Interval& b);
+
+}  // namespace binpick::core::planner

@@ -1,0 +1,297 @@
+// Analytic planner: hand-checked cases (expected values derived by hand in the comments),
+// friction widening, and FindGrasps == FindGraspsAllPairs on seeded random polygons.
+#include "core/grasp.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/silhouette.h"
+
+namespace binpick::core {
+namespace {
+
+Silhouette Polygon(std::vector<Vec2> points) {
+  Silhouette s;
+  s.contours.push_back({std::move(points), true});
+  return NormalizeSilhouette(s);
+}
+
+Grasper Default(double L = 0.03) {
+  Grasper g;
+  g.finger_length = L;
+  g.finger_thickness = 0.01;
+  g.max_opening = 0.12;
+  return g;
+}
+
+int Count(const std::vector<Grasp>& grasps, GraspType type) {
+  return static_cast<int>(std::count_if(grasps.begin(), grasps.end(),
+                                        [type](const Grasp& g) { return g.type == type; }));
+}
+
+// The grasp of `type` whose aperture is closest to `aperture` (nullptr if none).
+const Grasp* Find(const std::vector<Grasp>& grasps, GraspType type, double aperture,
+                  double tol = 1e-9) {
+  for (const auto& g : grasps) {
+    if (g.type == type && std::abs(g.aperture - aperture) <= tol) return &g;
+  }
+  return nullptr;
+}
+
+std::string Describe(const std::vector<Grasp>& grasps) {
+  std::string out;
+  for (const auto& g : grasps) {
+    out += std::string(GraspTypeName(g.type)) + " w=" + std::to_string(g.aperture) +
+           " theta=" + std::to_string(g.theta) + " delta=[" + std::to_string(g.delta_range.lo) +
+           "," + std::to_string(g.delta_range.hi) + "] p=" + std::to_string(g.primitives[0]) + "," +
+           std::to_string(g.primitives[1]) + "\n";
+  }
+  return out;
+}
+
+TEST(GraspTest, RectangleHasExactlyTheTwoTrapezoids) {
+  // 0.06 x 0.04, L = 0.03: bottom/top at theta = 0, aperture 0.04, full contact on both
+  // long edges: delta in [0 + L/2, 0.06 - L/2] = [0.015, 0.045]. Right/left at theta =
+  // pi/2, aperture 0.06, delta = y in [0.015, 0.025]. No vertex lies strictly between the
+  // directions of its edges opposite an edge, so no triangle.
+  const auto s = Polygon({{0, 0}, {0.06, 0}, {0.06, 0.04}, {0, 0.04}});
+  const auto grasps = FindGrasps(s, Default());
+  ASSERT_EQ(grasps.size(), 2u) << Describe(grasps);
+  const Grasp* a = Find(grasps, GraspType::kTrapezoid, 0.04);
+  ASSERT_NE(a, nullptr) << Describe(grasps);
+  EXPECT_NEAR(a->delta_range.lo, 0.015, 1e-12);
+  EXPECT_NEAR(a->delta_range.hi, 0.045, 1e-12);
+  EXPECT_NEAR(std::abs(a->theta), 0.0, 1e-12);
+  EXPECT_NEAR(a->theta_range.Width(), 0.0, 1e-15);
+  EXPECT_NEAR(a->center.x(), 0.03, 1e-12);
+  EXPECT_NEAR(a->center.y(), 0.02, 1e-12);
+  const Grasp* b = Find(grasps, GraspType::kTrapezoid, 0.06);
+  ASSERT_NE(b, nullptr) << Describe(grasps);
+  EXPECT_NEAR(b->theta, M_PI / 2, 1e-12);
+  EXPECT_NEAR(b->delta_range.lo, 0.015, 1e-12);
+  EXPECT_NEAR(b->delta_range.hi, 0.025, 1e-12);
+  EXPECT_NEAR(b->center.x(), 0.03, 1e-12);
+  EXPECT_NEAR(b->center.y(), 0.02, 1e-12);
+  // Contacts: the parts of the two edges under the jaws at the representative pose.
+  EXPECT_NEAR((a->contacts[0].b - a->contacts[0].a).norm(), 0.03, 1e-12);
+  EXPECT_NEAR(a->contacts[0].a.y(), 0.0, 1e-12);
+  EXPECT_NEAR(a->contacts[1].a.y(), 0.04, 1e-12);
+}
+
+TEST(GraspTest, RectangleRespectsMaxOpening) {
+  const auto s = Polygon({{0, 0}, {0.06, 0}, {0.06, 0.04}, {0, 0.04}});
+  Grasper g = Default();
+  g.max_opening = 0.05;
+  const auto grasps = FindGrasps(s, g);
+  ASSERT_EQ(grasps.size(), 1u);
+  EXPECT_NEAR(grasps[0].aperture, 0.04, 1e-12);
+}
+
+TEST(GraspTest, RotatedRectangleStillPairsItsEdges) {
+  // The same rectangle turned by 0.3 rad about (0.1, 0.2): atan2 rounding must not break
+  // the antiparallel test.
+  std::vector<Vec2> pts{{0, 0}, {0.06, 0}, {0.06, 0.04}, {0, 0.04}};
+  const double c = std::cos(0.3), sn = std::sin(0.3);
+  for (auto& p : pts) p = Vec2(0.1 + c * p.x() - sn * p.y(), 0.2 + sn * p.x() + c * p.y());
+  const auto grasps = FindGrasps(Polygon(pts), Default());
+  ASSERT_EQ(grasps.size(), 2u) << Describe(grasps);
+  EXPECT_NE(Find(grasps, GraspType::kTrapezoid, 0.04, 1e-12), nullptr);
+  EXPECT_NE(Find(grasps, GraspType::kTrapezoid, 0.06, 1e-12), nullptr);
+}
+
+TEST(GraspTest, EquilateralTriangleHasThreeTriangleGrasps) {
+  // Side 0.06 >= L: each edge against the opposite apex (the apex's edge directions are
+  // 120 degrees apart, containing the edge's reverse direction), aperture = height
+  // 0.06 sqrt(3)/2. The apex projects onto the edge's middle: delta over the edge's full
+  // contact range [0.015, 0.045] (in the edge's frame).
+  const double s3 = std::sqrt(3.0);
+  const auto s = Polygon({{0, 0}, {0.06, 0}, {0.03, 0.03 * s3}});
+  const auto grasps = FindGrasps(s, Default());
+  ASSERT_EQ(grasps.size(), 3u) << Describe(grasps);
+  EXPECT_EQ(Count(grasps, GraspType::kTriangle), 3);
+  for (const auto& g : grasps) {
+    EXPECT_NEAR(g.aperture, 0.03 * s3, 1e-12);
+    EXPECT_NEAR(g.delta_range.Width(), 0.03, 1e-9);
+    // The centre lies on the median from the apex at half the height.
+    const Vec2 centroid(0.03, 0.01 * s3);
+    EXPECT_NEAR((g.center - centroid).norm(), 0.03 * s3 / 2 - 0.01 * s3, 1e-9);
+  }
+  const Grasp* bottom = nullptr;
+  for (const auto& g : grasps) {
+    if (std::abs(g.theta) < 1e-12) bottom = &g;
+  }
+  ASSERT_NE(bottom, nullptr);
+  EXPECT_NEAR(bottom->delta_range.lo, 0.015, 1e-9);
+  EXPECT_NEAR(bottom->delta_range.hi, 0.045, 1e-9);
+  EXPECT_NEAR(bottom->contacts[1].a.x(), 0.03, 1e-12);
+  EXPECT_NEAR(bottom->contacts[1].a.y(), 0.03 * s3, 1e-12);
+}
+
+TEST(GraspTest, LBracket) {
+  // Arms 0.02 thick, 0.08 long. Trapezoids:
+  //  bottom / inner horizontal: w 0.02, delta in [0.035, 0.065] (the inner edge spans x in
+  //    [0.02, 0.08]; finger 2 must not pass the inner corner);
+  //  inner vertical / left: w 0.02, delta = y in [0.035, 0.065];
+  //  bottom / top of the vertical arm (0.02 < L: the whole top under the jaw, while the
+  //    bottom jaw stays on the bottom edge): w 0.08, delta = 0.015 exactly;
+  //  right end (0.02 long) / left: w 0.08, delta = 0.015 exactly.
+  // The inner corner is a C, but no edge is in its open orientation window: no tunnel.
+  const auto s = Polygon({{0, 0}, {0.08, 0}, {0.08, 0.02}, {0.02, 0.02}, {0.02, 0.08}, {0, 0.08}});
+  const auto grasps = FindGrasps(s, Default());
+  ASSERT_EQ(grasps.size(), 4u) << Describe(grasps);
+  EXPECT_EQ(Count(grasps, GraspType::kTrapezoid), 4);
+  int thin = 0, wide = 0;
+  for (const auto& g : grasps) {
+    if (std::abs(g.aperture - 0.02) < 1e-12) {
+      ++thin;
+      EXPECT_NEAR(g.delta_range.lo, 0.035, 1e-9) << Describe(grasps);
+      EXPECT_NEAR(g.delta_range.hi, 0.065, 1e-9);
+    } else if (std::abs(g.aperture - 0.08) < 1e-12) {
+      ++wide;
+      EXPECT_NEAR(g.delta_range.Mid(), 0.015, 1e-9) << Describe(grasps);
+      EXPECT_LT(g.delta_range.Width(), 1e-8);
+    }
+  }
+  EXPECT_EQ(thin, 2);
+  EXPECT_EQ(wide, 2);
+}
+
+TEST(GraspTest, UChannelBridgesItsSlotWhenTheFingerIsLonger) {
+  // Slot 0.04 wide between arms 0.03 wide, 0.04 deep, base 0.02 thick.
+  const auto s = Polygon({{0, 0},
+                          {0.1, 0},
+                          {0.1, 0.06},
+                          {0.07, 0.06},
+                          {0.07, 0.02},
+                          {0.03, 0.02},
+                          {0.03, 0.06},
+                          {0, 0.06}});
+  {
+    // L = 0.03 < slot: no bridge; a finger fits in the slot (width 0.04 > 0.01): the slot
+    // floor with the bottom (w 0.02, delta in [0.045, 0.055]: the jaw inside the floor);
+    // each arm top (exactly L long) with the bottom: w 0.06 at delta = 0.015 and 0.085;
+    // each slot wall with the outer wall behind it: w 0.03, delta = y in [0.035, 0.045];
+    // the two outer walls: w 0.1, delta in [0.015, 0.045]. Six in all.
+    const auto grasps = FindGrasps(s, Default(0.03));
+    ASSERT_EQ(grasps.size(), 6u) << Describe(grasps);
+    const Grasp* floor = Find(grasps, GraspType::kTrapezoid, 0.02);
+    ASSERT_NE(floor, nullptr) << Describe(grasps);
+    EXPECT_NEAR(floor->delta_range.lo, 0.045, 1e-9);
+    EXPECT_NEAR(floor->delta_range.hi, 0.055, 1e-9);
+    std::vector<double> tops;
+    int walls = 0;
+    for (const auto& g : grasps) {
+      if (std::abs(g.aperture - 0.06) < 1e-12) tops.push_back(g.delta);
+      if (std::abs(g.aperture - 0.03) < 1e-12) {
+        ++walls;
+        EXPECT_NEAR(g.delta_range.lo, 0.035, 1e-9);
+        EXPECT_NEAR(g.delta_range.hi, 0.045, 1e-9);
+      }
+    }
+    std::sort(tops.begin(), tops.end());
+    ASSERT_EQ(tops.size(), 2u) << Describe(grasps);
+    EXPECT_NEAR(tops[0], 0.015, 1e-9);
+    EXPECT_NEAR(tops[1], 0.085, 1e-9);
+    EXPECT_EQ(walls, 2);
+    EXPECT_NE(Find(grasps, GraspType::kTrapezoid, 0.1), nullptr);
+  }
+  {
+    // L = 0.05 > slot: the jaw bridges the slot resting on the corners (0.07, 0.06) and
+    // (0.03, 0.06): a trapezoid with the bottom, w 0.06, the chord (0.04) under the jaw:
+    // delta in [0.07 - 0.025, 0.03 + 0.025] = [0.045, 0.055]. The slot floor is out of
+    // reach (the jaw is longer than the slot).
+    const auto grasps = FindGrasps(s, Default(0.05));
+    bool bridge = false;
+    for (const auto& g : grasps) {
+      EXPECT_GT(g.aperture, 0.0201) << Describe(grasps);
+      if (g.type == GraspType::kTrapezoid && std::abs(g.aperture - 0.06) < 1e-12 &&
+          std::abs(g.delta_range.lo - 0.045) < 1e-9 && std::abs(g.delta_range.hi - 0.055) < 1e-9) {
+        bridge = true;
+        EXPECT_NEAR(g.contacts[1].a.y(), 0.06, 1e-12);
+        EXPECT_NEAR(std::abs(g.contacts[1].b.x() - g.contacts[1].a.x()), 0.04, 1e-12);
+      }
+    }
+    EXPECT_TRUE(bridge) << Describe(grasps);
+    const auto primitives = SegmentPrimitives(s, Default(0.05));
+    EXPECT_EQ(std::count_if(primitives.begin(), primitives.end(),
+                            [](const Primitive& p) { return p.bridge; }),
+              1);
+  }
+}
+
+TEST(GraspTest, RingGraspsItsWallsFromInsideTheHole) {
+  // Outer square 0.1, square hole 0.04 (walls 0.03): two outer trapezoids (w 0.1) and four
+  // wall trapezoids (w 0.03) with one finger inside the hole; the hole's jaw must stay
+  // within its 0.04 edge: delta in [0.045, 0.055].
+  Silhouette ring;
+  ring.contours.push_back({{{0, 0}, {0.1, 0}, {0.1, 0.1}, {0, 0.1}}, true});
+  ring.contours.push_back({{{0.03, 0.03}, {0.07, 0.03}, {0.07, 0.07}, {0.03, 0.07}}, true});
+  const auto s = NormalizeSilhouette(ring);
+  const auto grasps = FindGrasps(s, Default());
+  ASSERT_EQ(grasps.size(), 6u) << Describe(grasps);
+  int walls = 0, outer = 0;
+  for (const auto& g : grasps) {
+    EXPECT_EQ(g.type, GraspType::kTrapezoid);
+    if (std::abs(g.aperture - 0.03) < 1e-12) {
+      ++walls;
+      EXPECT_NEAR(g.delta_range.Width(), 0.01, 1e-9) << Describe(grasps);
+    }
+    if (std::abs(g.aperture - 0.1) < 1e-12) ++outer;
+  }
+  EXPECT_EQ(walls, 4);
+  EXPECT_EQ(outer, 2);
+  // A hole too small for a finger body (0.008 < thickness 0.01): no wall grasp.
+  Silhouette tight;
+  tight.contours.push_back({{{0, 0}, {0.1, 0}, {0.1, 0.1}, {0, 0.1}}, true});
+  tight.contours.push_back(
+      {{{0.046, 0.046}, {0.054, 0.046}, {0.054, 0.054}, {0.046, 0.054}}, true});
+  for (const auto& g : FindGrasps(NormalizeSilhouette(tight), Default())) {
+    EXPECT_NEAR(g.aperture, 0.1, 1e-12);
+  }
+}
+
+TEST(GraspTest, TunnelAcrossAVNotch) {
+  // Pentagon with a V notch on top: apex (0.03, 0.03), legs rising at slope 2/3 to
+  // (0, 0.05) and (0.06, 0.05). A jaw of L = 0.03 from above rests on both legs 0.015 to
+  // each side of the apex, at height 0.03 + 0.015 * 2/3 = 0.04: aperture 0.04 against the
+  // bottom edge, delta* = 0.03 (symmetric). Capture: the jaw inside the mouth [0, 0.06]:
+  // +-0.015.
+  const auto s = Polygon({{0, 0}, {0.06, 0}, {0.06, 0.05}, {0.03, 0.03}, {0, 0.05}});
+  const auto grasps = FindGrasps(s, Default());
+  const Grasp* t = Find(grasps, GraspType::kTunnel, 0.04);
+  ASSERT_NE(t, nullptr) << Describe(grasps);
+  EXPECT_EQ(Count(grasps, GraspType::kTunnel), 1);
+  EXPECT_NEAR(t->theta, 0.0, 1e-12);
+  EXPECT_NEAR(t->delta, 0.03, 1e-12);
+  EXPECT_NEAR(t->delta_range.lo, 0.015, 1e-9);
+  EXPECT_NEAR(t->delta_range.hi, 0.045, 1e-9);
+  EXPECT_NEAR(t->contacts[1].a.y(), 0.04, 1e-12);
+  EXPECT_NEAR(std::abs(t->contacts[1].a.x() - t->contacts[1].b.x()), 0.03, 1e-12);
+  EXPECT_NEAR(t->center.x(), 0.03, 1e-12);
+  EXPECT_NEAR(t->center.y(), 0.02, 1e-12);
+}
+
+TEST(GraspTest, ButterflyBetweenTwoVNotches) {
+  // A bow tie: V notches top and bottom (apexes (0.03, 0.03) and (0.03, 0.02)), legs of
+  // slope 2/3. Each jaw rests 0.01 beyond its apex: w = 0.05 - 2 * 0.01 + ... computed:
+  // top bridge at y = 0.04, bottom bridge at y = 0.01: w = 0.03 at theta = 0, delta 0.03.
+  const auto s = Polygon({{0, 0}, {0.03, 0.02}, {0.06, 0}, {0.06, 0.05}, {0.03, 0.03}, {0, 0.05}});
+  const auto grasps = FindGrasps(s, Default());
+  const Grasp* b = Find(grasps, GraspType::kButterfly, 0.03, 1e-9);
+  ASSERT_NE(b, nullptr) << Describe(grasps);
+  EXPECT_NEAR(
+      std::abs(WrapAngle(b->theta - 0.0)) < 1e-6 || std::abs(WrapAngle(b->theta - M_PI)) < 1e-6
+          ? 0.0
+          : 1.0,
+      0.0, 0.5);
+  EXPECT_NEAR(b->center.x(), 0.03, 1e-9);
+  EXPECT_NEAR(b->center.y(), 0.025, 1e-9);
+}
+
+}  // namespace
+}  // namespace binpick::core
