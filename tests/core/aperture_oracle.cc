@@ -13,7 +13,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Radii of the neighbourhood probed by CheckLocalMinimum: rotation (rad) about the grasp
 // centre, and lateral shift in multiples of the finger length.
-constexpr double kProbeRadii[] = {1e-7, 1e-5, 1e-3};
+constexpr double kProbeRadii[] = {1e-7, 1e-6, 1e-5, 1e-4, 1e-3};
+constexpr double kMinimumRadius = 1e-5;  // a local minimum holds at least this far
 constexpr int kProbeDirections = 16;
 
 }  // namespace
@@ -23,7 +24,8 @@ std::string LocalMinimumCheck::Describe() const {
   out.precision(12);
   if (!candidate_found) return "no oracle candidate with these contact heights at the pose";
   out << (is_local_minimum ? "local minimum" : "NOT a local minimum") << ": w=" << w
-      << " tested=" << neighbours_tested << " missing=" << neighbours_missing;
+      << " basin=" << basin_radius << " tested=" << neighbours_tested
+      << " missing=" << neighbours_missing;
   if (neighbours_tested > 0) {
     out << " lowest neighbour theta=" << worst_theta << " delta=" << worst_delta << " w=" << worst_w
         << " (w-w0=" << worst_w - w << ")";
@@ -229,6 +231,7 @@ LocalMinimumCheck ApertureOracle::CheckLocalMinimum(double theta, double delta, 
   const double length = grasper_.finger_length;
   bool minimum = true;
   for (const double radius : kProbeRadii) {
+    bool holds = true;
     // Heights of vertices move by <= (L + w) r; clip points on steep edges faster: the
     // nearest candidate wins, capped below half a finger (distinct gaps are >= one apart).
     const double tolerance =
@@ -252,10 +255,16 @@ LocalMinimumCheck ApertureOracle::CheckLocalMinimum(double theta, double delta, 
         check.worst_theta = theta_n;
         check.worst_delta = delta_n;
       }
-      if (w < c.w - tolerances_.aperture) minimum = false;
+      if (w < c.w - tolerances_.aperture) holds = false;
     }
+    if (!holds) {
+      if (radius <= kMinimumRadius) minimum = false;
+      break;  // the lowest neighbour reported is the first one outside the basin
+    }
+    check.basin_radius = radius;
   }
   check.is_local_minimum = minimum && check.neighbours_tested > 0;
+  if (!check.is_local_minimum) check.basin_radius = 0.0;
   return check;
 }
 
@@ -347,6 +356,23 @@ GridResult ApertureOracle::GridMinima(const GridSettings& settings) const {
       }
     }
   }
+
+  // 3. Confirm each by descending to the continuous minimum nearby.
+  std::vector<GridMinimum> confirmed;
+  const double reach = 2.0 * result.delta_step + 2.0 * radius_ * result.theta_step;
+  for (const GridMinimum& m : result.strict_minima) {
+    const GridMinimum r = Refine(m, result.theta_step, result.delta_step);
+    const bool near = std::abs(r.theta - m.theta) <= 2.0 * result.theta_step + 1e-12 &&
+                      (r.center - m.center).norm() <= reach;
+    if (near && r.w > tolerances_.aperture &&
+        CheckLocalMinimum(r.theta, r.delta, r.t1, r.t2).is_local_minimum) {
+      confirmed.push_back(m);
+      result.refined.push_back(r);
+    } else {
+      ++result.unconfirmed;
+    }
+  }
+  result.strict_minima = std::move(confirmed);
   return result;
 }
 

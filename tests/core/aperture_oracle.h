@@ -61,7 +61,11 @@ struct OracleTolerances {
 struct LocalMinimumCheck {
   bool candidate_found = false;  ///< a candidate with the given contact heights exists.
   bool is_local_minimum = false;
-  double w = 0.0;              ///< oracle aperture at the pose (when found).
+  double w = 0.0;  ///< oracle aperture at the pose (when found).
+  /// Largest probe radius r (rad, and r L laterally) such that w >= w0 - tolerance at
+  /// every probe of radius <= r; 0 when not a minimum. A minimum whose basin is narrower
+  /// than the largest probe (1e-3) is still a local minimum, but a fragile one.
+  double basin_radius = 0.0;
   int neighbours_tested = 0;   ///< neighbour poses where the candidate continues.
   int neighbours_missing = 0;  ///< neighbour poses where it does not exist.
   double worst_theta = 0.0, worst_delta = 0.0, worst_w = 0.0;  ///< lowest neighbour.
@@ -92,7 +96,15 @@ struct GridSettings {
 };
 
 struct GridResult {
-  std::vector<GridMinimum> strict_minima;  ///< interior strict minima, w <= max_opening.
+  /// Interior strict minima, w <= max_opening, each confirmed: refined by Refine() to a
+  /// pose within two grid steps (theta) and two delta steps plus the chord of two theta
+  /// steps (position) of the grid point, where CheckLocalMinimum holds.
+  std::vector<GridMinimum> strict_minima;
+  std::vector<GridMinimum> refined;  ///< the refined pose of each strict minimum.
+  /// Grid points lower than their 8 neighbours whose refinement descends away (a narrow
+  /// ravine sampled by the grid, typically sloping down to where the strip leaves the
+  /// part): not minima of the continuous w; counted only.
+  int unconfirmed = 0;
   /// Grid points lower than every neighbour where the candidate continues but with some
   /// neighbour where it ceases to exist (the strip leaves the part, a gap becomes narrower
   /// than a finger): minima at the edge of the domain, not stable grasps; counted only.
@@ -114,9 +126,12 @@ class ApertureOracle {
   std::vector<Candidate> AdmissibleCandidates(double theta, double delta) const;
 
   /// Is the pose (theta, delta), with finger 1 at height t1 and finger 2 at t2, a local
-  /// minimum of w? The candidate is followed to exact evaluations at 16 directions on 3
-  /// radii around the pose (rotation about the grasp centre by 1e-7, 1e-5, 1e-3 rad
-  /// combined with lateral shifts of the same multiples of L), matched by contact heights.
+  /// minimum of w? The candidate is followed to exact evaluations at 16 directions on 5
+  /// radii r = 1e-7 ... 1e-3 around the pose (rotation about the grasp centre by r rad
+  /// combined with a lateral shift of r L), matched by contact heights. It is a local
+  /// minimum when w >= w0 - tolerances.aperture at every probe with r <= 1e-5 (a
+  /// neighbourhood in which the second-order terms, ~ w r^2, are below the tolerance);
+  /// basin_radius tells how far beyond that it holds.
   LocalMinimumCheck CheckLocalMinimum(double theta, double delta, double t1, double t2) const;
 
   /// Every strict local minimum of w on a regular grid over theta in [0, pi) (theta + pi is
