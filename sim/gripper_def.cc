@@ -146,16 +146,40 @@ core::Grasper ToGrasper(const GripperDef& def) {
 
 GripperDef ParseGripperDef(const nlohmann::json& j, const std::string& file,
                            const std::string& json_path) {
-  RequireObjectWithKeys(j, {"finger_length",    "finger_thickness",  "finger_depth",
-                            "max_opening",      "grip_force",        "closing_speed",
-                            "pad_friction",     "finger_mass",       "hand_mass",
-                            "finger_stiffness", "finger_damping",    "pad",
-                            "descent_speed",    "lift_speed",        "transport_speed",
-                            "insertion_depth",  "landing_clearance", "approach_margin",
-                            "lift_height",      "hold_time",         "shake",
-                            "close_timeout",    "settle_time",       "max_extra_settle_time",
-                            "park_position",    "table_center",      "table_size",
-                            "table_height",     "place_clearance",   "place_speed"},
+  RequireObjectWithKeys(j,
+                        {"finger_length",
+                         "finger_thickness",
+                         "finger_depth",
+                         "max_opening",
+                         "grip_force",
+                         "closing_speed",
+                         "pad_friction",
+                         "finger_mass",
+                         "hand_mass",
+                         "finger_stiffness",
+                         "finger_armature",
+                         "finger_damping",
+                         "pad",
+                         "descent_speed",
+                         "lift_speed",
+                         "transport_speed",
+                         "hand_acceleration",
+                         "insertion_depth",
+                         "guarded_height",
+                         "landing_clearance",
+                         "approach_margin",
+                         "lift_height",
+                         "hold_time",
+                         "shake",
+                         "close_timeout",
+                         "settle_time",
+                         "max_extra_settle_time",
+                         "park_position",
+                         "table_center",
+                         "table_size",
+                         "table_height",
+                         "place_clearance",
+                         "place_speed"},
                         file, json_path);
   GripperDef def;
   SectionReader r(j, file, json_path);
@@ -170,13 +194,16 @@ GripperDef ParseGripperDef(const nlohmann::json& j, const std::string& file,
   r.Number("finger_mass", &def.finger_mass, 0.0, 100.0, true);
   r.Number("hand_mass", &def.hand_mass, 0.0, 1000.0, true);
   r.Number("finger_stiffness", &def.finger_stiffness, 0.0, 1.0e7, true);
+  r.Number("finger_armature", &def.finger_armature, 0.0, 1000.0);
   r.Number("finger_damping", &def.finger_damping, 0.0, 1.0e6);
   if (const json* pad = r.Child("pad")) def.pad = ParsePad(*pad, file, r.ChildPath("pad"));
   // Motion.
   r.Number("descent_speed", &def.descent_speed, 0.0, 10.0, true);
   r.Number("lift_speed", &def.lift_speed, 0.0, 10.0, true);
   r.Number("transport_speed", &def.transport_speed, 0.0, 10.0, true);
+  r.Number("hand_acceleration", &def.hand_acceleration, 0.0, 100.0, true);
   r.Number("insertion_depth", &def.insertion_depth, 0.0, 1.0);
+  r.Number("guarded_height", &def.guarded_height, 0.0, 1.0);
   r.Number("landing_clearance", &def.landing_clearance, 0.0, 0.1);
   r.Number("approach_margin", &def.approach_margin, 0.0, 0.1);
   r.Number("lift_height", &def.lift_height, 0.0, 5.0, true);
@@ -218,6 +245,7 @@ nlohmann::json GripperDefToJson(const GripperDef& def) {
       {"finger_mass", def.finger_mass},
       {"hand_mass", def.hand_mass},
       {"finger_stiffness", def.finger_stiffness},
+      {"finger_armature", def.finger_armature},
       {"finger_damping", def.finger_damping},
       {"pad",
        {{"condim", p.condim},
@@ -232,7 +260,9 @@ nlohmann::json GripperDefToJson(const GripperDef& def) {
       {"descent_speed", def.descent_speed},
       {"lift_speed", def.lift_speed},
       {"transport_speed", def.transport_speed},
+      {"hand_acceleration", def.hand_acceleration},
       {"insertion_depth", def.insertion_depth},
+      {"guarded_height", def.guarded_height},
       {"landing_clearance", def.landing_clearance},
       {"approach_margin", def.approach_margin},
       {"lift_height", def.lift_height},

@@ -67,25 +67,36 @@ struct GripperDef {
   /// Coulomb friction of the pads. MuJoCo combines pad and part friction by the maximum.
   double pad_friction = 0.8;
   /// Mass of each finger and of the hand (palm).
-  double finger_mass = 0.05;
+  double finger_mass = 0.2;
   double hand_mass = 0.5;
   /// Position gain of the finger actuators (N/m); the force saturates at grip_force.
   double finger_stiffness = 5000.0;
+  /// Reflected inertia of each finger's drive (MuJoCo joint armature, kg): a geared
+  /// finger drive is much heavier along its slide than the finger itself. It also makes
+  /// the pad contacts and the closed stop stiff (MuJoCo scales constraint stiffness with
+  /// the effective mass).
+  double finger_armature = 1.0;
   /// Viscous damping of the finger slide joints (N s/m); 2.2.2 has no actuator kv.
-  double finger_damping = 40.0;
+  double finger_damping = 150.0;
   /// Pad contact physics.
   PadPhysicsDef pad;
 
   // --- Motion ---
   /// Hand speed while descending to the grasp depth (guarded move).
   double descent_speed = 0.1;
-  /// Hand speed while lifting the part out of the bin.
+  /// Hand speed over the first guarded_height of the lift (then transport_speed).
   double lift_speed = 0.1;
   /// Hand speed of the free moves (approach, transport, retreat).
-  double transport_speed = 0.3;
+  double transport_speed = 0.5;
+  /// Peak acceleration of every hand move (minimum-jerk profiles).
+  double hand_acceleration = 2.0;
   /// Fingertips go to the part's measured top minus this depth (limited by the heights
   /// measured where the fingers land).
   double insertion_depth = 0.015;
+  /// The last part of the descent, from this height above the part's measured top, is
+  /// made at descent_speed, and the first part of the lift at lift_speed; beyond it the
+  /// hand moves at transport_speed.
+  double guarded_height = 0.05;
   /// Fingertips stay this much above the heights measured in the landing zones.
   double landing_clearance = 0.003;
   /// Extra opening on each side beyond the planned aperture before descending.
@@ -102,8 +113,9 @@ struct GripperDef {
   double settle_time = 0.5;
   /// Longest extra settling time if the part still moves after settle_time.
   double max_extra_settle_time = 1.5;
-  /// Hand park position (fingertip centre) before and after the pick, world frame.
-  Eigen::Vector3d park_position = Eigen::Vector3d(0.0, 0.0, 1.2);
+  /// Hand park position (fingertip centre) before and after the pick, world frame: above
+  /// the table, out of the sensor's view of the bin.
+  Eigen::Vector3d park_position = Eigen::Vector3d(0.7, 0.0, 1.0);
 
   // --- Table beside the bin ---
   /// Centre of the table top in xy, world frame.

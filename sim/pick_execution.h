@@ -1,0 +1,121 @@
+// Physical execution of one planned top-down grasp in MuJoCo, and its outcome.
+//
+// Phases (hand frame H and names: sim/gripper_model.h; motion parameters: GripperDef):
+//  1. approach: from wherever the hand is, up to the transport height, over the grasp,
+//     turning to theta; the fingers open to aperture + 2 approach_margin meanwhile;
+//  2. descent: fast to guarded_height above the part's measured top, then at
+//     descent_speed to the requested fingertip height; it stops on the first contact of
+//     the gripper. A contact with a part other than the target aborts the pick
+//     (approach_collision); a contact with the target or the bin ends the descent there;
+//  3. close: the finger set points close at closing_speed until both fingers touch, then
+//     the force rises to the grip force (actuator limit) and the grip settles;
+//  4. lift to lift_height above the rim, hold, optional shake;
+//  5. transport over the table, place: lowered until a carried part touches the table
+//     (guarded), the fingers open, the hand retreats; settle.
+// The simulation is checked at every step: NaN, huge velocities or accelerations and any
+// MuJoCo warning end the pick as physics_failure (never an exception, never a success).
+//
+// The solver settings (timestep, cone, impratio, noslip, condim of the parts) are the
+// compiled model's: the scenario's `physics` section; the pads' are the GripperDef's.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/gripper_def.h"
+#include "sim/gripper_model.h"
+#include "sim/pick_outcome.h"
+
+namespace binpick::sim {
+
+/// A planned top-down grasp and the cell around it, in the world frame W.
+struct PickRequest {
+  /// Grasp centre (midpoint between the two contact lines), xy.
+  Eigen::Vector2d center_W = Eigen::Vector2d::Zero();
+  /// Direction u = (cos, sin)(theta) of the fingers' contact edges; the fingers close
+  /// along n = (-sin, cos)(theta) (core::Grasp's convention). theta and theta + pi are the
+  /// same grasp for this symmetric gripper.
+  double theta = 0.0;
+  /// Planned distance between the two contact lines, m.
+  double aperture = 0.0;
+  /// Measured height of the part's top near the grasp (world z).
+  double part_top_z = 0.0;
+  /// Height the fingertips descend to (world z); see DescentTipHeight.
+  double tip_z = 0.0;
+  /// MuJoCo body id of the intended part.
+  int target_body = -1;
+  /// Body ids of every workpiece in the scene (the target included).
+  std::vector<int> part_bodies;
+  /// Height of the bin's rim (top of the walls) and of its inner floor, world z.
+  double rim_z = 0.75;
+  double floor_z = 0.0;
+};
+
+/// Fingertip height for a grasp: the part's top minus the insertion depth, but no lower
+/// than the highest point measured in the fingers' landing zones plus the landing
+/// clearance.
+double DescentTipHeight(const GripperDef& def, double part_top_z, double landing_max_z);
+
+/// Footprint of one finger at the start of the descent: a rectangle centred at
+/// `center_W`, with half-extents `half_size` along (u, n) of the grasp.
+struct LandingZone {
+  Eigen::Vector2d center_W = Eigen::Vector2d::Zero();
+  Eigen::Vector2d half_size = Eigen::Vector2d::Zero();
+  double theta = 0.0;
+  /// Points to measure in the zone (corners, edge midpoints and centre: 9 points).
+  std::vector<Eigen::Vector2d> SamplePoints() const;
+};
+
+/// Where the two fingers come down for a grasp (opened to aperture + 2 approach_margin,
+/// capped at max_opening): finger 1 on the -n side, finger 2 on the +n side.
+std::array<LandingZone, 2> FingerLandingZones(const GripperDef& def,
+                                              const Eigen::Vector2d& center_W, double theta,
+                                              double aperture);
+
+/// Pose of the part in the hand frame at a checkpoint, and how far it moved in the hand
+/// since the grip was closed.
+struct PartInHand {
+  Eigen::Vector3d p_HP = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_HP = Eigen::Quaterniond::Identity();
+  double slip_mm = 0.0;   ///< |p_HP - p_HP(after close)|, mm.
+  double slip_deg = 0.0;  ///< rotation angle of q_HP(after close)^-1 q_HP, degrees.
+};
+
+/// Everything measured during one pick.
+struct PickResult {
+  PickOutcome outcome = PickOutcome::kPhysicsFailure;
+  std::string detail;  ///< one line: why this outcome.
+  /// Target part pose in the hand after closing, after lift + hold + shake, after the
+  /// transport (before placing); empty where the target was not in the hand.
+  std::optional<PartInHand> after_close, after_lift, after_transport;
+  /// How far the closing fingers pushed the target in the world, mm and degrees.
+  double closing_push_mm = 0.0;
+  double closing_push_deg = 0.0;
+  /// The descent stopped on a contact before the requested height (the body touched).
+  bool descent_stopped = false;
+  int descent_contact_body = -1;
+  double tip_z_reached = 0.0;       ///< fingertip height at the end of the descent.
+  bool target_gripped = false;      ///< both fingers touched the target after closing.
+  double grip_opening = 0.0;        ///< finger opening after closing, m.
+  std::vector<int> lifted_bodies;   ///< parts carried after lift + hold + shake.
+  std::vector<int> carried_bodies;  ///< parts carried at the end of the transport.
+  std::vector<int> table_bodies;    ///< parts on the table at the end.
+  double sim_time = 0.0;            ///< simulated seconds of the whole pick.
+  long steps = 0;                   ///< mj_step calls.
+  double wall_time = 0.0;           ///< seconds.
+};
+
+/// Runs one pick on `data` (modified in place; it ends in the final settled state).
+/// `model` must contain the gripper (BuildGripperMjcf) and `ids` its FindGripperIds.
+/// A request whose aperture is not in (0, max_opening] returns no_grasp without
+/// simulating. Throws std::invalid_argument for a request naming bodies outside the model.
+PickResult ExecutePick(const mjModel& model, mjData* data, const GripperIds& ids,
+                       const GripperDef& def, const PickRequest& request);
+
+}  // namespace binpick::sim
