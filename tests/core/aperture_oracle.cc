@@ -100,7 +100,7 @@ void ApertureOracle::EvaluateProjected(const std::vector<double>& pu, const std:
   out->blocked.clear();
   out->free_gaps.clear();
   out->candidates.clear();
-  const double half = 0.5 * grasper_.finger_length;
+  const double half = 0.5 * grasper_.finger_length - tolerances_.jaw_end_clearance;
 
   // 1. Clip every boundary segment to the strip |s| <= L/2 (s = p.u - delta) and project
   //    the clipped piece onto n.
@@ -230,6 +230,7 @@ LocalMinimumCheck ApertureOracle::CheckLocalMinimum(double theta, double delta, 
   const double r2 = c.t2 - centre.dot(LeftNormal(theta));
   const double length = grasper_.finger_length;
   bool minimum = true;
+  check.min_rise = kInf;
   for (const double radius : kProbeRadii) {
     bool holds = true;
     // Heights of vertices move by <= (L + w) r; clip points on steep edges faster: the
@@ -256,6 +257,7 @@ LocalMinimumCheck ApertureOracle::CheckLocalMinimum(double theta, double delta, 
         check.worst_delta = delta_n;
       }
       if (w < c.w - tolerances_.aperture) holds = false;
+      if (radius == kMinimumRadius) check.min_rise = std::min(check.min_rise, w - c.w);
     }
     if (!holds) {
       if (radius <= kMinimumRadius) minimum = false;
@@ -364,12 +366,23 @@ GridResult ApertureOracle::GridMinima(const GridSettings& settings) const {
     const GridMinimum r = Refine(m, result.theta_step, result.delta_step);
     const bool near = std::abs(r.theta - m.theta) <= 2.0 * result.theta_step + 1e-12 &&
                       (r.center - m.center).norm() <= reach;
-    if (near && r.w > tolerances_.aperture &&
-        CheckLocalMinimum(r.theta, r.delta, r.t1, r.t2).is_local_minimum) {
-      confirmed.push_back(m);
-      result.refined.push_back(r);
-    } else {
+    const LocalMinimumCheck check = CheckLocalMinimum(r.theta, r.delta, r.t1, r.t2);
+    if (!near || r.w <= tolerances_.aperture || !check.is_local_minimum) {
       ++result.unconfirmed;
+    } else if (check.min_rise <= tolerances_.strict) {
+      ++result.flat;
+    } else {
+      // Two grid points may descend to the same minimum: keep it once.
+      const bool seen =
+          std::any_of(result.refined.begin(), result.refined.end(), [&](const GridMinimum& x) {
+            const double turn = std::remainder(x.theta - r.theta, M_PI);
+            return std::abs(turn) <= 1e-6 && (x.center - r.center).norm() <= 1e-6 &&
+                   std::abs(x.w - r.w) <= 1e-8;
+          });
+      if (!seen) {
+        confirmed.push_back(m);
+        result.refined.push_back(r);
+      }
     }
   }
   result.strict_minima = std::move(confirmed);
@@ -415,22 +428,18 @@ GridMinimum ApertureOracle::Refine(const GridMinimum& start, double theta_step,
   return best;
 }
 
-ContactKind ApertureOracle::ClassifyContact(double theta, double delta, int finger, double height,
-                                            double tolerance) const {
-  (void)finger;  // both fingers touch at their contact height; kept for the diagnostics
+std::vector<ApertureOracle::Touch> ApertureOracle::Touches(double theta, double delta,
+                                                           double height, double tolerance,
+                                                           bool* flush) const {
   const Vec2 u = Direction(theta), n = LeftNormal(theta);
   const double e = delta - centre_.dot(u);
   const double h = height - centre_.dot(n);
-  const double half = 0.5 * grasper_.finger_length;
-  struct Touch {
-    double s;
-    bool clip;
-  };
+  const double half = 0.5 * grasper_.finger_length - tolerances_.jaw_end_clearance;
   std::vector<Touch> touches;
-  bool flush = false;
-  for (const Segment& segment : segments_) {
-    const Vec2& pa = points_[static_cast<size_t>(segment.a)];
-    const Vec2& pb = points_[static_cast<size_t>(segment.b)];
+  *flush = false;
+  for (size_t k = 0; k < segments_.size(); ++k) {
+    const Vec2& pa = points_[static_cast<size_t>(segments_[k].a)];
+    const Vec2& pb = points_[static_cast<size_t>(segments_[k].b)];
     const double sa = pa.dot(u) - e, sb = pb.dot(u) - e;
     double lo = 0.0, hi = 1.0;
     if (sa == sb) {
@@ -443,17 +452,26 @@ ContactKind ApertureOracle::ClassifyContact(double theta, double delta, int fing
     }
     const double na = pa.dot(n), nb = pb.dot(n);
     const double h_lo = na + lo * (nb - na), h_hi = na + hi * (nb - na);
+    const double s_lo = sa + lo * (sb - sa), s_hi = sa + hi * (sb - sa);
     const bool near_lo = std::abs(h_lo - h) <= tolerance, near_hi = std::abs(h_hi - h) <= tolerance;
-    if (near_lo && near_hi && hi > lo) flush = true;
-    if (near_lo) touches.push_back({sa + lo * (sb - sa), lo > 0.0});
-    if (near_hi) touches.push_back({sa + hi * (sb - sa), hi < 1.0});
+    if (near_lo && near_hi && std::abs(s_hi - s_lo) > 1e-6) *flush = true;
+    if (near_lo) touches.push_back({s_lo, lo > 0.0, static_cast<int>(k)});
+    if (near_hi) touches.push_back({s_hi, hi < 1.0, static_cast<int>(k)});
   }
+  return touches;
+}
+
+ContactKind ApertureOracle::ClassifyContact(double theta, double delta, int finger, double height,
+                                            double tolerance) const {
+  (void)finger;  // both fingers touch at their contact height; kept for the call sites
+  bool flush = false;
+  const std::vector<Touch> touches = Touches(theta, delta, height, tolerance, &flush);
   if (flush) return ContactKind::kFlush;
   std::vector<Touch> distinct;
   for (const Touch& t : touches) {
     bool seen = false;
     for (Touch& d : distinct) {
-      if (std::abs(d.s - t.s) <= 1e-9) {
+      if (std::abs(d.s - t.s) <= 1e-7) {
         seen = true;
         d.clip = d.clip && t.clip;  // a vertex on the strip edge counts as a vertex
       }
@@ -461,11 +479,28 @@ ContactKind ApertureOracle::ClassifyContact(double theta, double delta, int fing
     if (!seen) distinct.push_back(t);
   }
   if (distinct.size() == 1) return distinct[0].clip ? ContactKind::kEnd : ContactKind::kVertex;
-  if (distinct.size() == 2 && distinct[0].clip && distinct[1].clip &&
-      distinct[0].s * distinct[1].s < 0.0) {
-    return ContactKind::kBridge;
+  if (distinct.size() == 2) {
+    const int ends = (distinct[0].clip ? 1 : 0) + (distinct[1].clip ? 1 : 0);
+    if (ends == 2 && distinct[0].s * distinct[1].s < 0.0) return ContactKind::kBridge;
+    if (ends == 1) return ContactKind::kVertexAndEnd;
+    if (ends == 0) return ContactKind::kTwoVertices;
   }
   return ContactKind::kOther;
+}
+
+std::string ApertureOracle::DescribeContact(double theta, double delta, double height,
+                                            double tolerance) const {
+  bool flush = false;
+  const std::vector<Touch> touches = Touches(theta, delta, height, tolerance, &flush);
+  std::ostringstream out;
+  out.precision(6);
+  out << (flush ? "flush;" : "");
+  for (const Touch& t : touches) {
+    const Segment& seg = segments_[static_cast<size_t>(t.segment)];
+    out << " " << (t.clip ? "end" : "vertex") << "@s=" << t.s << "(edge " << seg.a << "-" << seg.b
+        << ")";
+  }
+  return out.str();
 }
 
 const char* ContactKindName(ContactKind kind) {
@@ -478,6 +513,10 @@ const char* ContactKindName(ContactKind kind) {
       return "C";
     case ContactKind::kEnd:
       return "end";
+    case ContactKind::kVertexAndEnd:
+      return "V+end";
+    case ContactKind::kTwoVertices:
+      return "2V";
     case ContactKind::kOther:
       return "other";
   }

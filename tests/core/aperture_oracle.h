@@ -55,6 +55,11 @@ struct OracleTolerances {
   /// Grid: a strict minimum has w < w(neighbour) - this for all 8 neighbours (flat
   /// valleys, where w is constant up to rounding, are not strict).
   double strict = 1e-10;
+  /// The jaws are evaluated this much shorter at each end. 0 = GRASP-MODEL exactly (a jaw
+  /// end touching a wall blocks the jaw); a nanometre makes touching allowed, as the
+  /// planner decided (its valley ranges may end, or even have zero width, where a jaw end
+  /// is exactly at a wall).
+  double jaw_end_clearance = 0.0;
 };
 
 /// Result of "is this pose a local minimum of w with aperture w0?".
@@ -66,6 +71,9 @@ struct LocalMinimumCheck {
   /// every probe of radius <= r; 0 when not a minimum. A minimum whose basin is narrower
   /// than the largest probe (1e-3) is still a local minimum, but a fragile one.
   double basin_radius = 0.0;
+  /// Lowest w - w0 over the probes at radius 1e-5: > 0 for a strict minimum (rising in
+  /// every direction, about slope x 1e-5), ~0 in a flat valley.
+  double min_rise = 0.0;
   int neighbours_tested = 0;   ///< neighbour poses where the candidate continues.
   int neighbours_missing = 0;  ///< neighbour poses where it does not exist.
   double worst_theta = 0.0, worst_delta = 0.0, worst_w = 0.0;  ///< lowest neighbour.
@@ -82,11 +90,13 @@ struct GridMinimum {
 
 /// How one finger touches the part at its contact height (diagnostics for minima).
 enum class ContactKind {
-  kFlush,   ///< a boundary segment lies along the jaw (S).
-  kVertex,  ///< the jaw touches one vertex inside the strip (V).
-  kBridge,  ///< the jaw's two ends rest on the boundary, nothing between (C, a bridge).
-  kEnd,     ///< only one jaw end touches an edge (a sliding contact).
-  kOther,   ///< anything else (several vertices, vertex and jaw end, ...).
+  kFlush,         ///< a boundary segment lies along the jaw (S).
+  kVertex,        ///< the jaw touches one vertex inside the strip (V).
+  kBridge,        ///< the jaw's two ends rest on the boundary, nothing between (C, a bridge).
+  kEnd,           ///< only one jaw end touches an edge (a sliding contact).
+  kVertexAndEnd,  ///< a vertex and one jaw end on an edge (a notch with a short leg).
+  kTwoVertices,   ///< two vertices, nothing else (a chord across a slot: S-like).
+  kOther,         ///< anything else.
 };
 const char* ContactKindName(ContactKind kind);
 
@@ -98,13 +108,18 @@ struct GridSettings {
 struct GridResult {
   /// Interior strict minima, w <= max_opening, each confirmed: refined by Refine() to a
   /// pose within two grid steps (theta) and two delta steps plus the chord of two theta
-  /// steps (position) of the grid point, where CheckLocalMinimum holds.
+  /// steps (position) of the grid point, where CheckLocalMinimum holds with
+  /// min_rise > tolerances.strict. Grid points descending to the same minimum give one.
   std::vector<GridMinimum> strict_minima;
   std::vector<GridMinimum> refined;  ///< the refined pose of each strict minimum.
   /// Grid points lower than their 8 neighbours whose refinement descends away (a narrow
   /// ravine sampled by the grid, typically sloping down to where the strip leaves the
   /// part): not minima of the continuous w; counted only.
   int unconfirmed = 0;
+  /// Grid points lower than their 8 neighbours whose refinement ends on a flat valley (a
+  /// non-strict minimum: typically the end of a trapezoid or triangle valley, which the
+  /// grid samples as a corner); counted only (flat valleys are checked exactly elsewhere).
+  int flat = 0;
   /// Grid points lower than every neighbour where the candidate continues but with some
   /// neighbour where it ceases to exist (the strip leaves the part, a gap becomes narrower
   /// than a finger): minima at the edge of the domain, not stable grasps; counted only.
@@ -148,6 +163,10 @@ class ApertureOracle {
   /// boundary points in the strip within `tolerance` of the contact height.
   ContactKind ClassifyContact(double theta, double delta, int finger, double height,
                               double tolerance) const;
+  /// The same, spelled out: every touching point with its lateral position s (relative
+  /// to delta), whether it is a vertex or a jaw end, and the boundary segment (vertex
+  /// indices in the order of the input contours).
+  std::string DescribeContact(double theta, double delta, double height, double tolerance) const;
 
   /// Bounding-box centre and the radius of the silhouette around it.
   const Vec2& Centre() const { return centre_; }
@@ -164,6 +183,15 @@ class ApertureOracle {
   bool InsideProjected(const std::vector<double>& pu, const std::vector<double>& pn, double x,
                        double y) const;
   void Project(double theta, std::vector<double>* pu, std::vector<double>* pn) const;
+  struct Touch {
+    double s = 0.0;     // lateral position relative to delta
+    bool clip = false;  // a jaw end on an edge (not a vertex)
+    int segment = 0;
+  };
+  // Boundary points in the strip within `tolerance` of `height`; `flush` when a piece of
+  // a segment longer than 1e-6 m lies along the jaw.
+  std::vector<Touch> Touches(double theta, double delta, double height, double tolerance,
+                             bool* flush) const;
   // Nearest candidate (heights relative to the same reference) within `tolerance`, or -1.
   static int Match(const std::vector<Candidate>& candidates, double t1, double t2,
                    double tolerance);
