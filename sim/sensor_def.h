@@ -31,8 +31,9 @@ struct LineCameraDef {
   /// Number of photodiodes of the array (paper: 1024).
   int diodes = 1024;
   /// Full angular field covered by the array, centred on the optical axis [rad]. The
-  /// default covers a 75 cm bin (floor and rim) from 37.5 cm off the axis at 4 m.
-  double field_of_view = 0.27;
+  /// default (16 degrees) covers a 75 cm bin, floor and rim, from 37.5 cm off the axis
+  /// at 4 m with the optical axis on the floor centre.
+  double field_of_view = 0.28;
 };
 
 /// Everything the sensor model needs. Defaults: the paper's geometry (section IV).
