@@ -53,7 +53,10 @@ struct BreakpointParams {
   double max_unobserved_sector = 0.5235987755982988;  // 30 degrees
   /// ... and at least this many marches (step iii) were made. Marches beyond the first
   /// closed chain look for holes and further chains; they stop at known chains.
-  int min_directions = 6;
+  int min_directions = 8;
+  /// When this many marches in a row (the first ones, 90 degrees apart) find no break
+  /// within d, the origin is on a surface larger than any part: stop, no workpiece.
+  int empty_directions = 4;
   /// Hard cap on the number of marches.
   int max_directions = 24;
   /// When following, the search for the next break point turns at most this far
@@ -62,7 +65,11 @@ struct BreakpointParams {
   /// Angular step of that search (radians).
   double turn_step = 0.5235987755982988;  // 30 degrees
   /// Tolerance of the piecewise-linear approximation of the chains (Douglas-Peucker).
-  double polyline_tolerance = 0.003;
+  double polyline_tolerance = 0.002;
+  /// Corner refinement (no measurements): where the chain turns by more than this
+  /// (radians) between two break points, the corner the chord cuts off is put back at
+  /// the intersection of the neighbouring edges' lines. <= 0 disables it.
+  double corner_min_turn = 0.4363323129985824;  // 25 degrees
   /// A march or follow step that hits a surface higher than the current one by more
   /// than dz moves the origin onto it and starts again (a part partly under another:
   /// isolate the upper); at most this many times.
