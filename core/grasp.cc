@@ -207,9 +207,10 @@ FingerContact ContactAt(const Context& ctx, int k, double phi, double c) {
   return out;
 }
 
-/// Lateral range (own frame) of full contact on an S or V primitive: S of projected length
-/// l >= L: the jaw inside the edge; l < L: the edge inside the jaw; V: the vertex in the jaw.
-Interval FullContactRange(const Context& ctx, int k, double phi) {
+/// Lateral range (own frame) of jaw positions touching an S or V primitive (the valley):
+/// S: the window overlaps the edge's projection [s0, s1] with positive length; V: the
+/// vertex strictly inside the window. Open ranges, returned shrunk by eps.
+Interval ValleyRange(const Context& ctx, int k, double phi) {
   const Primitive& p = ctx.set.primitives[k];
   const double L = ctx.grasper.finger_length;
   const Vec2 u = Direction(phi);
@@ -217,11 +218,14 @@ Interval FullContactRange(const Context& ctx, int k, double phi) {
   const double s1 = std::max(p.segment.a.dot(u), p.segment.b.dot(u));
   if (p.type == PrimitiveType::kConvex) {
     const double s = 0.5 * (s0 + s1);
-    return {s - 0.5 * L, s + 0.5 * L};
+    return {s - 0.5 * L + ctx.eps, s + 0.5 * L - ctx.eps};
   }
-  if (s1 - s0 >= L) return {s0 + 0.5 * L, s1 - 0.5 * L};
-  return {s1 - 0.5 * L, s0 + 0.5 * L};
+  return {s0 - 0.5 * L + ctx.eps, s1 + 0.5 * L - ctx.eps};
 }
+
+/// Valley pieces narrower than this (m) are ill-conditioned (a jaw end exactly against a
+/// wall; any lateral error puts the jaw into it) and dropped.
+double MinValleyWidth(const Context& ctx) { return 1e-6 * ctx.grasper.finger_length; }
 
 /// Whether the S primitive is flush at orientation phi (mu = 0 geometry).
 bool Flush(const Context& ctx, int k, double phi) {
@@ -302,8 +306,8 @@ bool Finish(const Context& ctx, GraspType type, int p, int q, const Pose& pose, 
 void SolveValley(const Context& ctx, GraspType type, int p, int q, double theta, double theta_half,
                  std::vector<Grasp>* out) {
   const double phi2 = theta + M_PI;
-  const Interval r1 = FullContactRange(ctx, p, theta);
-  const Interval r2c = FullContactRange(ctx, q, phi2);
+  const Interval r1 = ValleyRange(ctx, p, theta);
+  const Interval r2c = ValleyRange(ctx, q, phi2);
   Interval range{std::max(r1.lo, -r2c.hi), std::min(r1.hi, -r2c.lo)};
   const Vec2 u = Direction(theta);
   const Primitive& P = ctx.set.primitives[p];
@@ -312,21 +316,20 @@ void SolveValley(const Context& ctx, GraspType type, int p, int q, double theta,
   const double s_p0 = std::min(P.segment.a.dot(u), P.segment.b.dot(u));
   const double s_p1 = std::max(P.segment.a.dot(u), P.segment.b.dot(u));
   if (type == GraspType::kTriangle) {
-    // The vertex projects strictly inside the S contact: inside the edge (short edge) and
-    // strictly inside the window.
+    // The vertex projects strictly inside the S contact: inside the edge, and inside the
+    // window (the V's valley range).
     const Vec2 v = 0.5 * (Q.segment.a + Q.segment.b);
     const double s = v.dot(u);
     if (!(s > s_p0 + ctx.eps && s < s_p1 - ctx.eps)) return;
-    range.lo = std::max(range.lo, s - 0.5 * L + ctx.eps);
-    range.hi = std::min(range.hi, s + 0.5 * L - ctx.eps);
-  } else if (s_p1 - s_p0 < L) {
-    // Two contact intervals must overlap; with full contact only two short edges can fail.
-    const double s_q0 = std::min(Q.segment.a.dot(u), Q.segment.b.dot(u));
-    const double s_q1 = std::max(Q.segment.a.dot(u), Q.segment.b.dot(u));
-    if (s_q1 - s_q0 < L && !(std::max(s_p0, s_q0) + ctx.eps < std::min(s_p1, s_q1))) return;
-  }
-  if (range.Empty() && range.lo - range.hi <= 4.0 * ctx.eps) {
-    range.lo = range.hi = range.Mid();  // touching ranges (rounding of the projections)
+  } else {
+    // The two contact intervals overlap with positive length: the window meets the common
+    // part of the two edges' projections.
+    const double q0 = std::min(Q.segment.a.dot(u), Q.segment.b.dot(u));
+    const double q1 = std::max(Q.segment.a.dot(u), Q.segment.b.dot(u));
+    const double lo = std::max(s_p0, q0), hi = std::min(s_p1, q1);
+    if (!(hi - lo > ctx.eps)) return;
+    range.lo = std::max(range.lo, lo - 0.5 * L + ctx.eps);
+    range.hi = std::min(range.hi, hi + 0.5 * L - ctx.eps);
   }
   if (range.Empty()) return;
 
@@ -342,6 +345,10 @@ void SolveValley(const Context& ctx, GraspType type, int p, int q, double theta,
     pieces =
         IntersectPieces(pieces, Negated(FreeWindows(ctx, phi2, f2.height, -range.hi, -range.lo)));
   }
+  pieces.erase(
+      std::remove_if(pieces.begin(), pieces.end(),
+                     [&](const Interval& piece) { return piece.Width() < MinValleyWidth(ctx); }),
+      pieces.end());
   if (pieces.empty()) return;
   const Interval best =
       *std::max_element(pieces.begin(), pieces.end(),
@@ -392,10 +399,10 @@ void SolveTunnel(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
   const Bridge b = BridgeFor(ctx, q, theta, true);
   if (!b.valid) return;
   const double delta = -b.center;
-  const Interval r1 = FullContactRange(ctx, p, theta);
+  const Interval r1 = ValleyRange(ctx, p, theta);
   if (!r1.Contains(delta)) return;
   const FingerContact f1 = ContactAt(ctx, p, theta, delta);
-  if (!f1.valid) return;
+  if (!f1.valid || !(f1.s_hi - f1.s_lo > ctx.eps)) return;
   // Equilibrium: the bridge's gradient segment crosses the S contact's.
   const PrimitiveGeometry& g = ctx.set.geometry[q];
   const Vec2 ga = Gradient(b.end1, g.leg1.b - g.leg1.a, theta);

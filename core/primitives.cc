@@ -197,8 +197,8 @@ PrimitiveSet BuildPrimitives(const Silhouette& silhouette, const Grasper& graspe
         }
       } else {
         // Notches: legs e_i and e_j = e_{i+m}; the legs must turn clockwise (the notch
-        // opens towards the jaw) and, for m >= 2, the vertices between must lie inside the
-        // free wedge of the two leg lines (on the right of both).
+        // opens towards the jaw); for m >= 2 the vertices between must lie above the bridge
+        // (checked by BridgeAt; the notch is kept if a sampled orientation admits one).
         for (int i = 0; i < edges; ++i) {
           for (int m = 1; m <= kMaxNotchSpan && m <= n - 2; ++m) {
             if (!closed && i + m >= edges) break;
@@ -211,14 +211,12 @@ PrimitiveSet BuildPrimitives(const Silhouette& silhouette, const Grasper& graspe
             g.leg1 = e1;
             g.leg2 = e2;
             if (m >= 2) {
+              // A jaw of length L must fit between the legs: their distance <= L <= the
+              // largest distance between their end points.
               if (BoxDistance(SegmentBox(e1), SegmentBox(e2)) > L) continue;
-              bool inside = true;
-              for (int k = i + 1; inside && k <= i + m; ++k) {
-                // Inside the free wedge: on the right of both leg lines.
-                if (k != i + 1) inside = Cross(b1, at(k) - e1.a) < 0.0;
-                if (inside && k != i + m) inside = Cross(b2, at(k) - e2.a) < 0.0;
-              }
-              if (!inside) continue;
+              const double far = std::max({(e1.a - e2.a).norm(), (e1.a - e2.b).norm(),
+                                           (e1.b - e2.a).norm(), (e1.b - e2.b).norm()});
+              if (far < L) continue;
               for (int k = i + 2; k < i + m; ++k) g.chain.push_back(at(k));
             }
             const double lo = beta2 + std::max(spread - 0.5 * M_PI, 0.0);

@@ -76,8 +76,15 @@ std::vector<Vec2> Simplify(const std::vector<Vec2>& in, bool closed, int contour
   return pts;
 }
 
-// Proper or touching intersection of two closed segments.
+// Proper or touching intersection of two closed segments. The boxes are compared first:
+// for nearly collinear, disjoint segments the rounded orientation signs alone can claim a
+// crossing; a claimed crossing is confirmed by the intersection parameters.
 bool SegmentsIntersect(const Segment2& s, const Segment2& t) {
+  const Box2 bs = SegmentBox(s), bt = SegmentBox(t);
+  if (bs.hi.x() < bt.lo.x() || bt.hi.x() < bs.lo.x() || bs.hi.y() < bt.lo.y() ||
+      bt.hi.y() < bs.lo.y()) {
+    return false;
+  }
   const auto orient = [](const Vec2& a, const Vec2& b, const Vec2& c) {
     const double v = Cross(b - a, c - a);
     return (v > 0.0) - (v < 0.0);
@@ -88,7 +95,13 @@ bool SegmentsIntersect(const Segment2& s, const Segment2& t) {
   };
   const int o1 = orient(s.a, s.b, t.a), o2 = orient(s.a, s.b, t.b);
   const int o3 = orient(t.a, t.b, s.a), o4 = orient(t.a, t.b, s.b);
-  if (o1 != o2 && o3 != o4) return true;
+  if (o1 != o2 && o3 != o4 && o1 != 0 && o2 != 0 && o3 != 0 && o4 != 0) {
+    const Vec2 r = s.b - s.a, q = t.b - t.a;
+    const double denominator = Cross(r, q);
+    if (denominator == 0.0) return false;
+    const double a = Cross(t.a - s.a, q) / denominator, b = Cross(t.a - s.a, r) / denominator;
+    return a >= -1e-12 && a <= 1.0 + 1e-12 && b >= -1e-12 && b <= 1.0 + 1e-12;
+  }
   if (o1 == 0 && on_segment(s.a, s.b, t.a)) return true;
   if (o2 == 0 && on_segment(s.a, s.b, t.b)) return true;
   if (o3 == 0 && on_segment(t.a, t.b, s.a)) return true;

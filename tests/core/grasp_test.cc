@@ -55,17 +55,17 @@ std::string Describe(const std::vector<Grasp>& grasps) {
 }
 
 TEST(GraspTest, RectangleHasExactlyTheTwoTrapezoids) {
-  // 0.06 x 0.04, L = 0.03: bottom/top at theta = 0, aperture 0.04, full contact on both
-  // long edges: delta in [0 + L/2, 0.06 - L/2] = [0.015, 0.045]. Right/left at theta =
-  // pi/2, aperture 0.06, delta = y in [0.015, 0.025]. No vertex lies strictly between the
-  // directions of its edges opposite an edge, so no triangle.
+  // 0.06 x 0.04, L = 0.03: bottom/top at theta = 0, aperture 0.04; w is flat while both
+  // jaws overlap both edges: delta in (0 - L/2, 0.06 + L/2) = (-0.015, 0.075). Right/left
+  // at theta = pi/2, aperture 0.06, delta = y in (-0.015, 0.055). No vertex lies strictly between
+  // the directions of its edges opposite an edge, so no triangle.
   const auto s = Polygon({{0, 0}, {0.06, 0}, {0.06, 0.04}, {0, 0.04}});
   const auto grasps = FindGrasps(s, Default());
   ASSERT_EQ(grasps.size(), 2u) << Describe(grasps);
   const Grasp* a = Find(grasps, GraspType::kTrapezoid, 0.04);
   ASSERT_NE(a, nullptr) << Describe(grasps);
-  EXPECT_NEAR(a->delta_range.lo, 0.015, 1e-12);
-  EXPECT_NEAR(a->delta_range.hi, 0.045, 1e-12);
+  EXPECT_NEAR(a->delta_range.lo, -0.015, 1e-9);
+  EXPECT_NEAR(a->delta_range.hi, 0.075, 1e-9);
   EXPECT_NEAR(std::abs(a->theta), 0.0, 1e-12);
   EXPECT_NEAR(a->theta_range.Width(), 0.0, 1e-15);
   EXPECT_NEAR(a->center.x(), 0.03, 1e-12);
@@ -73,8 +73,8 @@ TEST(GraspTest, RectangleHasExactlyTheTwoTrapezoids) {
   const Grasp* b = Find(grasps, GraspType::kTrapezoid, 0.06);
   ASSERT_NE(b, nullptr) << Describe(grasps);
   EXPECT_NEAR(b->theta, M_PI / 2, 1e-12);
-  EXPECT_NEAR(b->delta_range.lo, 0.015, 1e-12);
-  EXPECT_NEAR(b->delta_range.hi, 0.025, 1e-12);
+  EXPECT_NEAR(b->delta_range.lo, -0.015, 1e-9);
+  EXPECT_NEAR(b->delta_range.hi, 0.055, 1e-9);
   EXPECT_NEAR(b->center.x(), 0.03, 1e-12);
   EXPECT_NEAR(b->center.y(), 0.02, 1e-12);
   // Contacts: the parts of the two edges under the jaws at the representative pose.
@@ -133,13 +133,14 @@ TEST(GraspTest, EquilateralTriangleHasThreeTriangleGrasps) {
 }
 
 TEST(GraspTest, LBracket) {
-  // Arms 0.02 thick, 0.08 long. Trapezoids:
-  //  bottom / inner horizontal: w 0.02, delta in [0.035, 0.065] (the inner edge spans x in
-  //    [0.02, 0.08]; finger 2 must not pass the inner corner);
-  //  inner vertical / left: w 0.02, delta = y in [0.035, 0.065];
-  //  bottom / top of the vertical arm (0.02 < L: the whole top under the jaw, while the
-  //    bottom jaw stays on the bottom edge): w 0.08, delta = 0.015 exactly;
-  //  right end (0.02 long) / left: w 0.08, delta = 0.015 exactly.
+  // Arms 0.02 thick, 0.08 long. Trapezoids (w flat while both jaws overlap the common
+  // part of the two edges' projections, trimmed where a finger body would enter the part):
+  //  bottom / inner horizontal: w 0.02, common part x in [0.02, 0.08], so delta in
+  //    (0.005, 0.095), trimmed to [0.035, 0.095) by the vertical arm (finger 2's body lies
+  //    above the inner edge and must stay right of x = 0.02);
+  //  inner vertical / left: w 0.02, delta = y in [0.035, 0.095) likewise;
+  //  bottom / top of the vertical arm (x in [0, 0.02]): w 0.08, delta in (-0.015, 0.035);
+  //  right end (y in [0, 0.02]) / left: w 0.08, delta in (-0.015, 0.035).
   // The inner corner is a C, but no edge is in its open orientation window: no tunnel.
   const auto s = Polygon({{0, 0}, {0.08, 0}, {0.08, 0.02}, {0.02, 0.02}, {0.02, 0.08}, {0, 0.08}});
   const auto grasps = FindGrasps(s, Default());
@@ -150,11 +151,11 @@ TEST(GraspTest, LBracket) {
     if (std::abs(g.aperture - 0.02) < 1e-12) {
       ++thin;
       EXPECT_NEAR(g.delta_range.lo, 0.035, 1e-9) << Describe(grasps);
-      EXPECT_NEAR(g.delta_range.hi, 0.065, 1e-9);
+      EXPECT_NEAR(g.delta_range.hi, 0.095, 1e-9);
     } else if (std::abs(g.aperture - 0.08) < 1e-12) {
       ++wide;
-      EXPECT_NEAR(g.delta_range.Mid(), 0.015, 1e-9) << Describe(grasps);
-      EXPECT_LT(g.delta_range.Width(), 1e-8);
+      EXPECT_NEAR(g.delta_range.lo, -0.015, 1e-9) << Describe(grasps);
+      EXPECT_NEAR(g.delta_range.hi, 0.035, 1e-9);
     }
   }
   EXPECT_EQ(thin, 2);
@@ -174,9 +175,10 @@ TEST(GraspTest, UChannelBridgesItsSlotWhenTheFingerIsLonger) {
   {
     // L = 0.03 < slot: no bridge; a finger fits in the slot (width 0.04 > 0.01): the slot
     // floor with the bottom (w 0.02, delta in [0.045, 0.055]: the jaw inside the floor);
-    // each arm top (exactly L long) with the bottom: w 0.06 at delta = 0.015 and 0.085;
-    // each slot wall with the outer wall behind it: w 0.03, delta = y in [0.035, 0.045];
-    // the two outer walls: w 0.1, delta in [0.015, 0.045]. Six in all.
+    // each arm top (x in [0, 0.03] and [0.07, 0.1]) with the bottom: w 0.06, delta in
+    // (-0.015, 0.045) and (0.055, 0.115); each slot wall (y in [0.02, 0.06]) with the outer
+    // wall behind it: w 0.03, delta = y in (0.005, 0.075) trimmed to [0.035, 0.075) by the
+    // slot floor under the finger body; the two outer walls: w 0.1. Six in all.
     const auto grasps = FindGrasps(s, Default(0.03));
     ASSERT_EQ(grasps.size(), 6u) << Describe(grasps);
     const Grasp* floor = Find(grasps, GraspType::kTrapezoid, 0.02);
@@ -190,7 +192,7 @@ TEST(GraspTest, UChannelBridgesItsSlotWhenTheFingerIsLonger) {
       if (std::abs(g.aperture - 0.03) < 1e-12) {
         ++walls;
         EXPECT_NEAR(g.delta_range.lo, 0.035, 1e-9);
-        EXPECT_NEAR(g.delta_range.hi, 0.045, 1e-9);
+        EXPECT_NEAR(g.delta_range.hi, 0.075, 1e-9);
       }
     }
     std::sort(tops.begin(), tops.end());
@@ -202,15 +204,15 @@ TEST(GraspTest, UChannelBridgesItsSlotWhenTheFingerIsLonger) {
   }
   {
     // L = 0.05 > slot: the jaw bridges the slot resting on the corners (0.07, 0.06) and
-    // (0.03, 0.06): a trapezoid with the bottom, w 0.06, the chord (0.04) under the jaw:
-    // delta in [0.07 - 0.025, 0.03 + 0.025] = [0.045, 0.055]. The slot floor is out of
-    // reach (the jaw is longer than the slot).
+    // (0.03, 0.06): a trapezoid with the bottom, w 0.06, the jaw overlapping the chord
+    // x in [0.03, 0.07]: delta in (0.03 - 0.025, 0.07 + 0.025) = (0.005, 0.095). The slot
+    // floor is out of reach (the jaw is longer than the slot).
     const auto grasps = FindGrasps(s, Default(0.05));
     bool bridge = false;
     for (const auto& g : grasps) {
       EXPECT_GT(g.aperture, 0.0201) << Describe(grasps);
       if (g.type == GraspType::kTrapezoid && std::abs(g.aperture - 0.06) < 1e-12 &&
-          std::abs(g.delta_range.lo - 0.045) < 1e-9 && std::abs(g.delta_range.hi - 0.055) < 1e-9) {
+          std::abs(g.delta_range.lo - 0.005) < 1e-9 && std::abs(g.delta_range.hi - 0.095) < 1e-9) {
         bridge = true;
         EXPECT_NEAR(g.contacts[1].a.y(), 0.06, 1e-12);
         EXPECT_NEAR(std::abs(g.contacts[1].b.x() - g.contacts[1].a.x()), 0.04, 1e-12);
