@@ -15,7 +15,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // centre, and lateral shift in multiples of the finger length.
 constexpr double kProbeRadii[] = {1e-7, 1e-6, 1e-5, 1e-4, 1e-3};
 constexpr double kMinimumRadius = 1e-5;  // a local minimum holds at least this far
-constexpr int kProbeDirections = 16;
+// Directions per radius; each radius turns the set by a golden-ratio fraction of the
+// spacing, so the 5 radii probe 160 distinct directions (a kink can leave a narrow wedge
+// of descent between two directions: w is piecewise smooth).
+constexpr int kProbeDirections = 32;
 
 }  // namespace
 
@@ -231,15 +234,17 @@ LocalMinimumCheck ApertureOracle::CheckLocalMinimum(double theta, double delta, 
   const double length = grasper_.finger_length;
   bool minimum = true;
   check.min_rise = kInf;
+  int ring = 0;
   for (const double radius : kProbeRadii) {
     bool holds = true;
+    const double turn = 0.6180339887498949 * ring++;
     // Heights of vertices move by <= (L + w) r; clip points on steep edges faster: the
     // nearest candidate wins, capped below half a finger (distinct gaps are >= one apart).
     const double tolerance =
         std::min(0.45 * grasper_.finger_thickness,
                  std::max(10.0 * tolerances_.height, 1000.0 * radius * (length + c.w)));
     for (int k = 0; k < kProbeDirections; ++k) {
-      const double phi = 2.0 * M_PI * k / kProbeDirections;
+      const double phi = 2.0 * M_PI * (k + turn) / kProbeDirections;
       const double theta_n = theta + radius * std::cos(phi);
       const double delta_n = centre.dot(Direction(theta_n)) + radius * length * std::sin(phi);
       PoseEvaluation there = Evaluate(theta_n, delta_n);
@@ -247,6 +252,7 @@ LocalMinimumCheck ApertureOracle::CheckLocalMinimum(double theta, double delta, 
       const int m = Match(there.candidates, ref + r1, ref + r2, tolerance);
       if (m < 0) {
         ++check.neighbours_missing;
+        if (radius <= kMinimumRadius) ++check.missing_near;
         continue;
       }
       ++check.neighbours_tested;
@@ -255,6 +261,8 @@ LocalMinimumCheck ApertureOracle::CheckLocalMinimum(double theta, double delta, 
         check.worst_w = w;
         check.worst_theta = theta_n;
         check.worst_delta = delta_n;
+        check.worst_t1 = there.candidates[static_cast<size_t>(m)].t1;
+        check.worst_t2 = there.candidates[static_cast<size_t>(m)].t2;
       }
       if (w < c.w - tolerances_.aperture) holds = false;
       if (radius == kMinimumRadius) check.min_rise = std::min(check.min_rise, w - c.w);
@@ -359,16 +367,32 @@ GridResult ApertureOracle::GridMinima(const GridSettings& settings) const {
     }
   }
 
+  if (!settings.confirm) return result;
   // 3. Confirm each by descending to the continuous minimum nearby.
   std::vector<GridMinimum> confirmed;
-  const double reach = 2.0 * result.delta_step + 2.0 * radius_ * result.theta_step;
   for (const GridMinimum& m : result.strict_minima) {
-    const GridMinimum r = Refine(m, result.theta_step, result.delta_step);
-    const bool near = std::abs(r.theta - m.theta) <= 2.0 * result.theta_step + 1e-12 &&
-                      (r.center - m.center).norm() <= reach;
-    const LocalMinimumCheck check = CheckLocalMinimum(r.theta, r.delta, r.t1, r.t2);
-    if (!near || r.w <= tolerances_.aperture || !check.is_local_minimum) {
+    // A compass search can stall on a kink that no probe direction descends; the finer
+    // 16-direction check then names a lower pose to restart from.
+    GridMinimum r = Refine(m, result.theta_step, result.delta_step);
+    LocalMinimumCheck check = CheckLocalMinimum(r.theta, r.delta, r.t1, r.t2);
+    for (int restart = 0; restart < 10 && check.candidate_found && !check.is_local_minimum &&
+                          check.worst_w < r.w && r.w > tolerances_.aperture;
+         ++restart) {
+      GridMinimum lower;
+      lower.theta = check.worst_theta;
+      lower.delta = check.worst_delta;
+      lower.t1 = check.worst_t1;
+      lower.t2 = check.worst_t2;
+      lower.w = check.worst_w;
+      lower.center = lower.delta * Direction(lower.theta) +
+                     0.5 * (lower.t1 + lower.t2) * LeftNormal(lower.theta);
+      r = Refine(lower, 1e-3 * result.theta_step, 1e-3 * result.delta_step);
+      check = CheckLocalMinimum(r.theta, r.delta, r.t1, r.t2);
+    }
+    if (r.w <= tolerances_.aperture || !check.is_local_minimum) {
       ++result.unconfirmed;
+    } else if (check.missing_near > 0) {
+      ++result.boundary_minima;
     } else if (check.min_rise <= tolerances_.strict) {
       ++result.flat;
     } else {
@@ -400,8 +424,8 @@ GridMinimum ApertureOracle::Refine(const GridMinimum& start, double theta_step,
     const double tolerance = std::min(0.45 * grasper_.finger_thickness,
                                       4.0 * (radius_ * step_theta + step_delta) + 1e-9);
     GridMinimum next = best;
-    for (int k = 0; k < 8; ++k) {
-      const double phi = 2.0 * M_PI * k / 8;
+    for (int k = 0; k < 16; ++k) {
+      const double phi = 2.0 * M_PI * k / 16;
       const double theta = best.theta + step_theta * std::cos(phi);
       const double delta = centre.dot(Direction(theta)) + step_delta * std::sin(phi);
       const PoseEvaluation there = Evaluate(theta, delta);

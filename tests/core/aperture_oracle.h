@@ -76,7 +76,11 @@ struct LocalMinimumCheck {
   double min_rise = 0.0;
   int neighbours_tested = 0;   ///< neighbour poses where the candidate continues.
   int neighbours_missing = 0;  ///< neighbour poses where it does not exist.
-  double worst_theta = 0.0, worst_delta = 0.0, worst_w = 0.0;  ///< lowest neighbour.
+  /// Of those, within radius 1e-5: > 0 when the pose is on the edge of the candidate's
+  /// domain (the strip about to leave the part, a gap about to close).
+  int missing_near = 0;
+  double worst_theta = 0.0, worst_delta = 0.0, worst_w = 0.0;  ///< lowest neighbour,
+  double worst_t1 = 0.0, worst_t2 = 0.0;                       ///< and its contacts.
   std::string Describe() const;
 };
 
@@ -103,18 +107,20 @@ const char* ContactKindName(ContactKind kind);
 struct GridSettings {
   int theta_steps = 180;  ///< samples of theta over [0, pi).
   int delta_steps = 96;   ///< samples of delta across the silhouette's extent.
+  bool confirm = true;    ///< refine and confirm each strict minimum (else: raw grid minima).
 };
 
 struct GridResult {
-  /// Interior strict minima, w <= max_opening, each confirmed: refined by Refine() to a
-  /// pose within two grid steps (theta) and two delta steps plus the chord of two theta
-  /// steps (position) of the grid point, where CheckLocalMinimum holds with
-  /// min_rise > tolerances.strict. Grid points descending to the same minimum give one.
+  /// Interior strict minima, w <= max_opening, each confirmed: Refine() descends from the
+  /// grid point (restarting from the lowest probe when CheckLocalMinimum finds one) to a
+  /// pose where CheckLocalMinimum holds with min_rise > tolerances.strict. Grid points
+  /// descending to the same minimum give one. A refined pose on the edge of the domain
+  /// (missing_near > 0) counts as a boundary minimum instead.
   std::vector<GridMinimum> strict_minima;
   std::vector<GridMinimum> refined;  ///< the refined pose of each strict minimum.
-  /// Grid points lower than their 8 neighbours whose refinement descends away (a narrow
-  /// ravine sampled by the grid, typically sloping down to where the strip leaves the
-  /// part): not minima of the continuous w; counted only.
+  /// Grid points lower than their 8 neighbours whose refinement descends to no minimum (a
+  /// narrow ravine sampled by the grid, typically sloping down to where the strip leaves
+  /// the part, w -> 0): not minima of the continuous w; counted only.
   int unconfirmed = 0;
   /// Grid points lower than their 8 neighbours whose refinement ends on a flat valley (a
   /// non-strict minimum: typically the end of a trapezoid or triangle valley, which the
@@ -122,7 +128,8 @@ struct GridResult {
   int flat = 0;
   /// Grid points lower than every neighbour where the candidate continues but with some
   /// neighbour where it ceases to exist (the strip leaves the part, a gap becomes narrower
-  /// than a finger): minima at the edge of the domain, not stable grasps; counted only.
+  /// than a finger), or whose refinement ends on such an edge: minima at the edge of the
+  /// domain, not stable grasps; counted only.
   int boundary_minima = 0;
   double theta_step = 0.0;  ///< rad.
   double delta_step = 0.0;  ///< m.
@@ -141,11 +148,11 @@ class ApertureOracle {
   std::vector<Candidate> AdmissibleCandidates(double theta, double delta) const;
 
   /// Is the pose (theta, delta), with finger 1 at height t1 and finger 2 at t2, a local
-  /// minimum of w? The candidate is followed to exact evaluations at 16 directions on 5
-  /// radii r = 1e-7 ... 1e-3 around the pose (rotation about the grasp centre by r rad
-  /// combined with a lateral shift of r L), matched by contact heights. It is a local
-  /// minimum when w >= w0 - tolerances.aperture at every probe with r <= 1e-5 (a
-  /// neighbourhood in which the second-order terms, ~ w r^2, are below the tolerance);
+  /// minimum of w? The candidate is followed to exact evaluations at 32 directions on 5
+  /// radii r = 1e-7 ... 1e-3 around the pose (each radius's directions turned, 160 in all)
+  /// (rotation about the grasp centre by r rad combined with a lateral shift of r L), matched by
+  /// contact heights. It is a local minimum when w >= w0 - tolerances.aperture at every probe with
+  /// r <= 1e-5 (a neighbourhood in which the second-order terms, ~ w r^2, are below the tolerance);
   /// basin_radius tells how far beyond that it holds.
   LocalMinimumCheck CheckLocalMinimum(double theta, double delta, double t1, double t2) const;
 

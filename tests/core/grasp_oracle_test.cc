@@ -17,7 +17,8 @@
 //
 // Tolerances: kAperture (planner aperture vs oracle w, 1 nm); the oracle's own
 // (OracleTolerances: contact heights 1 nm, local minimum w >= w0 - 1 nm within 1e-5 rad
-// and 1e-5 L); grid coverage: ToleranceOf() (two theta steps; in position and aperture two
+// and 1e-5 L); coverage of a refined minimum: kExactTolerance (1e-6 rad, 1e-6 m, aperture
+// 1e-7 m); of its grid point: ToleranceOf() (two theta steps; in position and aperture two
 // delta steps plus the chord swept by two theta steps over the silhouette's radius).
 #include <gtest/gtest.h>
 
@@ -103,6 +104,8 @@ double AngleToRange(double angle, const Interval& range) {
 struct GridTolerance {
   double theta = 0.0, position = 0.0, aperture = 0.0;
 };
+
+constexpr GridTolerance kExactTolerance{1e-6, 1e-6, 1e-7};  // rad, m, m
 
 GridTolerance ToleranceOf(const GridResult& grid) {
   GridTolerance t;
@@ -273,8 +276,13 @@ void CheckPolygon(PolygonFamily family, uint64_t seed, Figures* f) {
   for (size_t i = 0; i < grid.strict_minima.size(); ++i) {
     const GridMinimum& m = grid.strict_minima[i];
     const GridMinimum& r = grid.refined[i];
+    // The refined minimum is exact: inside a grasp's region to 1e-6; or, when it lies
+    // within the grid tolerance of its grid point, that grid point inside the region
+    // widened by the grid tolerance.
+    const bool near = AngleToRange(r.theta, {m.theta, m.theta}) <= tol.theta &&
+                      (r.center - m.center).norm() <= tol.position;
     const bool covered = std::any_of(grasps.begin(), grasps.end(), [&](const Grasp& g) {
-      return Covers(g, m, tol) || Covers(g, r, tol);
+      return Covers(g, r, kExactTolerance) || (near && Covers(g, m, tol));
     });
     if (covered) {
       ++f->strict_minima;
