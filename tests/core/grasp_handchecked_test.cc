@@ -3,6 +3,10 @@
 // list exactly these, and the numeric oracle must agree that each is a local minimum of
 // the aperture with that value, and find no strict minimum outside them (apart from
 // vertex-versus-bridged-notch minima, which are not one of the paper's four types).
+//
+// Delta ranges are the flat valleys (planner convention since d844f21): every lateral
+// position where both jaws still touch their contacts (partly off an edge is fine) and no
+// jaw collides, up to where a jaw end just touches a corner.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -119,20 +123,20 @@ void CheckGrasps(const Silhouette& silhouette, const Grasper& grasper,
 }
 
 TEST(GraspHandcheckedTest, Rectangle) {
-  // 0.06 x 0.04 about the origin, L = 0.03. Jaws flush on the long sides: w = 0.04, the
-  // jaw inside an edge of length 0.06: |delta| <= (0.06 - 0.03) / 2. On the short sides
-  // (0.04 >= L): w = 0.06, |delta| <= 0.005. Corners are never V contacts: at theta = 0
-  // the opposite finger is flush on the next edge. So two trapezoids.
+  // 0.06 x 0.04 about the origin, L = 0.03. Jaws flush on the long sides: w = 0.04 while
+  // the strip meets the edges, |delta| <= 0.03 + L/2. On the short sides: w = 0.06,
+  // |delta| <= 0.02 + L/2. Corners are never V contacts: at theta = 0 the opposite finger
+  // is flush on the next edge. So two trapezoids.
   CheckGrasps(Polygon({{-0.03, -0.02}, {0.03, -0.02}, {0.03, 0.02}, {-0.03, 0.02}}),
               MakeGrasper(0.03, 0.01, 0.12),
-              {{GraspType::kTrapezoid, 0.0, {0, 0}, 0.04, {-0.015, 0}, {0.015, 0}},
-               {GraspType::kTrapezoid, M_PI / 2, {0, 0}, 0.06, {0, -0.005}, {0, 0.005}}});
+              {{GraspType::kTrapezoid, 0.0, {0, 0}, 0.04, {-0.045, 0}, {0.045, 0}},
+               {GraspType::kTrapezoid, M_PI / 2, {0, 0}, 0.06, {0, -0.035}, {0, 0.035}}});
 }
 
 TEST(GraspHandcheckedTest, EquilateralTriangle) {
   // Side s = 0.05, height h = s sqrt(3)/2. Finger 1 flush on a side, finger 2 on the
-  // opposite vertex (which projects on the side's midpoint): w = h; the jaw inside the side,
-  // |delta - d| <= (s - L)/2 = 0.01, keeps the vertex in the strip (|delta - d| <= L/2).
+  // opposite vertex (which projects on the side's midpoint d): w = h while the vertex is in
+  // the strip and over the part of the side under the jaw: |delta - d| <= L/2 = 0.015.
   // One triangle per side, the others by rotations of 2pi/3 about the centroid.
   const double s = 0.05, h = s * std::sqrt(3.0) / 2;
   const Vec2 centroid(s / 2, h / 3);
@@ -144,60 +148,65 @@ TEST(GraspHandcheckedTest, EquilateralTriangle) {
       return Vec2(centroid + d.x() * Direction(turn) + d.y() * LeftNormal(turn));
     };
     expected.push_back({GraspType::kTriangle, turn, rotate({s / 2, h / 2}), h,
-                        rotate({s / 2 - 0.01, h / 2}), rotate({s / 2 + 0.01, h / 2})});
+                        rotate({s / 2 - 0.015, h / 2}), rotate({s / 2 + 0.015, h / 2})});
   }
   CheckGrasps(Polygon({{0, 0}, {s, 0}, {s / 2, h}}), MakeGrasper(0.03, 0.01, 0.12), expected);
 }
 
 TEST(GraspHandcheckedTest, LShape) {
   // Arms 0.03 wide, 0.08 long: (0,0) (0.08,0) (0.08,0.03) (0.03,0.03) (0.03,0.08) (0,0.08),
-  // L = 0.02. Across each arm (w = 0.03): the jaw inside the arm's inner edge (length
-  // 0.05, from 0.03 to 0.08): centre 0.04..0.07 along the arm. Along the arms' ends (w =
-  // 0.08): bottom edge against the vertical arm's top (0 <= x <= 0.03): x in 0.01..0.02,
-  // and the left edge against the horizontal arm's end: y in 0.01..0.02.
+  // L = 0.02. Across each arm (w = 0.03): the inner finger must clear the other arm
+  // (jaw start >= 0.03, centre >= 0.04) and touch the inner edge (centre <= 0.08 + L/2):
+  // centre 0.04..0.09 along the arm. Along the arms' ends (w = 0.08): bottom edge against
+  // the vertical arm's top (0 <= x <= 0.03): centre x in -0.01..0.04, and the left edge
+  // against the horizontal arm's end: y in -0.01..0.04.
   CheckGrasps(
       Polygon({{0, 0}, {0.08, 0}, {0.08, 0.03}, {0.03, 0.03}, {0.03, 0.08}, {0, 0.08}}),
       MakeGrasper(0.02, 0.005, 0.12),
-      {{GraspType::kTrapezoid, 0.0, {0.055, 0.015}, 0.03, {0.04, 0.015}, {0.07, 0.015}},
-       {GraspType::kTrapezoid, M_PI / 2, {0.015, 0.055}, 0.03, {0.015, 0.04}, {0.015, 0.07}},
-       {GraspType::kTrapezoid, 0.0, {0.015, 0.04}, 0.08, {0.01, 0.04}, {0.02, 0.04}},
-       {GraspType::kTrapezoid, M_PI / 2, {0.04, 0.015}, 0.08, {0.04, 0.01}, {0.04, 0.02}}});
+      {{GraspType::kTrapezoid, 0.0, {0.065, 0.015}, 0.03, {0.04, 0.015}, {0.09, 0.015}},
+       {GraspType::kTrapezoid, M_PI / 2, {0.015, 0.065}, 0.03, {0.015, 0.04}, {0.015, 0.09}},
+       {GraspType::kTrapezoid, 0.0, {0.015, 0.04}, 0.08, {-0.01, 0.04}, {0.04, 0.04}},
+       {GraspType::kTrapezoid, M_PI / 2, {0.04, 0.015}, 0.08, {0.04, -0.01}, {0.04, 0.04}}});
 }
 
 TEST(GraspHandcheckedTest, UShape) {
   // 0.09 x 0.06 with a slot 0.03 wide and 0.04 deep from the top: prongs 0 <= x <= 0.03 and
   // 0.06 <= x <= 0.09, slot bottom at y = 0.02. L = 0.02, fingers 0.005 thick (one fits in
-  // the slot). Across a prong (w = 0.03, one finger in the slot): y in 0.03..0.05. Across
-  // the whole U (w = 0.09): y in 0.01..0.05. Bottom against a prong top (w = 0.06, top of
-  // length 0.03): x in 0.01..0.02 or 0.07..0.08. Bottom against the slot bottom (w = 0.02,
-  // a finger down the slot): x in 0.04..0.05. The slot walls face each other across free
-  // space: no grasp.
-  CheckGrasps(Polygon({{0, 0},
-                       {0.09, 0},
-                       {0.09, 0.06},
-                       {0.06, 0.06},
-                       {0.06, 0.02},
-                       {0.03, 0.02},
-                       {0.03, 0.06},
-                       {0, 0.06}}),
-              MakeGrasper(0.02, 0.005, 0.12),
-              {{GraspType::kTrapezoid, M_PI / 2, {0.015, 0.04}, 0.03, {0.015, 0.03}, {0.015, 0.05}},
-               {GraspType::kTrapezoid, M_PI / 2, {0.075, 0.04}, 0.03, {0.075, 0.03}, {0.075, 0.05}},
-               {GraspType::kTrapezoid, M_PI / 2, {0.045, 0.03}, 0.09, {0.045, 0.01}, {0.045, 0.05}},
-               {GraspType::kTrapezoid, 0.0, {0.015, 0.03}, 0.06, {0.01, 0.03}, {0.02, 0.03}},
-               {GraspType::kTrapezoid, 0.0, {0.075, 0.03}, 0.06, {0.07, 0.03}, {0.08, 0.03}},
-               {GraspType::kTrapezoid, 0.0, {0.045, 0.01}, 0.02, {0.04, 0.01}, {0.05, 0.01}}});
+  // the slot). Across a prong (w = 0.03, one finger in the slot): its jaw clears the slot
+  // bottom (centre y >= 0.02 + L/2) and may stick out above the U (y <= 0.06 + L/2): y in
+  // 0.03..0.07. Across the whole U (w = 0.09): y in -0.01..0.07. Bottom against a prong top
+  // (w = 0.06): the strip meets that top, x in -0.01..0.04 or 0.05..0.10 (in between it
+  // lies in the slot, where a finger goes down to the slot bottom). Bottom against the slot
+  // bottom (w = 0.02, a finger down the slot, its jaw between the walls): x in 0.04..0.05.
+  // The slot walls face each other across free space: no grasp.
+  CheckGrasps(
+      Polygon({{0, 0},
+               {0.09, 0},
+               {0.09, 0.06},
+               {0.06, 0.06},
+               {0.06, 0.02},
+               {0.03, 0.02},
+               {0.03, 0.06},
+               {0, 0.06}}),
+      MakeGrasper(0.02, 0.005, 0.12),
+      {{GraspType::kTrapezoid, M_PI / 2, {0.015, 0.05}, 0.03, {0.015, 0.03}, {0.015, 0.07}},
+       {GraspType::kTrapezoid, M_PI / 2, {0.075, 0.05}, 0.03, {0.075, 0.03}, {0.075, 0.07}},
+       {GraspType::kTrapezoid, M_PI / 2, {0.045, 0.03}, 0.09, {0.045, -0.01}, {0.045, 0.07}},
+       {GraspType::kTrapezoid, 0.0, {0.015, 0.03}, 0.06, {-0.01, 0.03}, {0.04, 0.03}},
+       {GraspType::kTrapezoid, 0.0, {0.075, 0.03}, 0.06, {0.05, 0.03}, {0.10, 0.03}},
+       {GraspType::kTrapezoid, 0.0, {0.045, 0.01}, 0.02, {0.04, 0.01}, {0.05, 0.01}}});
 }
 
 TEST(GraspHandcheckedTest, Ring) {
   // Square 0.08 with a centred square hole 0.04 (clockwise), L = 0.03, fingers 0.01 thick.
-  // Across the ring (w = 0.08): |delta| <= 0.025, twice. Each of the four walls (w = 0.02)
-  // with one finger in the hole: the jaw inside the hole's edge, |delta| <= 0.005.
+  // Across the ring (w = 0.08): while the strip meets it, |delta| <= 0.04 + L/2, twice.
+  // Each of the four walls (w = 0.02) with one finger in the hole: its jaw between the
+  // hole's side walls, |delta| <= 0.02 - L/2 = 0.005.
   Silhouette ring = Polygon({{-0.04, -0.04}, {0.04, -0.04}, {0.04, 0.04}, {-0.04, 0.04}});
   ring.contours.push_back({{{-0.02, -0.02}, {-0.02, 0.02}, {0.02, 0.02}, {0.02, -0.02}}, true});
   CheckGrasps(ring, MakeGrasper(0.03, 0.01, 0.12),
-              {{GraspType::kTrapezoid, 0.0, {0, 0}, 0.08, {-0.025, 0}, {0.025, 0}},
-               {GraspType::kTrapezoid, M_PI / 2, {0, 0}, 0.08, {0, -0.025}, {0, 0.025}},
+              {{GraspType::kTrapezoid, 0.0, {0, 0}, 0.08, {-0.055, 0}, {0.055, 0}},
+               {GraspType::kTrapezoid, M_PI / 2, {0, 0}, 0.08, {0, -0.055}, {0, 0.055}},
                {GraspType::kTrapezoid, 0.0, {0, -0.03}, 0.02, {-0.005, -0.03}, {0.005, -0.03}},
                {GraspType::kTrapezoid, 0.0, {0, 0.03}, 0.02, {-0.005, 0.03}, {0.005, 0.03}},
                {GraspType::kTrapezoid, M_PI / 2, {-0.03, 0}, 0.02, {-0.03, -0.005}, {-0.03, 0.005}},
