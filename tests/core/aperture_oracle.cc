@@ -14,7 +14,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Radii of the neighbourhood probed by CheckLocalMinimum: rotation (rad) about the grasp
 // centre, and lateral shift in multiples of the finger length.
 constexpr double kProbeRadii[] = {1e-7, 1e-6, 1e-5, 1e-4, 1e-3};
-constexpr double kMinimumRadius = 1e-5;  // a local minimum holds at least this far
+constexpr double kMinimumRadius = 1e-6;  // a local minimum holds at least this far
 // Directions per radius; each radius turns the set by a golden-ratio fraction of the
 // spacing, so the 5 radii probe 160 distinct directions (a kink can leave a narrow wedge
 // of descent between two directions: w is piecewise smooth).
@@ -264,7 +264,7 @@ LocalMinimumCheck ApertureOracle::CheckLocalMinimum(double theta, double delta, 
         check.worst_t1 = there.candidates[static_cast<size_t>(m)].t1;
         check.worst_t2 = there.candidates[static_cast<size_t>(m)].t2;
       }
-      if (w < c.w - tolerances_.aperture) holds = false;
+      if (w < c.w - tolerances_.rise) holds = false;
       if (radius == kMinimumRadius) check.min_rise = std::min(check.min_rise, w - c.w);
     }
     if (!holds) {
@@ -389,11 +389,17 @@ GridResult ApertureOracle::GridMinima(const GridSettings& settings) const {
       r = Refine(lower, 1e-3 * result.theta_step, 1e-3 * result.delta_step);
       check = CheckLocalMinimum(r.theta, r.delta, r.t1, r.t2);
     }
-    if (r.w <= tolerances_.aperture || !check.is_local_minimum) {
+    if (r.w <= tolerances_.aperture || !check.candidate_found) {
       ++result.unconfirmed;
+    } else if (!check.is_local_minimum) {
+      if (check.missing_near > 0) {
+        ++result.unconfirmed;  // descending off the edge of the domain
+      } else {
+        result.unresolved.push_back(r);
+      }
     } else if (check.missing_near > 0) {
       ++result.boundary_minima;
-    } else if (check.min_rise <= tolerances_.strict) {
+    } else if (check.min_rise <= tolerances_.strict_rise) {
       ++result.flat;
     } else {
       // Two grid points may descend to the same minimum: keep it once.

@@ -51,10 +51,18 @@ struct OracleTolerances {
   /// within this.
   double height = 1e-9;
   /// Local minimum check: every continued candidate near the pose has w >= w0 - this.
-  double aperture = 1e-9;
+  /// The oracle compares itself with itself here: its rounding is ~1e-17 m, so this can
+  /// be tiny, which lets a probe at radius 1e-7 see slopes down to 1e-6 m/rad (a vertex
+  /// 1 um outside the edge it should project on).
+  double rise = 1e-13;
+  /// A refined minimum is strict when w rises by more than this at every probe of radius
+  /// 1e-6 (a strict minimum rises by about its slope x 1e-6; a flat valley by ~1e-18).
+  double strict_rise = 1e-12;
   /// Grid: a strict minimum has w < w(neighbour) - this for all 8 neighbours (flat
   /// valleys, where w is constant up to rounding, are not strict).
   double strict = 1e-10;
+  /// w below this is no grasp (the jaws closing on nothing).
+  double aperture = 1e-9;
   /// The jaws are evaluated this much shorter at each end. 0 = GRASP-MODEL exactly (a jaw
   /// end touching a wall blocks the jaw); a nanometre makes touching allowed, as the
   /// planner decided (its valley ranges may end, or even have zero width, where a jaw end
@@ -71,12 +79,12 @@ struct LocalMinimumCheck {
   /// every probe of radius <= r; 0 when not a minimum. A minimum whose basin is narrower
   /// than the largest probe (1e-3) is still a local minimum, but a fragile one.
   double basin_radius = 0.0;
-  /// Lowest w - w0 over the probes at radius 1e-5: > 0 for a strict minimum (rising in
-  /// every direction, about slope x 1e-5), ~0 in a flat valley.
+  /// Lowest w - w0 over the probes at radius 1e-6: > 0 for a strict minimum (rising in
+  /// every direction, about slope x 1e-6), ~0 in a flat valley.
   double min_rise = 0.0;
   int neighbours_tested = 0;   ///< neighbour poses where the candidate continues.
   int neighbours_missing = 0;  ///< neighbour poses where it does not exist.
-  /// Of those, within radius 1e-5: > 0 when the pose is on the edge of the candidate's
+  /// Of those, within radius 1e-6: > 0 when the pose is on the edge of the candidate's
   /// domain (the strip about to leave the part, a gap about to close).
   int missing_near = 0;
   double worst_theta = 0.0, worst_delta = 0.0, worst_w = 0.0;  ///< lowest neighbour,
@@ -113,7 +121,7 @@ struct GridSettings {
 struct GridResult {
   /// Interior strict minima, w <= max_opening, each confirmed: Refine() descends from the
   /// grid point (restarting from the lowest probe when CheckLocalMinimum finds one) to a
-  /// pose where CheckLocalMinimum holds with min_rise > tolerances.strict. Grid points
+  /// pose where CheckLocalMinimum holds with min_rise > tolerances.strict_rise. Grid points
   /// descending to the same minimum give one. A refined pose on the edge of the domain
   /// (missing_near > 0) counts as a boundary minimum instead.
   std::vector<GridMinimum> strict_minima;
@@ -122,6 +130,9 @@ struct GridResult {
   /// narrow ravine sampled by the grid, typically sloping down to where the strip leaves
   /// the part, w -> 0): not minima of the continuous w; counted only.
   int unconfirmed = 0;
+  /// Grid minima whose refinement was still descending after its restarts (slowly, along
+  /// a curved ravine): the last pose reached; the caller can classify its contacts.
+  std::vector<GridMinimum> unresolved;
   /// Grid points lower than their 8 neighbours whose refinement ends on a flat valley (a
   /// non-strict minimum: typically the end of a trapezoid or triangle valley, which the
   /// grid samples as a corner); counted only (flat valleys are checked exactly elsewhere).
@@ -149,11 +160,12 @@ class ApertureOracle {
 
   /// Is the pose (theta, delta), with finger 1 at height t1 and finger 2 at t2, a local
   /// minimum of w? The candidate is followed to exact evaluations at 32 directions on 5
-  /// radii r = 1e-7 ... 1e-3 around the pose (each radius's directions turned, 160 in all)
-  /// (rotation about the grasp centre by r rad combined with a lateral shift of r L), matched by
-  /// contact heights. It is a local minimum when w >= w0 - tolerances.aperture at every probe with
-  /// r <= 1e-5 (a neighbourhood in which the second-order terms, ~ w r^2, are below the tolerance);
-  /// basin_radius tells how far beyond that it holds.
+  /// radii r = 1e-7 ... 1e-3 around the pose (each radius's directions turned, 160 in all;
+  /// rotation about the grasp centre by r rad combined with a lateral shift of r L),
+  /// matched by contact heights. It is a local minimum when w >= w0 - tolerances.rise at
+  /// every probe with r <= 1e-6 (second-order terms, ~ w r^2 / 2 <= 3e-14, stay below
+  /// it); basin_radius tells how far beyond that it holds. Probes where the candidate does
+  /// not continue are skipped (and counted).
   LocalMinimumCheck CheckLocalMinimum(double theta, double delta, double t1, double t2) const;
 
   /// Every strict local minimum of w on a regular grid over theta in [0, pi) (theta + pi is

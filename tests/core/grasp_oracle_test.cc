@@ -16,9 +16,9 @@
 // Under AddressSanitizer the same checks run on 12 polygons per family on a coarser grid.
 //
 // Tolerances: kAperture (planner aperture vs oracle w, 1 nm); the oracle's own
-// (OracleTolerances: contact heights 1 nm, local minimum w >= w0 - 1 nm within 1e-5 rad
-// and 1e-5 L); coverage of a refined minimum: kExactTolerance (1e-6 rad, 1e-6 m, aperture
-// 1e-7 m); of its grid point: ToleranceOf() (two theta steps; in position and aperture two
+// (OracleTolerances: contact heights 1 nm; local minimum: w >= w0 - 1e-13 m at every probe
+// within 1e-6 rad and 1e-6 L); coverage of a refined minimum: kExactTolerance (1e-6 rad, 1e-6 m,
+// aperture 1e-7 m); of its grid point: ToleranceOf() (two theta steps; in position and aperture two
 // delta steps plus the chord swept by two theta steps over the silhouette's radius).
 #include <gtest/gtest.h>
 
@@ -150,8 +150,11 @@ struct Figures {
   std::map<std::string, int> uncovered_types;  // uncovered strict minima, by contacts
   std::map<std::string, int> outside_types;    // strict minima outside the four types
   int flat_from_grid = 0;                      // grid minima refined onto a flat valley
-  int unconfirmed_minima = 0;  // grid minima whose refinement descends away (ravines)
-  int boundary_minima = 0;     // grid minima at the edge of the domain
+  int unconfirmed_minima = 0;    // grid minima whose refinement descends away (ravines)
+  int boundary_minima = 0;       // grid minima at the edge of the domain
+  int unresolved_outside = 0;    // refinement not converged, contacts outside the types
+  int unresolved_covered = 0;    // not converged, near a grasp
+  int unresolved_uncovered = 0;  // not converged, no grasp near (printed, not asserted)
   // property 2b
   int valley_points = 0;
   int valley_in_range = 0;
@@ -174,6 +177,23 @@ void Report(Figures* f, const std::string& property, const std::string& line) {
 
 void CheckValleys(const Silhouette& input, const ApertureOracle& oracle,
                   const std::vector<Grasp>& grasps, const std::string& where, Figures* f);
+
+// The contacts of both fingers at a refined minimum ("C/S", ...). `outside` when a finger
+// is on a vertex alone (V) or on a vertex with one jaw end on an edge (V+end, which the
+// planner counts as a V contact) opposite a bridged notch (C) or another such contact:
+// not one of the paper's four configurations (planner-notes).
+std::string ContactPair(const ApertureOracle& oracle, const GridMinimum& r, bool* outside) {
+  const ContactKind k1 = oracle.ClassifyContact(r.theta, r.delta, 1, r.t1, 1e-8);
+  const ContactKind k2 = oracle.ClassifyContact(r.theta, r.delta, 2, r.t2, 1e-8);
+  const auto vertexlike = [](ContactKind k) {
+    return k == ContactKind::kVertex || k == ContactKind::kVertexAndEnd;
+  };
+  const auto vertex_or_bridge = [&](ContactKind k) {
+    return vertexlike(k) || k == ContactKind::kBridge;
+  };
+  *outside = (vertexlike(k1) || vertexlike(k2)) && vertex_or_bridge(k1) && vertex_or_bridge(k2);
+  return std::string(ContactKindName(std::min(k1, k2))) + "/" + ContactKindName(std::max(k1, k2));
+}
 
 void CheckPolygon(PolygonFamily family, uint64_t seed, Figures* f) {
   const Grasper grasper = TestGrasper();
@@ -293,17 +313,9 @@ void CheckPolygon(PolygonFamily family, uint64_t seed, Figures* f) {
     // (V), or on a vertex and with one jaw end on an edge (V+end, which the planner counts
     // as a V contact), opposite a bridged notch (C) or another such contact is not one of
     // the paper's four configurations (planner-notes): counted apart, not as failures.
-    const ContactKind k1 = oracle.ClassifyContact(r.theta, r.delta, 1, r.t1, 1e-8);
-    const ContactKind k2 = oracle.ClassifyContact(r.theta, r.delta, 2, r.t2, 1e-8);
-    const auto vertexlike = [](ContactKind k) {
-      return k == ContactKind::kVertex || k == ContactKind::kVertexAndEnd;
-    };
-    const auto vertex_or_bridge = [&](ContactKind k) {
-      return vertexlike(k) || k == ContactKind::kBridge;
-    };
-    std::string pair =
-        std::string(ContactKindName(std::min(k1, k2))) + "/" + ContactKindName(std::max(k1, k2));
-    if ((vertexlike(k1) || vertexlike(k2)) && vertex_or_bridge(k1) && vertex_or_bridge(k2)) {
+    bool outside = false;
+    const std::string pair = ContactPair(oracle, r, &outside);
+    if (outside) {
       ++f->outside_types[pair];
       continue;
     }
@@ -314,12 +326,33 @@ void CheckPolygon(PolygonFamily family, uint64_t seed, Figures* f) {
     line << "property 2: " << where << ": strict grid minimum theta=" << m.theta
          << " delta=" << m.delta << " w=" << m.w << " center=(" << m.center.x() << ","
          << m.center.y() << "); refined theta=" << r.theta << " delta=" << r.delta << " w=" << r.w
-         << " center=(" << r.center.x() << "," << r.center.y() << ") contacts "
-         << ContactKindName(k1) << "/" << ContactKindName(k2)
-         << " [finger 1:" << oracle.DescribeContact(r.theta, r.delta, r.t1, 1e-8)
+         << " center=(" << r.center.x() << "," << r.center.y() << ") contacts " << pair
+         << " (finger 1 first in the sorted pair) [finger 1:"
+         << oracle.DescribeContact(r.theta, r.delta, r.t1, 1e-8)
          << "] [finger 2:" << oracle.DescribeContact(r.theta, r.delta, r.t2, 1e-8) << "]; "
          << grasps.size() << " grasps";
     Report(f, "2", line.str());
+  }
+  // Grid minima whose refinement did not converge (still descending slowly along a
+  // curved ravine): not confirmed minima, so not asserted; those with contacts of the four
+  // types and no grasp nearby are printed.
+  for (const GridMinimum& r : grid.unresolved) {
+    bool outside = false;
+    const std::string pair = ContactPair(oracle, r, &outside);
+    const bool covered = std::any_of(grasps.begin(), grasps.end(),
+                                     [&](const Grasp& g) { return Covers(g, r, tol); });
+    if (outside) {
+      ++f->unresolved_outside;
+    } else if (covered) {
+      ++f->unresolved_covered;
+    } else {
+      ++f->unresolved_uncovered;
+      std::ostringstream line;
+      line.precision(12);
+      line << "property 2 (unresolved, not asserted): " << where << ": theta=" << r.theta
+           << " delta=" << r.delta << " w=" << r.w << " contacts " << pair;
+      Report(f, "2u", line.str());
+    }
   }
   CheckValleys(input, oracle, grasps, where, f);
 }
@@ -402,9 +435,11 @@ void RunFamily(PolygonFamily family) {
   std::printf(
       "[%s] property 2: %d/%d strict minima covered; uncovered by contacts:%s; not counted: "
       "%d outside the four types (%s), %d grid minima refined onto a flat valley, %d not "
-      "confirmed by refinement, %d at the edge of the domain\n",
+      "confirmed by refinement, %d at the edge of the domain; refinement not converged: %d "
+      "outside the types, %d near a grasp, %d with no grasp near\n",
       name, f.strict_covered, f.strict_minima, list(f.uncovered_types).c_str(), outside,
-      list(f.outside_types).c_str() + 1, f.flat_from_grid, f.unconfirmed_minima, f.boundary_minima);
+      list(f.outside_types).c_str() + 1, f.flat_from_grid, f.unconfirmed_minima, f.boundary_minima,
+      f.unresolved_outside, f.unresolved_covered, f.unresolved_uncovered);
   std::printf(
       "[%s] property 2b: %d/%d flat-valley minima at edge directions match a grasp "
       "(%d inside its delta range, %d beside it with partial contact)\n",
