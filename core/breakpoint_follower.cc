@@ -72,6 +72,60 @@ Arc LargestGap(const std::vector<Arc>& arcs) {
   return best;
 }
 
+// True when segments [a, b] and [c, d] meet (crossing or touching).
+bool SegmentsMeet(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  auto orient = [](const Vec2& p, const Vec2& q, const Vec2& r) {
+    const double v = Cross(q - p, r - p);
+    return (v > 0.0) - (v < 0.0);
+  };
+  auto within = [](const Vec2& p, const Vec2& q, const Vec2& r) {
+    return std::min(p.x(), q.x()) <= r.x() && r.x() <= std::max(p.x(), q.x()) &&
+           std::min(p.y(), q.y()) <= r.y() && r.y() <= std::max(p.y(), q.y());
+  };
+  const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  if (o1 != o2 && o3 != o4) return true;
+  return (o1 == 0 && within(a, b, c)) || (o2 == 0 && within(a, b, d)) ||
+         (o3 == 0 && within(c, d, a)) || (o4 == 0 && within(c, d, b));
+}
+
+// A contour the planner accepts (see NormalizeSilhouette): enough distinct points, area
+// if closed, no edge meeting a non-adjacent edge of itself or any edge of `others`.
+bool UsableContour(const Contour& c, const std::vector<Contour>& others) {
+  const size_t n = c.points.size();
+  if (n < (c.closed ? 3u : 2u)) return false;
+  if (c.closed) {
+    double area2 = 0.0;
+    for (size_t i = 0; i < n; ++i) area2 += Cross(c.points[i], c.points[(i + 1) % n]);
+    if (std::abs(area2) < 1e-12) return false;
+  }
+  const size_t edges = c.closed ? n : n - 1;
+  for (size_t i = 0; i < edges; ++i) {
+    const Vec2 &a = c.points[i], &b = c.points[(i + 1) % n];
+    if ((b - a).norm() < 1e-9) return false;
+    for (size_t j = i + 1; j < edges; ++j) {
+      const bool adjacent = j == i + 1 || (c.closed && i == 0 && j == edges - 1);
+      const Vec2 &p = c.points[j], &q = c.points[(j + 1) % n];
+      if (adjacent) {
+        // Adjacent edges share one vertex; folding back onto each other is a spike.
+        const Vec2 u = b - a, v = q - p;
+        if (std::abs(Cross(u, v)) <= 1e-12 * u.norm() * v.norm() && u.dot(v) < 0.0) {
+          return false;
+        }
+        continue;
+      }
+      if (SegmentsMeet(a, b, p, q)) return false;
+    }
+    for (const Contour& o : others) {
+      const size_t m = o.points.size();
+      const size_t oe = o.closed ? m : m - 1;
+      for (size_t j = 0; j < oe; ++j) {
+        if (SegmentsMeet(a, b, o.points[j], o.points[(j + 1) % m])) return false;
+      }
+    }
+  }
+  return true;
+}
+
 enum class Side { kTop, kBottom, kHigher };
 
 // Puts back the corners that chords between break points cut off. Between points i and
@@ -539,14 +593,27 @@ BreakpointResult Follower::Run() {
   };
   std::stable_sort(result_.chains.begin(), result_.chains.end(),
                    [&](const BreakChain& a, const BreakChain& b) { return area(a) > area(b); });
-  for (const BreakChain& chain : result_.chains) {
+  // Polylines: corners put back, then fitted. A contour that would cross itself or an
+  // earlier one falls back to the plain subsequence of break points, else is dropped.
+  std::vector<BreakChain> kept_chains;
+  for (BreakChain& chain : result_.chains) {
     Contour contour;
     contour.closed = chain.closed;
     const std::vector<Vec2> refined = RefineCorners(
         chain.points, chain.closed, params_.corner_min_turn, 1.5 * params_.follow_step);
     contour.points =
         FitPolyline(refined, params_.polyline_tolerance, chain.closed, params_.follow_step);
+    if (!UsableContour(contour, result_.silhouette.contours)) {
+      contour.points = ApproximatePolyline(chain.points, params_.polyline_tolerance, chain.closed);
+    }
+    if (!UsableContour(contour, result_.silhouette.contours)) continue;
     result_.silhouette.contours.push_back(std::move(contour));
+    kept_chains.push_back(std::move(chain));
+  }
+  result_.chains = std::move(kept_chains);
+  if (result_.chains.empty()) {
+    NoWorkpiece("the break chains found do not form a usable silhouette");
+    return result_;
   }
   return result_;
 }

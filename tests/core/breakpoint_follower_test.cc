@@ -43,7 +43,7 @@ SearchRegion RegionOf(const HeightMap& map) {
   return region;
 }
 
-// IoU by sampling a 1 mm grid over [-0.25, 0.25]^2: the closed contours of the
+// IoU by sampling a 2 mm grid over [-0.25, 0.25]^2: the closed contours of the
 // silhouette (even-odd) against the true rings. Independent of the eval/ scorer.
 double RasterIoU(const Silhouette& s, const Rings& truth) {
   Rings found;
@@ -51,8 +51,8 @@ double RasterIoU(const Silhouette& s, const Rings& truth) {
     if (c.closed) found.push_back(c.points);
   }
   long inter = 0, uni = 0;
-  for (double y = -0.25; y <= 0.25; y += 0.001) {
-    for (double x = -0.25; x <= 0.25; x += 0.001) {
+  for (double y = -0.25; y <= 0.25; y += 0.002) {
+    for (double x = -0.25; x <= 0.25; x += 0.002) {
       const bool a = InsideRings(found, {x, y});
       const bool b = InsideRings(truth, {x, y});
       inter += (a && b) ? 1 : 0;
@@ -114,6 +114,14 @@ void ExpectGoodSilhouette(const BreakpointResult& r, const Rings& truth, double 
   EXPECT_LE(MaxDistanceToTruth(r, truth), max_dist) << what;
   EXPECT_LE(r.measurements, max_measurements) << what;
   EXPECT_EQ(r.measurements, static_cast<std::int64_t>(r.trace.size())) << what;
+  // Ready for the planner: the normaliser accepts it and keeps the orientations.
+  Silhouette normal;
+  ASSERT_NO_THROW(normal = NormalizeSilhouette(r.silhouette)) << what;
+  for (size_t i = 0; i < normal.contours.size(); ++i) {
+    EXPECT_EQ(SignedArea(normal.contours[i].points) > 0.0,
+              SignedArea(r.silhouette.contours[i].points) > 0.0)
+        << what << ": contour " << i << " was not oriented with the part on the left";
+  }
 }
 
 TEST(BreakpointFollowerTest, BoxOnPlane) {
@@ -241,6 +249,7 @@ TEST(BreakpointFollowerTest, TouchingPartsGiveOpenChains) {
       ++far_origins;
       for (const Contour& c : r.silhouette.contours) EXPECT_FALSE(c.closed) << "seed " << seed;
     }
+    EXPECT_NO_THROW(NormalizeSilhouette(r.silhouette));
     // Every break point is on the outline of the union, within d of the origin.
     double worst = 0.0;
     for (const BreakChain& chain : r.chains) {

@@ -1,0 +1,319 @@
+// `binpick silhouette`: break-point following (paper section II) on a height map or a
+// 16-bit PNG depth image; prints the silhouette in the format `binpick grasps` reads.
+//
+// The input is one of --heightmap or --depth-png; a further source (a simulated pile)
+// can be added as one more option that builds a core::RangeSensor and a SearchRegion:
+// everything after MakeInput is independent of where the measurements come from.
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/breakpoint_follower.h"
+#include "core/errors.h"
+#include "core/heightmap.h"
+#include "eval/cli/command_registry.h"
+#include "eval/heightmap_io.h"
+#include "eval/output_file.h"
+#include "eval/silhouette_io.h"
+#include "eval/svg.h"
+
+namespace binpick::eval::cli {
+namespace {
+
+struct SilhouetteOptions {
+  std::string heightmap;
+  std::string depth_png;
+  std::string depth_scale;
+  std::string cell;
+  std::string origin;
+  std::string sensor_height;
+  std::string seed = "1";
+  std::string noise_mm = "0";
+  std::string dropout = "0";
+  std::string spot_mm = "0";
+  std::string region;
+  std::string floor_z;
+  std::string interior;
+  std::vector<std::string> set;
+  std::string svg;
+};
+
+double ParseNumber(const std::string& option, const std::string& text) {
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  core::ThrowUnless(!text.empty() && end && *end == '\0' && errno == 0 && std::isfinite(v),
+                    "option " + option + ": expected a finite number, got '" + text + "'");
+  return v;
+}
+
+double ParseNonNegative(const std::string& option, const std::string& text) {
+  const double v = ParseNumber(option, text);
+  core::ThrowUnless(v >= 0.0, "option " + option + ": expected a number >= 0, got '" + text + "'");
+  return v;
+}
+
+double ParsePositive(const std::string& option, const std::string& text) {
+  const double v = ParseNumber(option, text);
+  core::ThrowUnless(v > 0.0, "option " + option + ": expected a number > 0, got '" + text + "'");
+  return v;
+}
+
+std::vector<double> ParseList(const std::string& option, const std::string& text, size_t count,
+                              const std::string& form) {
+  std::vector<double> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) out.push_back(ParseNumber(option, item));
+  core::ThrowUnless(out.size() == count && !text.empty() && text.back() != ',',
+                    "option " + option + ": expected " + form + ", got '" + text + "'");
+  return out;
+}
+
+std::uint64_t ParseSeed(const std::string& text) {
+  errno = 0;
+  char* end = nullptr;
+  const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
+  core::ThrowUnless(!text.empty() && text[0] != '-' && end && *end == '\0' && errno == 0,
+                    "option --seed: expected a non-negative integer, got '" + text + "'");
+  return static_cast<std::uint64_t>(v);
+}
+
+// --set NAME=VALUE: any BreakpointParams field, by the names the scenario JSON uses.
+void ApplySetting(const std::string& setting, core::BreakpointParams* p) {
+  const size_t eq = setting.find('=');
+  core::ThrowUnless(eq != std::string::npos && eq > 0,
+                    "option --set: expected NAME=VALUE, got '" + setting + "'");
+  const std::string name = setting.substr(0, eq);
+  const std::string value = setting.substr(eq + 1);
+  const std::string option = "--set " + name;
+  auto as_int = [&](int* field) {
+    const double v = ParseNumber(option, value);
+    core::ThrowUnless(v == std::floor(v) && std::abs(v) < 1e9,
+                      "option " + option + ": expected an integer, got '" + value + "'");
+    *field = static_cast<int>(v);
+  };
+  struct Real {
+    const char* name;
+    double* field;
+  };
+  const Real reals[] = {{"dz", &p->dz},
+                        {"march_step", &p->march_step},
+                        {"follow_step", &p->follow_step},
+                        {"max_distance", &p->max_distance},
+                        {"bisection_accuracy", &p->bisection_accuracy},
+                        {"max_unobserved_sector", &p->max_unobserved_sector},
+                        {"max_turn", &p->max_turn},
+                        {"turn_step", &p->turn_step},
+                        {"polyline_tolerance", &p->polyline_tolerance},
+                        {"corner_min_turn", &p->corner_min_turn}};
+  for (const Real& r : reals) {
+    if (name == r.name) {
+      *r.field = ParseNumber(option, value);
+      return;
+    }
+  }
+  struct Integer {
+    const char* name;
+    int* field;
+  };
+  const Integer ints[] = {
+      {"num_random_points", &p->num_random_points}, {"min_directions", &p->min_directions},
+      {"empty_directions", &p->empty_directions},   {"max_directions", &p->max_directions},
+      {"max_restarts", &p->max_restarts},           {"max_measurements", &p->max_measurements}};
+  for (const Integer& i : ints) {
+    if (name == i.name) {
+      as_int(i.field);
+      return;
+    }
+  }
+  std::string names;
+  for (const Real& r : reals) names += std::string(names.empty() ? "" : ", ") + r.name;
+  for (const Integer& i : ints) names += std::string(", ") + i.name;
+  throw core::InputError("option --set: unknown parameter '" + name + "' (known: " + names + ")");
+}
+
+// Where the measurements come from.
+struct Input {
+  std::unique_ptr<core::RangeSensor> sensor;
+  core::SearchRegion region;
+  core::Vec2 lo = core::Vec2::Zero(), hi = core::Vec2::Zero();  // extent, for the figure
+};
+
+Input MakeInput(const SilhouetteOptions& o, std::uint64_t seed) {
+  const bool json = !o.heightmap.empty(), png = !o.depth_png.empty();
+  core::ThrowUnless(json != png, "give exactly one of --heightmap FILE.json or --depth-png FILE");
+  if (json) {
+    core::ThrowUnless(
+        o.depth_scale.empty() && o.cell.empty() && o.origin.empty() && o.sensor_height.empty(),
+        "--depth-scale, --cell, --origin and --sensor-height go with --depth-png");
+  }
+  core::HeightMap map;
+  if (json) {
+    map = ReadHeightMapFile(o.heightmap);
+  } else {
+    core::ThrowUnless(!o.depth_scale.empty() && !o.cell.empty() && !o.sensor_height.empty(),
+                      "--depth-png needs --depth-scale, --cell and --sensor-height");
+    DepthPngOptions d;
+    d.depth_scale = ParsePositive("--depth-scale", o.depth_scale);
+    d.cell = ParsePositive("--cell", o.cell);
+    d.sensor_height = ParseNumber("--sensor-height", o.sensor_height);
+    if (!o.origin.empty()) {
+      const auto xy = ParseList("--origin", o.origin, 2, "X,Y");
+      d.origin_W = core::Vec2(xy[0], xy[1]);
+    }
+    map = ReadDepthPng(o.depth_png, d);
+  }
+  core::HeightMapSensorOptions sensor_options;
+  sensor_options.noise_sigma = 0.001 * ParseNonNegative("--noise-mm", o.noise_mm);
+  sensor_options.dropout_probability = ParseNonNegative("--dropout", o.dropout);
+  core::ThrowUnless(sensor_options.dropout_probability < 1.0,
+                    "option --dropout: expected a probability in [0, 1), got '" + o.dropout + "'");
+  sensor_options.spot_radius = 0.001 * ParseNonNegative("--spot-mm", o.spot_mm);
+  // The sensor's stream is not the algorithm's: derived from the seed, distinct.
+  sensor_options.seed = core::SplitMix64(seed ^ 0x5e4502ULL);
+
+  Input input;
+  input.lo = map.origin_W;
+  input.hi = map.Node(map.cols - 1, map.rows - 1);
+  input.region.min_W = input.lo;
+  input.region.max_W = input.hi;
+  if (!o.region.empty()) {
+    const auto r = ParseList("--region", o.region, 4, "X0,Y0,X1,Y1");
+    core::ThrowUnless(r[0] <= r[2] && r[1] <= r[3],
+                      "option --region: expected X0 <= X1 and Y0 <= Y1, got '" + o.region + "'");
+    input.region.min_W = core::Vec2(r[0], r[1]);
+    input.region.max_W = core::Vec2(r[2], r[3]);
+  }
+  if (!o.floor_z.empty()) input.region.floor_z = ParseNumber("--floor-z", o.floor_z);
+  if (!o.interior.empty()) {
+    const auto r = ParseList("--interior", o.interior, 4, "X0,Y0,X1,Y1");
+    core::ThrowUnless(r[0] < r[2] && r[1] < r[3],
+                      "option --interior: expected X0 < X1 and Y0 < Y1, got '" + o.interior + "'");
+    input.region.interior_min_W = core::Vec2(r[0], r[1]);
+    input.region.interior_max_W = core::Vec2(r[2], r[3]);
+  }
+  input.sensor = std::make_unique<core::HeightMapSensor>(std::move(map), sensor_options);
+  return input;
+}
+
+// Figure 3a of the paper: the laser's path (dotted), the measured points by purpose,
+// and the approximated silhouette.
+std::string SilhouetteFigureSvg(const core::BreakpointResult& r, const Input& input) {
+  SvgDocument svg(800.0);
+  SvgStyle frame;
+  frame.stroke = "#cccccc";
+  frame.stroke_width = 1.0;
+  svg.Polyline({input.lo, {input.hi.x(), input.lo.y()}, input.hi, {input.lo.x(), input.hi.y()}},
+               true, frame);
+  // The laser's course, measurement after measurement (the random points excluded).
+  std::vector<core::Vec2> path{r.origin_W.head<2>()};
+  for (const core::MeasurementRecord& m : r.trace) {
+    if (m.kind != core::MeasurementKind::kRandom) path.push_back(m.target_W);
+  }
+  SvgStyle laser;
+  laser.stroke = "#888888";
+  laser.stroke_width = 0.6;
+  laser.dash = "2 2";
+  if (path.size() >= 2) svg.Polyline(path, false, laser);
+  for (const core::MeasurementRecord& m : r.trace) {
+    SvgStyle dot;
+    dot.stroke = "none";
+    double radius = 1.6;
+    switch (m.kind) {
+      case core::MeasurementKind::kRandom:
+        dot.fill = "#999999";
+        radius = 2.5;
+        break;
+      case core::MeasurementKind::kMarch:
+        dot.fill = "#1f77b4";
+        break;
+      case core::MeasurementKind::kFollow:
+        dot.fill = "#ff7f0e";
+        break;
+      case core::MeasurementKind::kBisect:
+        dot.fill = "#d62728";
+        radius = 1.0;
+        break;
+    }
+    if (!m.p_WS) {  // no return: hollow
+      dot.stroke = dot.fill;
+      dot.fill = "none";
+      dot.stroke_width = 0.6;
+    }
+    svg.Point(m.target_W, radius, dot);
+  }
+  SvgStyle outline;
+  outline.stroke = "#2ca02c";
+  outline.stroke_width = 2.5;
+  for (const core::Contour& c : r.silhouette.contours) svg.Polyline(c.points, c.closed, outline);
+  SvgStyle origin;
+  origin.fill = "black";
+  origin.stroke = "none";
+  svg.Point(r.origin_W.head<2>(), 4.0, origin);
+  std::ostringstream caption;
+  caption << "binpick silhouette: " << core::BreakpointStatusName(r.status) << ", "
+          << r.measurements << " measurements (grey random, blue march, orange follow, red "
+          << "bisection, hollow = no return; green = silhouette)";
+  svg.Text({input.lo.x(), input.hi.y()}, caption.str(), 11.0);
+  return svg.ToString();
+}
+
+void Run(const SilhouetteOptions& o) {
+  // Options and input first, then the extraction; outputs only once all succeeded.
+  const std::uint64_t seed = ParseSeed(o.seed);
+  core::BreakpointParams params;
+  for (const std::string& s : o.set) ApplySetting(s, &params);
+  core::ValidateBreakpointParams(params);
+  Input input = MakeInput(o, seed);
+  const core::BreakpointResult r =
+      core::FollowBreakpoints(*input.sensor, input.region, params, seed);
+
+  nlohmann::json out = SilhouetteToJson(r.silhouette);
+  out["measurements"] = r.measurements;
+  out["origin"] = {r.origin_W.x(), r.origin_W.y(), r.origin_W.z()};
+  out["status"] = core::BreakpointStatusName(r.status);
+  if (!o.svg.empty()) WriteFileAtomically(o.svg, SilhouetteFigureSvg(r, input));
+  std::printf("%s\n", out.dump().c_str());
+  if (r.status != core::BreakpointStatus::kOk) {
+    std::fprintf(stderr, "binpick: note: no workpiece: %s\n", r.reason.c_str());
+  }
+}
+
+void SetupSilhouette(CLI::App& app) {
+  auto o = std::make_shared<SilhouetteOptions>();
+  app.add_option("--heightmap", o->heightmap,
+                 "height map JSON {\"cell\",\"origin\":[x0,y0],\"cols\",\"rows\",\"z\":[...]}");
+  app.add_option("--depth-png", o->depth_png,
+                 "16-bit PNG depth image: z = sensor_height - value * depth_scale, 0 = no return");
+  app.add_option("--depth-scale", o->depth_scale, "metres per PNG depth unit (--depth-png)");
+  app.add_option("--cell", o->cell, "PNG pixel size on the ground, m (--depth-png)");
+  app.add_option("--origin", o->origin,
+                 "X,Y of the bottom-left PNG pixel, m (--depth-png; default 0,0)");
+  app.add_option("--sensor-height", o->sensor_height, "z of the depth sensor, m (--depth-png)");
+  app.add_option("--seed", o->seed, "seed of the random points, directions and noise (1)");
+  app.add_option("--noise-mm", o->noise_mm, "Gaussian noise sigma on z, mm (0)");
+  app.add_option("--dropout", o->dropout, "probability of no return per measurement (0)");
+  app.add_option("--spot-mm", o->spot_mm, "laser spot radius, mm: mixed returns at edges (0)");
+  app.add_option("--region", o->region,
+                 "X0,Y0,X1,Y1: rectangle of the random points (default: the whole map)");
+  app.add_option("--floor-z", o->floor_z, "bin floor height: an origin on it is no workpiece");
+  app.add_option("--interior", o->interior,
+                 "X0,Y0,X1,Y1: bin inner rectangle: an origin outside it is on the wall");
+  app.add_option("--set", o->set,
+                 "NAME=VALUE: a break-point parameter (dz, follow_step, ...), repeatable");
+  app.add_option("--svg", o->svg, "also draw measured points, laser path and silhouette");
+  app.callback([o] { Run(*o); });
+}
+
+}  // namespace
+BINPICK_REGISTER_COMMAND(silhouette, "silhouette",
+                         "Silhouette of the topmost workpiece by break-point following, as JSON",
+                         SetupSilhouette);
+}  // namespace binpick::eval::cli
