@@ -177,6 +177,28 @@ TEST(ApertureOracleTest, NotchGivesAStrictMinimumWhereTheBridgeIsSymmetric) {
   EXPECT_EQ(square.ClassifyContact(M_PI / 4, 0.0, 1, corner.t1, 1e-9), ContactKind::kVertex);
 }
 
+TEST(ApertureOracleTest, TriangleMinimumNeedsTheVertexOverTheEdge) {
+  // Base (0,0)-(0.02,0) shorter than the jaw (L = 0.03), apex at (0.02 + eps, 0.04). Jaw
+  // flush on the base, the other on the apex: w = 0.04 for every delta that keeps both in
+  // the strip. Tilting by dtheta about the centre changes w by about
+  // (l/2)|dtheta| - (x_apex - x_mid) dtheta: a minimum only when the apex projects inside
+  // the base (eps < 0); eps = +-1e-5 m differs from the tipping point by a slope of 1e-5
+  // m/rad, which the check must resolve.
+  for (const double eps : {-1e-5, 1e-5}) {
+    const ApertureOracle oracle(Polygon({{0, 0}, {0.02, 0}, {0.02 + eps, 0.04}}),
+                                MakeGrasper(0.03, 0.01, 0.12));
+    const PoseEvaluation ev = oracle.Evaluate(0.0, 0.01);
+    ASSERT_EQ(ev.candidates.size(), 1u);
+    EXPECT_NEAR(ev.candidates[0].w, 0.04, kTol);
+    const LocalMinimumCheck check = oracle.CheckLocalMinimum(0.0, 0.01, 0.0, 0.04);
+    EXPECT_EQ(check.is_local_minimum, eps < 0) << eps << ": " << check.Describe();
+    // Inside by 1e-5: a genuine but narrow minimum (second order wins beyond ~1e-3 rad).
+    if (eps < 0) {
+      EXPECT_LT(check.basin_radius, 1e-3);
+    }
+  }
+}
+
 TEST(ApertureOracleTest, RingWallIsGraspedWithOneFingerInTheHole) {
   const double a = 0.04, b = 0.02;
   const ApertureOracle oracle(Ring(a, b), MakeGrasper(0.03, 0.01, 0.12));
