@@ -267,6 +267,11 @@ nlohmann::ordered_json Summarize(const RunInfo& info, const std::vector<TrialRec
     by_criterion[r.criterion].push_back(&r);
     by_index[r.index][r.criterion] = r.IsSuccess();
   }
+  // Sums in index order, so that the same records in any order give the same bits.
+  for (auto& [name, list] : by_criterion) {
+    std::sort(list.begin(), list.end(),
+              [](const TrialRecord* a, const TrialRecord* b) { return a->index < b->index; });
+  }
 
   OrderedJson run;
   run["seed"] = info.seed;
