@@ -56,9 +56,10 @@ std::vector<Vec2> Simplify(const std::vector<Vec2>& in, bool closed, int contour
       const Vec2 d0 = pts[i] - prev, d1 = next - pts[i];
       const double cross = Cross(d0, d1);
       if (std::abs(cross) > 1e-12 * d0.norm() * d1.norm()) continue;
-      ThrowUnless(d0.dot(d1) > 0.0, "silhouette " + Where(contour_index, ids[i]) + " " +
-                                        PointText(pts[i]) +
-                                        ": the polyline doubles back on itself");
+      if (!(d0.dot(d1) > 0.0)) {
+        throw InputError("silhouette " + Where(contour_index, ids[i]) + " " + PointText(pts[i]) +
+                         ": the polyline doubles back on itself");
+      }
       drop[i] = 1;
       changed = true;
     }
@@ -138,9 +139,10 @@ Silhouette NormalizeSilhouette(const Silhouette& input) {
   for (size_t c = 0; c < input.contours.size(); ++c) {
     const auto& pts = input.contours[c].points;
     for (size_t i = 0; i < pts.size(); ++i) {
-      ThrowUnless(std::isfinite(pts[i].x()) && std::isfinite(pts[i].y()),
-                  "silhouette " + Where(static_cast<int>(c), static_cast<int>(i)) +
-                      ": coordinate is not finite " + PointText(pts[i]));
+      if (!(std::isfinite(pts[i].x()) && std::isfinite(pts[i].y()))) {
+        throw InputError("silhouette " + Where(static_cast<int>(c), static_cast<int>(i)) +
+                         ": coordinate is not finite " + PointText(pts[i]));
+      }
       scale = std::max(scale, pts[i].cwiseAbs().maxCoeff());
     }
   }
@@ -160,11 +162,6 @@ Silhouette NormalizeSilhouette(const Silhouette& input) {
                     std::to_string(contour.points.size()) + " distinct non-collinear points, a " +
                     (in.closed ? std::string("closed contour needs at least 3")
                                : std::string("open chain needs at least 2")));
-    if (in.closed) {
-      const double area = SignedArea(contour);
-      ThrowUnless(std::abs(area) > tolerance * tolerance,
-                  "silhouette contour " + std::to_string(c) + ": zero area");
-    }
     out.contours.push_back(std::move(contour));
   }
 
@@ -201,7 +198,14 @@ Silhouette NormalizeSilhouette(const Silhouette& input) {
     });
   }
 
-  // 4. Orientation: a closed contour inside an odd number of others is a hole (clockwise).
+  // 4. Zero area (after the crossing test, which explains a figure-eight better).
+  for (size_t c = 0; c < out.contours.size(); ++c) {
+    if (!out.contours[c].closed) continue;
+    ThrowUnless(std::abs(SignedArea(out.contours[c])) > tolerance * tolerance,
+                "silhouette contour " + std::to_string(c) + ": zero area");
+  }
+
+  // 5. Orientation: a closed contour inside an odd number of others is a hole (clockwise).
   for (size_t c = 0; c < out.contours.size(); ++c) {
     Contour& contour = out.contours[c];
     if (!contour.closed) continue;

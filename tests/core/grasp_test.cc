@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/errors.h"
 #include "core/silhouette.h"
 
 namespace binpick::core {
@@ -293,6 +294,138 @@ TEST(GraspTest, ButterflyBetweenTwoVNotches) {
       0.0, 0.5);
   EXPECT_NEAR(b->center.x(), 0.03, 1e-9);
   EXPECT_NEAR(b->center.y(), 0.025, 1e-9);
+}
+
+}  // namespace
+}  // namespace binpick::core
+
+namespace binpick::core {
+namespace {
+
+// Seeded star polygons (with an optional hole), my own stream: splitmix64.
+uint64_t Mix(uint64_t* state) {
+  uint64_t z = (*state += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+double Unit(uint64_t* state) { return static_cast<double>(Mix(state) >> 11) * 0x1.0p-53; }
+
+Silhouette RandomStar(uint64_t seed, int n, double radius, double jitter, bool hole) {
+  uint64_t state = seed;
+  Silhouette s;
+  Contour outer;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * M_PI * (i + 0.8 * Unit(&state)) / n;
+    const double r = radius * (1.0 - jitter + jitter * Unit(&state));
+    outer.points.push_back({r * std::cos(a), r * std::sin(a)});
+  }
+  s.contours.push_back(outer);
+  if (hole) {
+    Contour h;
+    const int m = 3 + static_cast<int>(Mix(&state) % 5);
+    const double r = radius * (1.0 - jitter) * 0.5;
+    for (int i = 0; i < m; ++i) {
+      const double a = 2.0 * M_PI * i / m;
+      h.points.push_back({r * std::cos(a), r * std::sin(a)});
+    }
+    s.contours.push_back(h);
+  }
+  return NormalizeSilhouette(s);
+}
+
+bool SameGrasps(const std::vector<Grasp>& a, const std::vector<Grasp>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (a[i].type != b[i].type || a[i].primitives != b[i].primitives) return false;
+    if (a[i].theta != b[i].theta || a[i].aperture != b[i].aperture) return false;
+    if (a[i].delta_range.lo != b[i].delta_range.lo) return false;
+    if (a[i].delta_range.hi != b[i].delta_range.hi) return false;
+  }
+  return true;
+}
+
+TEST(GraspTest, SortedPairingEqualsAllPairsOnRandomPolygons) {
+  int total = 0;
+  int with_tunnel_or_butterfly = 0;
+  for (uint64_t seed = 1; seed <= 300; ++seed) {
+    const int n = 5 + static_cast<int>(seed % 40);
+    const Silhouette s = RandomStar(seed, n, 0.05, seed % 3 == 0 ? 0.6 : 0.3, seed % 4 == 0);
+    Grasper g = Default();
+    g.friction = seed % 5 == 0 ? 0.2 : 0.0;
+    const auto fast = FindGrasps(s, g);
+    const auto slow = FindGraspsAllPairs(s, g);
+    ASSERT_TRUE(SameGrasps(fast, slow)) << "seed " << seed << "\n"
+                                        << Describe(fast) << "--\n"
+                                        << Describe(slow);
+    total += static_cast<int>(fast.size());
+    with_tunnel_or_butterfly +=
+        Count(fast, GraspType::kTunnel) + Count(fast, GraspType::kButterfly);
+    for (const auto& grasp : fast) {
+      EXPECT_GT(grasp.aperture, 0.0);
+      EXPECT_LE(grasp.aperture, g.max_opening);
+      EXPECT_NEAR(grasp.theta_range.Mid(), grasp.theta, 1e-12);
+      EXPECT_NEAR(grasp.delta_range.Mid(), grasp.delta, 1e-12);
+    }
+  }
+  // The sample exercises every pairing, not just trapezoids.
+  EXPECT_GT(total, 300);
+  EXPECT_GT(with_tunnel_or_butterfly, 10);
+}
+
+TEST(GraspTest, FrictionWidensTheOrientationToleranceByTheCone) {
+  // Rectangle: with mu the trapezoids' theta range becomes [theta - atan mu, theta + atan mu]
+  // (parallel edges), mu = 0 gives exactly the frictionless result.
+  const auto s = Polygon({{0, 0}, {0.06, 0}, {0.06, 0.04}, {0, 0.04}});
+  Grasper g = Default();
+  const auto plain = FindGrasps(s, g);
+  g.friction = 0.0;
+  EXPECT_TRUE(SameGrasps(plain, FindGrasps(s, g)));
+  g.friction = 0.3;
+  const auto rough = FindGrasps(s, g);
+  ASSERT_EQ(rough.size(), plain.size());
+  for (size_t i = 0; i < rough.size(); ++i) {
+    EXPECT_NEAR(rough[i].theta, plain[i].theta, 1e-12);
+    EXPECT_NEAR(rough[i].theta_range.Width(), 2.0 * std::atan(0.3), 1e-8);
+    EXPECT_NEAR(rough[i].aperture, plain[i].aperture, 1e-12);
+  }
+  // Two edges 0.1 rad from antiparallel (the top rises by 0.06 tan 0.1): no trapezoid
+  // without friction, one once the two cones overlap, at the mean of the two directions.
+  const auto wedge = Polygon({{0, 0}, {0.06, 0}, {0.06, 0.04 + 0.06 * std::tan(0.1)}, {0, 0.04}});
+  g.friction = 0.0;
+  EXPECT_EQ(Count(FindGrasps(wedge, g), GraspType::kTrapezoid), 1);  // only the sides
+  g.friction = 0.049;  // 2 atan(0.049) = 0.0979 < 0.1: the cones do not meet
+  EXPECT_EQ(Count(FindGrasps(wedge, g), GraspType::kTrapezoid), 1);
+  g.friction = 0.051;  // 2 atan(0.051) = 0.1019 > 0.1: they overlap
+  const auto tilted = FindGrasps(wedge, g);
+  ASSERT_EQ(Count(tilted, GraspType::kTrapezoid), 2) << Describe(tilted);
+  for (const auto& grasp : tilted) {
+    if (std::abs(grasp.theta) < 0.2) {
+      // The top edge is 0.1 rad from antiparallel: bottom cone [-phi, phi], the top edge's
+      // [0.1 - phi, 0.1 + phi]; their overlap is centred on 0.05.
+      EXPECT_NEAR(grasp.theta, 0.05, 1e-9);
+      EXPECT_NEAR(grasp.theta_range.Width(), 2.0 * std::atan(0.051) - 0.1, 1e-8);
+    }
+  }
+}
+
+TEST(GraspTest, RejectsBadGrasper) {
+  const auto s = Polygon({{0, 0}, {0.06, 0}, {0.06, 0.04}, {0, 0.04}});
+  Grasper g = Default();
+  g.finger_length = std::nan("");
+  EXPECT_THROW(FindGrasps(s, g), InputError);
+  g = Default();
+  g.max_opening = 0.0;
+  EXPECT_THROW(FindGrasps(s, g), InputError);
+  g = Default();
+  g.friction = -0.1;
+  try {
+    FindGrasps(s, g);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("friction"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("-0.1"), std::string::npos);
+  }
 }
 
 }  // namespace

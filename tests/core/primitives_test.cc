@@ -1,0 +1,103 @@
+#include "core/primitives.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace binpick::core {
+namespace {
+
+Silhouette Polygon(std::vector<Vec2> points) {
+  Silhouette s;
+  s.contours.push_back({std::move(points), true});
+  return NormalizeSilhouette(s);
+}
+
+int Count(const std::vector<Primitive>& p, PrimitiveType t) {
+  return static_cast<int>(
+      std::count_if(p.begin(), p.end(), [t](const Primitive& x) { return x.type == t; }));
+}
+
+TEST(PrimitivesTest, LBracketHasSixEdgesFiveCornersOneNotch) {
+  const auto s = Polygon({{0, 0}, {0.08, 0}, {0.08, 0.02}, {0.02, 0.02}, {0.02, 0.08}, {0, 0.08}});
+  const auto p = SegmentPrimitives(s, Grasper{});
+  EXPECT_EQ(Count(p, PrimitiveType::kStraight), 6);
+  EXPECT_EQ(Count(p, PrimitiveType::kConvex), 5);
+  EXPECT_EQ(Count(p, PrimitiveType::kConcave), 1);
+  // Parameters of the bottom edge: l 0.08, a 0, d = M.u = 0.04, h = M.v = 0.
+  EXPECT_NEAR(p[0].l, 0.08, 1e-15);
+  EXPECT_NEAR(p[0].a, 0.0, 1e-15);
+  EXPECT_NEAR(p[0].d, 0.04, 1e-15);
+  EXPECT_NEAR(p[0].h, 0.0, 1e-15);
+  // Top of the inner horizontal edge (0.08,0.02)->(0.02,0.02): a = pi, d = -0.05, h = -0.02.
+  EXPECT_NEAR(std::abs(p[2].a), M_PI, 1e-15);
+  EXPECT_NEAR(p[2].d, -0.05, 1e-15);
+  EXPECT_NEAR(p[2].h, -0.02, 1e-15);
+}
+
+TEST(PrimitivesTest, BridgeOverARightAngleNotchInClosedForm) {
+  // Notch apex (0, 0), legs from (-0.05, -0.05) and to (0.05, -0.05). A jaw at phi = 0 of
+  // length L rests L/2 to each side of the apex: height -L/2, centre 0.
+  const auto s = Polygon({{-0.05, -0.05}, {0, 0}, {0.05, -0.05}, {0.05, 0.1}, {-0.05, 0.1}});
+  Grasper g;
+  g.finger_length = 0.03;
+  const auto set = planner::BuildPrimitives(s, g);
+  const auto it =
+      std::find_if(set.primitives.begin(), set.primitives.end(), [](const Primitive& x) {
+        return x.type == PrimitiveType::kConcave && x.vertex == x.end_vertex;
+      });
+  ASSERT_NE(it, set.primitives.end());
+  const auto& geometry = set.geometry[static_cast<size_t>(it - set.primitives.begin())];
+  const planner::Bridge b = planner::BridgeAt(geometry, 0.0, 0.03);
+  ASSERT_TRUE(b.valid);
+  EXPECT_NEAR(b.height, -0.015, 1e-15);
+  EXPECT_NEAR(b.center, 0.0, 1e-15);
+  EXPECT_NEAR((b.end2 - b.end1).norm(), 0.03, 1e-15);
+  // Tilted by 0.3 rad: law of sines in the triangle (apex, ends), apex angle pi/2: the
+  // ends lie L sin(pi/4 -+ 0.3) from the apex along the legs.
+  const planner::Bridge t = planner::BridgeAt(geometry, 0.3, 0.03);
+  ASSERT_TRUE(t.valid);
+  EXPECT_NEAR((t.end2 - t.end1).norm(), 0.03, 1e-14);
+  EXPECT_NEAR(t.end1.norm(), 0.03 * std::sin(M_PI / 4 + 0.3), 1e-14);
+  EXPECT_NEAR(t.end2.norm(), 0.03 * std::sin(M_PI / 4 - 0.3), 1e-14);
+  // Beyond the orientation window (|phi| >= pi/4 the second leg no longer leans out).
+  EXPECT_FALSE(planner::BridgeAt(geometry, 0.8, 0.03).valid);
+  // A finger longer than the legs allow: the ends fall off the 0.0707 legs.
+  EXPECT_FALSE(planner::BridgeAt(geometry, 0.0, 0.2).valid);
+}
+
+TEST(PrimitivesTest, SlotNarrowerThanTheFingerGetsABridge) {
+  // Slot 0.02 wide, 0.03 deep between two arms.
+  const auto s = Polygon({{0, 0},
+                          {0.1, 0},
+                          {0.1, 0.05},
+                          {0.06, 0.05},
+                          {0.06, 0.02},
+                          {0.04, 0.02},
+                          {0.04, 0.05},
+                          {0, 0.05}});
+  Grasper g;
+  g.finger_length = 0.03;
+  const auto p = SegmentPrimitives(s, g);
+  const auto it = std::find_if(p.begin(), p.end(), [](const Primitive& x) { return x.bridge; });
+  ASSERT_NE(it, p.end());
+  EXPECT_EQ(it->vertex, 3);
+  EXPECT_EQ(it->end_vertex, 6);
+  EXPECT_NEAR(it->l, 0.02, 1e-15);
+  g.finger_length = 0.015;  // shorter than the slot: no bridge
+  const auto q = SegmentPrimitives(s, g);
+  EXPECT_EQ(std::count_if(q.begin(), q.end(), [](const Primitive& x) { return x.bridge; }), 0);
+}
+
+TEST(PrimitivesTest, CircularIntersectionHandlesTheWrap) {
+  const Interval a{3.0, 3.3};
+  const Interval b{-3.1, -2.9};  // = [3.18, 3.38] mod 2 pi
+  const Interval c = planner::IntersectCircular(a, b);
+  EXPECT_NEAR(c.lo, -3.1 + 2 * M_PI, 1e-12);
+  EXPECT_NEAR(c.hi, 3.3, 1e-12);
+  EXPECT_TRUE(planner::IntersectCircular({0.0, 0.1}, {0.2, 0.3}).Empty());
+}
+
+}  // namespace
+}  // namespace binpick::core
