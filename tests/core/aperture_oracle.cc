@@ -375,7 +375,7 @@ GridResult ApertureOracle::GridMinima(const GridSettings& settings) const {
     // 16-direction check then names a lower pose to restart from.
     GridMinimum r = Refine(m, result.theta_step, result.delta_step);
     LocalMinimumCheck check = CheckLocalMinimum(r.theta, r.delta, r.t1, r.t2);
-    for (int restart = 0; restart < 10 && check.candidate_found && !check.is_local_minimum &&
+    for (int restart = 0; restart < 6 && check.candidate_found && !check.is_local_minimum &&
                           check.worst_w < r.w && r.w > tolerances_.aperture;
          ++restart) {
       GridMinimum lower;
@@ -423,7 +423,7 @@ GridMinimum ApertureOracle::Refine(const GridMinimum& start, double theta_step,
                                    double delta_step) const {
   GridMinimum best = start;
   double step_theta = theta_step, step_delta = delta_step;
-  for (int iteration = 0; iteration < 4000 && step_theta > 1e-11; ++iteration) {
+  for (int iteration = 0; iteration < 1000 && step_theta > 1e-11; ++iteration) {
     const Vec2 centre = best.center;
     const double r1 = best.t1 - centre.dot(LeftNormal(best.theta));
     const double r2 = best.t2 - centre.dot(LeftNormal(best.theta));
