@@ -2,12 +2,14 @@
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <thread>
 
 #include "core/errors.h"
 #include "eval/merge.h"
@@ -233,6 +235,44 @@ TEST_F(TrialRunnerTest, ResumeAfterAKillGivesTheSameSummary) {
   const RunResult again = RunTrials(resumed, FakeTrials());
   EXPECT_EQ(again.trials_run, 0);
   ExpectSameResults(Dir("whole"), killed.out_dir);
+}
+
+// The real thing: a child process running trials is killed with SIGKILL part-way
+// (possibly mid-line), then the run is resumed.
+TEST_F(TrialRunnerTest, KillNineThenResumeGivesTheSameSummary) {
+  RunTrials(Options("whole"), FakeTrials(NoSleep()));
+  const RunOptions victim = Options("victim", 2);
+  const std::string path = victim.out_dir + "/trials.jsonl";
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    FakeTrialOptions slow;  // 20 ms a trial: the kill lands mid-run
+    slow.hook = [](std::int64_t) { std::this_thread::sleep_for(std::chrono::milliseconds(20)); };
+    try {
+      RunTrials(victim, FakeTrials(slow));
+    } catch (...) {
+    }
+    ::_exit(0);
+  }
+  // Wait for a few trials' lines, then kill without warning.
+  for (int k = 0; k < 2000; ++k) {
+    std::error_code ec;
+    if (fs::exists(path, ec) && fs::file_size(path, ec) > 3000) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ::kill(child, SIGKILL);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the child finished before the kill";
+  EXPECT_FALSE(fs::exists(victim.out_dir + "/summary.json"));
+
+  RunOptions resumed = victim;
+  resumed.resume = true;
+  const RunResult rest = RunTrials(resumed, FakeTrials(NoSleep()));
+  EXPECT_GT(rest.trials_resumed, 0);
+  EXPECT_GT(rest.trials_run, 0);
+  EXPECT_EQ(rest.trials_resumed + rest.trials_run, 40);
+  ExpectSameResults(Dir("whole"), victim.out_dir);
 }
 
 TEST_F(TrialRunnerTest, ResumeRefusesADifferentRun) {
