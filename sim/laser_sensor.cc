@@ -26,12 +26,27 @@ double Uniform(std::uint64_t& state) {
   return (static_cast<double>(SplitMix64(state) >> 11) + 1.0) * 0x1.0p-53;
 }
 
-// Standard normal by Box-Muller (one value per call; the second is discarded).
-double Normal(std::uint64_t& state) {
-  const double u1 = Uniform(state);
-  const double u2 = Uniform(state);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
-}
+// Standard normals by Box-Muller, both values of each pair used.
+class NormalStream {
+ public:
+  explicit NormalStream(std::uint64_t& state) : state_(state) {}
+  double Next() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    const double r = std::sqrt(-2.0 * std::log(Uniform(state_)));
+    const double phi = 2.0 * kPi * Uniform(state_);
+    spare_ = r * std::sin(phi);
+    has_spare_ = true;
+    return r * std::cos(phi);
+  }
+
+ private:
+  std::uint64_t& state_;
+  double spare_ = 0.0;
+  bool has_spare_ = false;
+};
 
 // Two unit vectors completing the unit vector d to an orthonormal frame.
 void Basis(const core::Vec3& d, core::Vec3& e1, core::Vec3& e2) {
@@ -211,10 +226,14 @@ LaserMeasurement LaserSensor::MeasureDetailed(const core::Vec2& target_W) {
   Basis(d, e1, e2);
   const double radius = 0.5 * def_.spot_diameter;
   scene_.Candidates(origin, d, radius, def_.max_range, candidates_);
-  const RayHit centre = scene_.CastAmong(candidates_, origin, d, def_.max_range);
-  if (centre.Hit()) {
-    out.truth_W = origin + centre.distance * d;
-    out.truth_geom = centre.geom;
+  // The central ray is the ground truth (the pattern's first ray when it is central).
+  const bool central_first = spot_pattern_[0].squaredNorm() == 0.0;
+  if (!central_first) {
+    const RayHit centre = scene_.CastAmong(candidates_, origin, d, def_.max_range);
+    if (centre.Hit()) {
+      out.truth_W = origin + centre.distance * d;
+      out.truth_geom = centre.geom;
+    }
   }
   spots_.clear();
   const double weight = 1.0 / static_cast<double>(spot_pattern_.size());
@@ -222,6 +241,10 @@ LaserMeasurement LaserSensor::MeasureDetailed(const core::Vec2& target_W) {
   for (const Eigen::Vector2d& q : spot_pattern_) {
     const core::Vec3 o = origin + radius * (q.x() * e1 + q.y() * e2);
     const RayHit hit = scene_.CastAmong(candidates_, o, d, def_.max_range);
+    if (central_first && &q == &spot_pattern_[0] && hit.Hit()) {
+      out.truth_W = o + hit.distance * d;
+      out.truth_geom = hit.geom;
+    }
     if (!hit.Hit()) continue;
     offsets[spots_.size()] = radius * q;
     spots_.push_back({o + hit.distance * d, hit.geom, weight});
@@ -271,7 +294,7 @@ LaserMeasurement LaserSensor::MeasureDetailed(const core::Vec2& target_W) {
   const core::Vec3 ref = spots_[0].hit;
   double spread = 0.0;
   for (size_t k = 0; k < n_spots; ++k) spread = std::max(spread, (spots_[k].hit - ref).norm());
-  std::vector<int>& occluders = candidates_;  // the beam's candidates are no longer needed
+  RayCandidates& occluders = candidates_;  // the beam's candidates are no longer needed
   int cameras_seeing = 0;
   for (size_t c = 0; c < cams_.size(); ++c) {
     CameraReading& reading = out.cameras[c];
@@ -352,7 +375,9 @@ void LaserSensor::ImageOnCamera(int c, std::uint64_t& rng, CameraReading& readin
     lo = std::min(lo, s);
     hi = std::max(hi, s);
   }
-  const double margin = 2.0 + 4.0 * blur + cam.focal_diodes * def_.spot_diameter;
+  // One diode beyond the image (readout noise alone exceeds the threshold of 5 sigma with
+  // probability 3e-7 per diode: diodes outside the window are taken as dark).
+  const double margin = 1.0 + 4.0 * blur + cam.focal_diodes * def_.spot_diameter;
   const int first = std::max(0, static_cast<int>(std::floor(lo - margin)));
   const int last = std::min(cam.diodes - 1, static_cast<int>(std::ceil(hi + margin)));
   if (last < first) return;
@@ -396,11 +421,11 @@ void LaserSensor::ImageOnCamera(int c, std::uint64_t& rng, CameraReading& readin
                                ? def_.diode_threshold_sigmas * def_.readout_noise_electrons
                                : 0.0;
   double sum = 0.0, moment = 0.0;
+  NormalStream normal(rng);
   for (size_t i = 0; i < diode_charge_.size(); ++i) {
     double q = diode_charge_[i];
-    if (def_.noise) {
-      q += std::sqrt(q) * Normal(rng) + def_.readout_noise_electrons * Normal(rng);
-    }
+    if (def_.noise)
+      q += std::sqrt(q) * normal.Next() + def_.readout_noise_electrons * normal.Next();
     q = std::clamp(q, 0.0, def_.full_well_electrons);
     if (q <= threshold) continue;
     sum += q;

@@ -186,7 +186,7 @@ class LaserSensor : public core::RangeSensor {
   bool recording_ = false;
   std::vector<RecordedPoint> recorded_;
   // Scratch reused across measurements.
-  std::vector<int> candidates_;
+  RayCandidates candidates_;
   std::vector<SubSpot> spots_;
   std::vector<std::array<bool, kMaxCameras>> visible_;
   std::vector<core::Vec3> normals_;

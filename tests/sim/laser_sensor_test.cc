@@ -304,13 +304,17 @@ TEST(LaserSensor, DeterministicFromTheSeed) {
     const LaserMeasurement ma = a.MeasureDetailed(t), mb = b.MeasureDetailed(t),
                            mc = c.MeasureDetailed(t);
     ASSERT_EQ(ma.status, mb.status);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(ma.cameras[k].signal, mb.cameras[k].signal);
+      if (ma.cameras[k].signal != mc.cameras[k].signal) ++differ;
+    }
     if (ma.status == LaserStatus::kOk) {
       EXPECT_EQ(ma.p_WS, mb.p_WS);
-      if (mc.status == LaserStatus::kOk && ma.p_WS != mc.p_WS) ++differ;
     }
   }
-  // Photon noise moves the centroid across a 1/8-diode rounding boundary now and then.
-  EXPECT_GT(differ, 0);
+  // Another seed, other photon noise (it rarely moves a reading across a 1/8-diode
+  // rounding boundary, so the points themselves mostly agree).
+  EXPECT_GT(differ, 300);
 }
 
 TEST(LaserSensor, TimingCountsPointsAndGalvanometerSlew) {
