@@ -138,7 +138,7 @@ class StopOnSignals {
 };
 
 /// --set PATH=V1,V2,...: a scenario value and the values to give it. PATH is dotted
-/// keys with optional [i] indices, e.g. `sensor.noise_mm` or `workpieces[0].count`;
+/// keys with optional [i] indices, e.g. `sensor.diodes` or `workpieces[0].count`;
 /// each value is parsed as JSON when it is valid JSON (numbers, true, [1,2], {"a":1})
 /// and taken as a string otherwise. Values are split at commas outside brackets,
 /// braces and quotes.
