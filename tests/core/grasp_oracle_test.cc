@@ -147,6 +147,7 @@ struct Figures {
   // property 2
   int strict_minima = 0;
   int strict_covered = 0;
+  int strict_exact = 0;  // covered by the refined minimum itself (1e-6), not only the grid
   std::map<std::string, int> uncovered_types;  // uncovered strict minima, by contacts
   std::map<std::string, int> outside_types;    // strict minima outside the four types
   int flat_from_grid = 0;                      // grid minima refined onto a flat valley
@@ -296,27 +297,30 @@ void CheckPolygon(PolygonFamily family, uint64_t seed, Figures* f) {
   for (size_t i = 0; i < grid.strict_minima.size(); ++i) {
     const GridMinimum& m = grid.strict_minima[i];
     const GridMinimum& r = grid.refined[i];
+    // A finger on a vertex alone (V), or on a vertex with one jaw end on an edge (V+end,
+    // which the planner counts as a V contact), opposite a bridged notch (C) or another
+    // such contact is not one of the paper's four configurations (planner-notes): counted
+    // apart, whether or not some grasp happens to lie near.
+    bool outside = false;
+    const std::string pair = ContactPair(oracle, r, &outside);
+    if (outside) {
+      ++f->outside_types[pair];
+      continue;
+    }
     // The refined minimum is exact: inside a grasp's region to 1e-6; or, when it lies
     // within the grid tolerance of its grid point, that grid point inside the region
     // widened by the grid tolerance.
     const bool near = AngleToRange(r.theta, {m.theta, m.theta}) <= tol.theta &&
                       (r.center - m.center).norm() <= tol.position;
-    const bool covered = std::any_of(grasps.begin(), grasps.end(), [&](const Grasp& g) {
-      return Covers(g, r, kExactTolerance) || (near && Covers(g, m, tol));
-    });
+    const bool exact = std::any_of(grasps.begin(), grasps.end(),
+                                   [&](const Grasp& g) { return Covers(g, r, kExactTolerance); });
+    const bool covered = exact || std::any_of(grasps.begin(), grasps.end(), [&](const Grasp& g) {
+                           return near && Covers(g, m, tol);
+                         });
     if (covered) {
       ++f->strict_minima;
       ++f->strict_covered;
-      continue;
-    }
-    // Not covered: name the contacts at the refined minimum. A finger on a vertex alone
-    // (V), or on a vertex and with one jaw end on an edge (V+end, which the planner counts
-    // as a V contact), opposite a bridged notch (C) or another such contact is not one of
-    // the paper's four configurations (planner-notes): counted apart, not as failures.
-    bool outside = false;
-    const std::string pair = ContactPair(oracle, r, &outside);
-    if (outside) {
-      ++f->outside_types[pair];
+      if (exact) ++f->strict_exact;
       continue;
     }
     ++f->strict_minima;
@@ -433,13 +437,14 @@ void RunFamily(PolygonFamily family) {
   int outside = 0;
   for (const auto& entry : f.outside_types) outside += entry.second;
   std::printf(
-      "[%s] property 2: %d/%d strict minima covered; uncovered by contacts:%s; not counted: "
+      "[%s] property 2: %d/%d strict minima covered (%d of them to 1e-6 at the refined "
+      "minimum); uncovered by contacts:%s; not counted: "
       "%d outside the four types (%s), %d grid minima refined onto a flat valley, %d not "
       "confirmed by refinement, %d at the edge of the domain; refinement not converged: %d "
       "outside the types, %d near a grasp, %d with no grasp near\n",
-      name, f.strict_covered, f.strict_minima, list(f.uncovered_types).c_str(), outside,
-      list(f.outside_types).c_str() + 1, f.flat_from_grid, f.unconfirmed_minima, f.boundary_minima,
-      f.unresolved_outside, f.unresolved_covered, f.unresolved_uncovered);
+      name, f.strict_covered, f.strict_minima, f.strict_exact, list(f.uncovered_types).c_str(),
+      outside, list(f.outside_types).c_str() + 1, f.flat_from_grid, f.unconfirmed_minima,
+      f.boundary_minima, f.unresolved_outside, f.unresolved_covered, f.unresolved_uncovered);
   std::printf(
       "[%s] property 2b: %d/%d flat-valley minima at edge directions match a grasp "
       "(%d inside its delta range, %d beside it with partial contact)\n",
