@@ -27,13 +27,13 @@ const char* PileStatusName(PileStatus status);
 
 /// The truth about one part of a settled pile.
 struct PartTruth {
-  int part = 0;          ///< index into Scene::parts().
-  int workpiece = 0;     ///< index into Scene::workpieces().
-  std::string model;     ///< Workpiece::name.
-  core::Vec3 p_WP = core::Vec3::Zero();                        ///< part frame origin.
-  Eigen::Quaterniond q_WP = Eigen::Quaterniond::Identity();    ///< part frame orientation.
-  double top_z = 0.0;    ///< highest point of the part, m.
-  bool in_bin = true;    ///< inside the bin's inner walls and above the ground.
+  int part = 0;                                              ///< index into Scene::parts().
+  int workpiece = 0;                                         ///< index into Scene::workpieces().
+  std::string model;                                         ///< Workpiece::name.
+  core::Vec3 p_WP = core::Vec3::Zero();                      ///< part frame origin.
+  Eigen::Quaterniond q_WP = Eigen::Quaterniond::Identity();  ///< part frame orientation.
+  double top_z = 0.0;                                        ///< highest point of the part, m.
+  bool in_bin = true;  ///< inside the bin's inner walls and above the ground.
 };
 
 /// Ground truth of a pile.
@@ -46,15 +46,17 @@ struct GroundTruth {
 
 struct PileResult {
   PileStatus status = PileStatus::kNotSettled;
-  std::string detail;          ///< why, for any status but kSettled; "" otherwise.
-  std::uint64_t seed = 0;      ///< the master seed given.
+  std::string detail;      ///< why, for any status but kSettled; "" otherwise.
+  std::uint64_t seed = 0;  ///< the master seed given.
   int trial_index = 0;
-  std::uint64_t pile_seed = 0; ///< PileSeed(seed, trial_index): the drop's own stream.
-  DataPtr data;                ///< the final state (valid for every status); belongs to the
-                               ///< Scene's model, which must outlive it.
-  GroundTruth truth;           ///< from `data`.
-  double sim_time = 0.0;       ///< simulated seconds until settled or stopped.
-  int steps = 0;               ///< mj_step calls.
+  std::uint64_t pile_seed = 0;  ///< PileSeed(seed, trial_index): the drop's own stream.
+  DataPtr data;                 ///< the final state (valid for every status); belongs to the
+                                ///< Scene's model, which must outlive it.
+  GroundTruth truth;            ///< from `data`; empty when status is kExploded.
+  double sim_time = 0.0;        ///< simulated seconds until settled or stopped.
+  int steps = 0;                ///< mj_step calls.
+  int max_contacts = 0;         ///< most contacts in one step (buffer: model().nconmax).
+  int max_constraints = 0;      ///< most constraint rows in one step (model().njmax).
 };
 
 /// The drop's random stream seed for trial `trial_index` of a run with master `seed`

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "core/breakpoint_follower.h"
+#include "sim/gripper_def.h"
 #include "sim/sensor_def.h"
 
 namespace binpick::sim {
@@ -23,27 +25,34 @@ namespace binpick::sim {
 /// `bin`: an open box standing on the ground.
 struct BinDef {
   std::array<double, 2> inner_size = {0.75, 0.75};  ///< inner x and y extent, m.
-  double height = 0.75;          ///< inner wall height above the floor, m.
-  double wall_thickness = 0.02;  ///< walls and floor, m.
-  double friction = 0.4;         ///< sliding friction of the bin's surfaces.
+  double height = 0.75;                             ///< inner wall height above the floor, m.
+  double wall_thickness = 0.02;                     ///< walls and floor, m.
+  double friction = 0.4;                            ///< sliding friction of the bin's surfaces.
 };
 
 /// `workpieces[i]`: `count` copies of one part.
 struct WorkpieceDef {
-  std::string model;         ///< built-in model name (models/<model>.obj); or empty.
-  std::string mesh;          ///< mesh file path, absolute after loading (relative paths
-                             ///< are resolved against the scenario's folder); or empty.
-  double unit_scale = 1.0;   ///< mesh units -> metres (0.001 for a file in mm).
-  int count = 1;             ///< copies, >= 0.
-  double density = 7850.0;   ///< kg/m^3 (steel).
-  double friction = 0.4;     ///< sliding friction; MuJoCo uses the larger of two geoms'.
+  std::string model;        ///< built-in model name (models/<model>.obj); or empty.
+  std::string mesh;         ///< mesh file path, absolute after loading (relative paths
+                            ///< are resolved against the scenario's folder); or empty.
+  double unit_scale = 1.0;  ///< mesh units -> metres (0.001 for a file in mm).
+  int count = 1;            ///< copies, >= 0.
+  double density = 7850.0;  ///< kg/m^3 (steel).
+  double friction = 0.4;    ///< sliding friction; MuJoCo uses the larger of two geoms'.
 };
 
-/// `drop.settle`: when a pile counts as settled.
+/// `drop.settle`: when a pile counts as settled. Still means: for still_time, no point of
+/// any part moved farther than velocity_threshold * still_time from where it was at the
+/// start of that window (a mean speed, robust to contact jitter).
 struct SettleDef {
-  double velocity_threshold = 0.01;  ///< every point of every part slower than this, m/s.
-  double still_time = 0.2;           ///< ... for this long, s.
+  double velocity_threshold = 0.01;  ///< m/s, mean speed of every point of every part.
+  double still_time = 0.2;           ///< s, length of the still window.
   double timeout = 5.0;              ///< simulated time limit, s; then status not_settled.
+  /// Creep damping, 1/s: a part whose point speed is below 10 x velocity_threshold is
+  /// slowed by a force -rate * M * qvel (mass-weighted, per dof), so parts that would
+  /// roll or wobble for seconds on frictional contacts come to rest; falls and impacts
+  /// are unaffected. 0 disables it. Only used while a pile settles.
+  double creep_damping = 5.0;
 };
 
 /// `drop`: parts start at seeded random poses without overlap and fall together.
@@ -52,7 +61,7 @@ struct DropDef {
                                                ///< of each part above the floor, m.
   std::array<double, 2> region = {0.6, 0.6};   ///< x, y extent of the area the parts'
                                                ///< centres start in, centred on the axis.
-  double max_speed = 0.0;  ///< initial speed, uniform in [0, max_speed] (m/s).
+  double max_speed = 0.0;                      ///< initial speed, uniform in [0, max_speed] (m/s).
   SettleDef settle;
 };
 
@@ -60,22 +69,22 @@ struct DropDef {
 struct PhysicsDef {
   double timestep = 0.004;
   std::string integrator = "Euler";  ///< "Euler", "RK4" or "implicit".
-  std::string solver = "PGS";        ///< "PGS", "CG" or "Newton".
+  std::string solver = "Newton";     ///< "PGS", "CG" or "Newton".
   int iterations = 20;
   double tolerance = 1e-8;
-  std::string cone = "pyramidal";    ///< "pyramidal" or "elliptic".
+  std::string cone = "pyramidal";  ///< "pyramidal" or "elliptic".
   double impratio = 1.0;
-  int condim = 3;                    ///< 1, 3, 4 or 6 (parts and bin).
+  int condim = 3;  ///< 1, 3, 4 or 6 (parts and bin).
   int noslip_iterations = 0;
-  int nconmax = 0;   ///< contact buffer; 0 = sized from the parts (see scene.h).
-  int njmax = 0;     ///< constraint rows; 0 = sized from the parts.
-  int nstack = 0;    ///< arena, mjtNums; 0 = sized from the parts.
+  int nconmax = 0;  ///< contact buffer; 0 = sized from the parts (see scene.h).
+  int njmax = 0;    ///< constraint rows; 0 = sized from the parts.
+  int nstack = 0;   ///< arena, mjtNums; 0 = sized from the parts.
 };
 
-/// `planner`: grasp ranking. (`planner.silhouette` is added once the break-point
-/// follower's parameters exist.)
+/// `planner`: grasp ranking and the silhouette search.
 struct PlannerDef {
-  std::string criterion = "paper";  ///< ranking criterion name.
+  std::string criterion = "paper";    ///< ranking criterion name.
+  core::BreakpointParams silhouette;  ///< `planner.silhouette`: same field names.
 };
 
 /// `trials`: Monte-Carlo runs.
@@ -93,9 +102,9 @@ struct Scenario {
   DropDef drop;
   PhysicsDef physics;
   SensorDef sensor;
+  GripperDef gripper;
   PlannerDef planner;
   TrialsDef trials;
-  nlohmann::json gripper_json = nlohmann::json::object();  ///< until GripperDef exists.
   /// Total part count.
   int PartCount() const;
 };
@@ -107,6 +116,9 @@ Scenario LoadScenario(const std::string& path);
 /// Parses an already-read JSON document; `file` names it in messages and is the base
 /// for relative mesh paths (its folder). Same validation as LoadScenario.
 Scenario ParseScenario(const nlohmann::json& j, const std::string& file);
+
+/// Every field as JSON (what a run records; ParseScenario(ScenarioToJson(s)) == s).
+nlohmann::json ScenarioToJson(const Scenario& scenario);
 
 /// scenarios/paper.json, found with FindDataDir("scenarios") (see workpiece.h).
 std::string DefaultScenarioPath();

@@ -4,9 +4,12 @@
 //
 // Conventions: world z up, bin inner floor at z = 0, bin axis x = y = 0. Geom groups:
 // parts kPartGeomGroup, bin and ground kBinGeomGroup; later stages (gripper, table) add
-// theirs through SceneExtras. The ground is a plane at z = -wall_thickness.
+// theirs through SceneExtras. The bin's floor is the ground: a plane at z = 0 (a plane,
+// not a box, because MuJoCo gives mesh-plane pairs several contacts but mesh-box pairs
+// one). The four walls are boxes standing on it outside the inner rectangle.
 // Body names: parts "part<i>" (i = 0..n-1, in scenario order), their geoms
-// "part<i>_g<k>"; bin geoms "bin_floor", "bin_wall_xneg", ... "ground".
+// "part<i>_g<k>", free joints "part<i>_joint"; bin geoms "ground", "bin_wall_xneg",
+// "bin_wall_xpos", "bin_wall_yneg", "bin_wall_ypos".
 #pragma once
 
 #include <string>
@@ -37,13 +40,15 @@ struct SceneExtras {
 
 /// One part in the scene.
 struct ScenePart {
-  int workpiece = 0;   ///< index into Scene::workpieces() (= scenario.workpieces index).
-  int body_id = -1;    ///< MuJoCo body id.
-  int qpos_adr = -1;   ///< first of its 7 free-joint qpos (x y z qw qx qy qz).
-  int dof_adr = -1;    ///< first of its 6 dofs (linear, then angular in body frame).
-  int first_geom = -1; ///< its geoms are first_geom .. first_geom + geom_count - 1.
+  int workpiece = 0;    ///< index into Scene::workpieces() (= scenario.workpieces index).
+  int body_id = -1;     ///< MuJoCo body id.
+  int qpos_adr = -1;    ///< first of its 7 free-joint qpos (x y z qw qx qy qz).
+  int dof_adr = -1;     ///< first of its 6 dofs (linear, then angular in body frame).
+  int first_geom = -1;  ///< its geoms are first_geom .. first_geom + geom_count - 1.
   int geom_count = 0;
 };
+
+struct MjcfExport;
 
 class Scene {
  public:
@@ -76,7 +81,10 @@ class Scene {
 
  private:
   Scene() = default;
+  friend MjcfExport ExportMjcf(const Scene& scene, const mjData& data, const std::string& mesh_dir);
   Scenario scenario_;
+  SceneExtras extras_;
+  std::vector<int> part_workpiece_;
   std::vector<Workpiece> workpieces_;
   std::vector<ScenePart> parts_;
   std::string mjcf_;

@@ -25,8 +25,8 @@ struct ConvexPiece {
   /// True when the piece is exactly a rectangular box (8 vertices); it is then collided
   /// as a MuJoCo box primitive (more contacts, faster) with these parameters.
   bool is_box = false;
-  core::Vec3 box_center = core::Vec3::Zero();       ///< in P.
-  core::Vec3 box_half_size = core::Vec3::Zero();    ///< half extents along the box axes.
+  core::Vec3 box_center = core::Vec3::Zero();     ///< in P.
+  core::Vec3 box_half_size = core::Vec3::Zero();  ///< half extents along the box axes.
   Eigen::Quaterniond box_orientation = Eigen::Quaterniond::Identity();  ///< box axes in P.
 };
 
@@ -35,12 +35,12 @@ struct Workpiece {
   std::string name;
   std::string source_file;  ///< the mesh file it was loaded from.
   std::vector<ConvexPiece> pieces;
-  double volume = 0.0;                           ///< m^3, sum over pieces.
-  core::Vec3 centroid = core::Vec3::Zero();      ///< volume centroid in P.
-  double bounding_radius = 0.0;                  ///< max |v - centroid| over vertices, m.
-  core::Vec3 aabb_min = core::Vec3::Zero();      ///< bounding box in P.
+  double volume = 0.0;                       ///< m^3, sum over pieces.
+  core::Vec3 centroid = core::Vec3::Zero();  ///< volume centroid in P.
+  double bounding_radius = 0.0;              ///< max |v - centroid| over vertices, m.
+  core::Vec3 aabb_min = core::Vec3::Zero();  ///< bounding box in P.
   core::Vec3 aabb_max = core::Vec3::Zero();
-  std::vector<std::string> warnings;             ///< e.g. a non-convex mesh used as hull.
+  std::vector<std::string> warnings;  ///< e.g. a non-convex mesh used as hull.
 };
 
 /// Loads a part from any file assimp reads (OBJ, STL, PLY, glTF, ...). Each mesh in the

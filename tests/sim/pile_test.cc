@@ -1,0 +1,118 @@
+#include "sim/pile.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <thread>
+
+#include "sim/scenario.h"
+
+namespace binpick::sim {
+namespace {
+
+const std::string kSource = BINPICK_SOURCE_DIR;
+
+const Scene& PaperScene() {
+  static const Scene scene = Scene::Build(LoadScenario(kSource + "/scenarios/paper.json"));
+  return scene;
+}
+
+bool SameQpos(const mjModel& m, const mjData& a, const mjData& b) {
+  return std::memcmp(a.qpos, b.qpos, sizeof(mjtNum) * m.nq) == 0;
+}
+
+TEST(PileTest, PaperPileSettlesInsideTheBinWithTruth) {
+  const Scene& scene = PaperScene();
+  const PileResult pile = GeneratePile(scene, 1, 0);
+  ASSERT_EQ(pile.status, PileStatus::kSettled) << pile.detail;
+  EXPECT_TRUE(pile.detail.empty());
+  EXPECT_LT(pile.sim_time, scene.scenario().drop.settle.timeout);
+  EXPECT_LE(pile.max_contacts, scene.model().nconmax / 2);
+  EXPECT_LE(pile.max_constraints, scene.model().njmax / 2 + 1);
+  ASSERT_EQ(pile.truth.parts.size(), scene.parts().size());
+  const double hx = 0.5 * scene.scenario().bin.inner_size[0];
+  double highest = -1.0;
+  for (const PartTruth& t : pile.truth.parts) {
+    EXPECT_TRUE(t.in_bin);
+    EXPECT_LT(std::abs(t.p_WP.x()), hx + 0.2);
+    EXPECT_GT(t.top_z, 0.0);
+    EXPECT_LT(t.top_z, 0.5);  // a settled single layer-ish pile, far below the drop height
+    highest = std::max(highest, t.top_z);
+  }
+  ASSERT_GE(pile.truth.topmost, 0);
+  EXPECT_DOUBLE_EQ(pile.truth.parts[pile.truth.topmost].top_z, highest);
+  EXPECT_FALSE(pile.truth.topmost_outline.contours.empty());
+  // Nothing applied survives the settling.
+  for (int k = 0; k < scene.model().nv; ++k) EXPECT_EQ(pile.data->qfrc_applied[k], 0.0);
+}
+
+TEST(PileTest, SameSeedGivesBitwiseIdenticalPile) {
+  const Scene& scene = PaperScene();
+  const PileResult a = GeneratePile(scene, 7, 3);
+  const PileResult b = GeneratePile(scene, 7, 3);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_TRUE(SameQpos(scene.model(), *a.data, *b.data));
+  const PileResult c = GeneratePile(scene, 7, 4);
+  EXPECT_FALSE(SameQpos(scene.model(), *a.data, *c.data));
+  EXPECT_NE(PileSeed(7, 3), PileSeed(7, 4));
+  EXPECT_NE(PileSeed(7, 3), PileSeed(8, 3));
+}
+
+TEST(PileTest, OneSceneSharedByTwoThreadsGivesTheSamePiles) {
+  const Scene& scene = PaperScene();
+  PileResult in_thread[2];
+  std::thread t0([&] { in_thread[0] = GeneratePile(scene, 11, 0); });
+  std::thread t1([&] { in_thread[1] = GeneratePile(scene, 11, 1); });
+  t0.join();
+  t1.join();
+  const PileResult alone = GeneratePile(scene, 11, 1);
+  EXPECT_TRUE(SameQpos(scene.model(), *in_thread[1].data, *alone.data));
+}
+
+TEST(PileTest, FortyPartsSettleWithoutBufferOverflow) {
+  const Scene scene = Scene::Build(LoadScenario(kSource + "/scenarios/crowded_40.json"));
+  ASSERT_EQ(scene.parts().size(), 40u);
+  const PileResult pile = GeneratePile(scene, 1, 0);
+  EXPECT_EQ(pile.status, PileStatus::kSettled) << pile.detail;
+  EXPECT_LT(pile.max_contacts, scene.model().nconmax);
+  EXPECT_LT(pile.max_constraints, scene.model().njmax);
+}
+
+TEST(PileTest, TooSmallContactBufferIsReportedNotHidden) {
+  Scenario sc = LoadScenario(kSource + "/scenarios/paper.json");
+  sc.physics.nconmax = 20;
+  const Scene scene = Scene::Build(sc);
+  const PileResult pile = GeneratePile(scene, 1, 0);
+  EXPECT_EQ(pile.status, PileStatus::kExploded);
+  EXPECT_NE(pile.detail.find("nconmax"), std::string::npos) << pile.detail;
+}
+
+TEST(PileTest, PartsThrownOutOfALowBinAreLost) {
+  Scenario sc = ParseScenario({{"bin", {{"height", 0.02}}},
+                               {"workpieces", {{{"model", "dowel_pin"}, {"count", 3}}}},
+                               {"drop", {{"height", {0.3, 0.4}}, {"max_speed", 4.0}}}},
+                              "lost.json");
+  const Scene scene = Scene::Build(sc);
+  const PileResult pile = GeneratePile(scene, 3, 0);
+  EXPECT_EQ(pile.status, PileStatus::kLostParts)
+      << PileStatusName(pile.status) << ": " << pile.detail;
+  EXPECT_NE(pile.detail.find("dowel_pin"), std::string::npos);
+}
+
+TEST(PileTest, ATimeoutIsReportedAsNotSettled) {
+  Scenario sc = LoadScenario(kSource + "/scenarios/single_part.json");
+  sc.drop.settle.timeout = 0.05;  // still falling
+  const PileResult pile = GeneratePile(Scene::Build(sc), 1, 0);
+  EXPECT_EQ(pile.status, PileStatus::kNotSettled);
+  EXPECT_NE(pile.detail.find("timeout"), std::string::npos);
+}
+
+TEST(PileTest, StatusNames) {
+  EXPECT_STREQ(PileStatusName(PileStatus::kSettled), "settled");
+  EXPECT_STREQ(PileStatusName(PileStatus::kNotSettled), "not_settled");
+  EXPECT_STREQ(PileStatusName(PileStatus::kExploded), "exploded");
+  EXPECT_STREQ(PileStatusName(PileStatus::kLostParts), "lost_parts");
+}
+
+}  // namespace
+}  // namespace binpick::sim
