@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/errors.h"
+#include "sim/pick_outcome.h"
 
 namespace binpick::eval {
 namespace {
@@ -116,6 +117,10 @@ TEST(TrialRecordTest, KnownOutcomesAreTheIssueSixListThenError) {
   EXPECT_EQ(names.front(), "success");
   EXPECT_EQ(names[9], "physics_failure");
   EXPECT_EQ(names.back(), kErrorOutcome);
+  // The same names, in the same order, as the pick's own outcome enum.
+  for (size_t k = 0; k < sim::kAllPickOutcomes.size(); ++k) {
+    EXPECT_EQ(names[k], sim::PickOutcomeName(sim::kAllPickOutcomes[k])) << k;
+  }
 }
 
 }  // namespace
