@@ -365,8 +365,8 @@ void CheckPolygon(PolygonFamily family, uint64_t seed, Figures* f) {
 // each edge (finger 1 flush on it) sample delta along the edge; every sample that is a local
 // minimum with finger 1 on that edge must be represented by a grasp with the same
 // orientation, contact lines and aperture (exactly, to 1e-9): inside its delta range, or
-// beside it where a jaw only partly covers an edge (the planner's ranges require full
-// contact: counted separately).
+// beside it (the same grasp line, outside the range: a range narrower than the valley, e.g.
+// another collision-free piece of it; counted separately, 0 with the planner at d844f21).
 void CheckValleys(const Silhouette& input, const ApertureOracle& oracle,
                   const std::vector<Grasp>& grasps, const std::string& where, Figures* f) {
   constexpr int kSamples = 12;
