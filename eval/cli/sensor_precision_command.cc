@@ -1,0 +1,143 @@
+// `binpick sensor-precision [--scenario F]`: the laser sensor measured on flat targets
+// across the bin; prints JSON with sigma_z_mm, sigma_xy_mm and the points used, next to
+// the analytic expectation from the geometry and the diode model, and the paper's figures.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/errors.h"
+#include "eval/cli/command_registry.h"
+#include "eval/output_file.h"
+#include "eval/ply_writer.h"
+#include "sim/json_checks.h"
+#include "sim/sensor_def.h"
+#include "sim/sensor_flat_targets.h"
+
+namespace binpick::eval::cli {
+namespace {
+
+struct Options {
+  std::string scenario;
+  std::uint64_t seed = 1;
+  int grid = 15;
+  std::string ply;
+  std::string ply_format = "binary";
+};
+
+// The scenario's `sensor` and `bin` sections (the other sections are not needed here and
+// are not checked by this command). `bin` keys as in sim/scenario.h.
+void ReadScenario(const std::string& path, sim::SensorDef& sensor,
+                  sim::FlatTargetOptions& targets) {
+  const nlohmann::json j = sim::ParseJsonOrThrow(ReadFileOrThrow(path), path);
+  if (!j.is_object()) sim::ThrowJsonError(path, "", "expected an object", j);
+  if (j.contains("sensor")) sensor = sim::ParseSensorDef(j["sensor"], path, "sensor");
+  if (!j.contains("bin")) return;
+  const nlohmann::json& bin = j["bin"];
+  sim::RequireObjectWithKeys(bin, {"inner_size", "height", "wall_thickness", "friction"}, path,
+                             "bin");
+  auto positive = [&](const nlohmann::json& v, const std::string& where) {
+    const double x = sim::RequireFiniteNumber(v, path, where);
+    if (x <= 0.0 || x > 10.0) sim::ThrowJsonError(path, where, "expected a length in (0, 10] m", v);
+    return x;
+  };
+  if (bin.contains("inner_size")) {
+    const nlohmann::json& size = bin["inner_size"];
+    if (!size.is_array() || size.size() != 2) {
+      sim::ThrowJsonError(path, "bin.inner_size", "expected [x, y]", size);
+    }
+    targets.inner_x = positive(size[0], "bin.inner_size[0]");
+    targets.inner_y = positive(size[1], "bin.inner_size[1]");
+  }
+  if (bin.contains("height")) targets.wall_height = positive(bin["height"], "bin.height");
+  if (bin.contains("wall_thickness")) {
+    targets.wall_thickness = positive(bin["wall_thickness"], "bin.wall_thickness");
+  }
+  targets.heights = {0.0, 0.5 * targets.wall_height, targets.wall_height};
+}
+
+double Mm(double metres) { return std::round(metres * 1e6) / 1e3; }  // to mm, 1 um steps
+
+nlohmann::json LevelJson(const sim::FlatTargetLevel& l, bool with_height) {
+  nlohmann::json j;
+  if (with_height) j["height_m"] = l.height;
+  j["requests"] = l.requests;
+  j["returns"] = l.returns;
+  j["points"] = l.points;
+  j["sigma_z_mm"] = Mm(l.sigma_z);
+  j["sigma_xy_mm"] = Mm(l.sigma_xy);
+  j["mean_z_error_mm"] = Mm(l.mean_z_error);
+  j["max_abs_z_error_mm"] = Mm(l.max_abs_z_error);
+  j["expected"] = {{"sigma_z_mm", Mm(l.expected_sigma_z)},
+                   {"sigma_xy_mm", Mm(l.expected_sigma_xy)},
+                   {"centroid_error_diodes", std::round(l.mean_centroid_error_diodes * 1e4) / 1e4},
+                   {"quantisation_only_sigma_z_mm", Mm(l.quantisation_sigma_z)},
+                   {"quantisation_only_sigma_xy_mm", Mm(l.quantisation_sigma_xy)}};
+  return j;
+}
+
+void Run(const Options& o) {
+  sim::SensorDef sensor;
+  sim::FlatTargetOptions targets;
+  if (!o.scenario.empty()) ReadScenario(o.scenario, sensor, targets);
+  if (o.grid < 1 || o.grid > 1000) {
+    throw core::InputError("--grid: expected an integer in [1, 1000], got " +
+                           std::to_string(o.grid));
+  }
+  const PlyFormat ply_format = ParsePlyFormat(o.ply_format);
+  targets.grid = o.grid;
+  targets.seed = o.seed;
+  targets.record_points = !o.ply.empty();
+  const sim::FlatTargetResult result = sim::MeasureFlatTargets(sensor, targets);
+
+  nlohmann::json out = LevelJson(result.overall, false);
+  out["scenario"] = o.scenario.empty() ? "(paper defaults)" : o.scenario;
+  out["seed"] = o.seed;
+  out["grid"] = o.grid;
+  out["paper"] = {{"sigma_z_mm", 0.7}, {"sigma_xy_mm", 0.3}};
+  out["by_height"] = nlohmann::json::array();
+  for (const sim::FlatTargetLevel& l : result.levels)
+    out["by_height"].push_back(LevelJson(l, true));
+  out["sensor_time_s"] = result.stats.sensor_time;
+  out["no_return"] = {
+      {"out_of_field", result.stats.by_status[static_cast<size_t>(sim::LaserStatus::kOutOfField)]},
+      {"no_hit", result.stats.by_status[static_cast<size_t>(sim::LaserStatus::kNoHit)]},
+      {"too_few_cameras",
+       result.stats.by_status[static_cast<size_t>(sim::LaserStatus::kTooFewCameras)]},
+      {"weak_signal", result.stats.by_status[static_cast<size_t>(sim::LaserStatus::kWeakSignal)]},
+      {"ill_conditioned",
+       result.stats.by_status[static_cast<size_t>(sim::LaserStatus::kIllConditioned)]}};
+  out["sensor"] = sim::SensorDefToJson(sensor);
+
+  if (!o.ply.empty()) {
+    std::vector<PlyPoint> points;
+    points.reserve(result.points.size());
+    for (const sim::RecordedPoint& p : result.points) {
+      points.push_back({p.p_WS, static_cast<std::uint8_t>(p.cameras_used), p.depth_spread});
+    }
+    WritePlyFile(o.ply, points, ply_format,
+                 {"binpick sensor-precision", "seed " + std::to_string(o.seed),
+                  "scenario " + out["scenario"].get<std::string>()});
+    out["ply"] = o.ply;
+  }
+  std::printf("%s\n", out.dump(2).c_str());
+}
+
+void Setup(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  app.add_option("--scenario", o->scenario,
+                 "Scenario file: its sensor section and bin size (default: the paper's cell)");
+  app.add_option("--seed", o->seed, "Seed of the sensor noise (default 1)");
+  app.add_option("--grid", o->grid, "Aims per plate: grid x grid (default 15)");
+  app.add_option("--ply", o->ply, "Also write every measured point to this PLY file");
+  app.add_option("--ply-format", o->ply_format, "binary (default) or ascii");
+  app.callback([o] { Run(*o); });
+}
+
+}  // namespace
+BINPICK_REGISTER_COMMAND(sensor_precision, "sensor-precision",
+                         "Measure flat targets across the bin with the laser sensor; JSON with "
+                         "sigma_z_mm, sigma_xy_mm and the points used",
+                         Setup);
+}  // namespace binpick::eval::cli
