@@ -1,12 +1,14 @@
 // Wall time to a settled pile of scenarios/paper.json on one core, and the solver
 // comparison behind the default physics settings. Each benchmark iteration settles the
-// piles of trials 0..kPiles-1 (seed 1); counters report per pile.
+// piles of trials 0..kPiles-1 (seed 1); counters report per pile: wall and thread CPU
+// seconds, simulated seconds, steps, and the fraction that settled.
 //
 //   build/bench/pile_bench                           # all settings
 //   build/bench/pile_bench --benchmark_filter=Default
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <ctime>
 #include <string>
 
 #include "sim/pile.h"
@@ -33,13 +35,18 @@ void RunPiles(benchmark::State& state, const Setting* setting) {
     sc.physics.iterations = setting->iterations;
   }
   const Scene scene = Scene::Build(sc);
-  double settled = 0, piles = 0, sim_time = 0, steps = 0, wall = 0, step_wall = 0;
+  double settled = 0, piles = 0, sim_time = 0, steps = 0, wall = 0, step_wall = 0, cpu = 0;
   for (auto _ : state) {
     for (int i = 0; i < kPiles; ++i) {
+      timespec cpu0{}, cpu1{};
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu0);
       const auto start = std::chrono::steady_clock::now();
       const PileResult pile = GeneratePile(scene, 1, i);
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu1);
+      cpu += static_cast<double>(cpu1.tv_sec - cpu0.tv_sec) +
+             1e-9 * static_cast<double>(cpu1.tv_nsec - cpu0.tv_nsec);
       benchmark::DoNotOptimize(pile.data->qpos[0]);
       piles += 1;
       settled += pile.status == PileStatus::kSettled ? 1 : 0;
@@ -50,6 +57,8 @@ void RunPiles(benchmark::State& state, const Setting* setting) {
     }
   }
   state.counters["wall_s_per_pile"] = wall / piles;
+  // Thread CPU time: what one dedicated core needs, even when the machine is shared.
+  state.counters["cpu_s_per_pile"] = cpu / piles;
   state.counters["settled_fraction"] = settled / piles;
   state.counters["sim_s_per_pile"] = sim_time / piles;
   state.counters["steps_per_pile"] = steps / piles;

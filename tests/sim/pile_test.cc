@@ -21,9 +21,11 @@ bool SameQpos(const mjModel& m, const mjData& a, const mjData& b) {
   return std::memcmp(a.qpos, b.qpos, sizeof(mjtNum) * m.nq) == 0;
 }
 
+const PileResult& CachedPile(int trial);
+
 TEST(PileTest, PaperPileSettlesInsideTheBinWithTruth) {
   const Scene& scene = PaperScene();
-  const PileResult pile = GeneratePile(scene, 1, 0);
+  const PileResult& pile = CachedPile(0);
   ASSERT_EQ(pile.status, PileStatus::kSettled) << pile.detail;
   EXPECT_TRUE(pile.detail.empty());
   EXPECT_LT(pile.sim_time, scene.scenario().drop.settle.timeout);
@@ -46,27 +48,33 @@ TEST(PileTest, PaperPileSettlesInsideTheBinWithTruth) {
   for (int k = 0; k < scene.model().nv; ++k) EXPECT_EQ(pile.data->qfrc_applied[k], 0.0);
 }
 
+// Piles of the paper scene, settled once and shared by the tests below.
+const PileResult& CachedPile(int trial) {
+  static PileResult piles[2] = {GeneratePile(PaperScene(), 1, 0), GeneratePile(PaperScene(), 1, 1)};
+  return piles[trial];
+}
+
 TEST(PileTest, SameSeedGivesBitwiseIdenticalPile) {
   const Scene& scene = PaperScene();
-  const PileResult a = GeneratePile(scene, 7, 3);
-  const PileResult b = GeneratePile(scene, 7, 3);
-  EXPECT_EQ(a.steps, b.steps);
-  EXPECT_TRUE(SameQpos(scene.model(), *a.data, *b.data));
-  const PileResult c = GeneratePile(scene, 7, 4);
-  EXPECT_FALSE(SameQpos(scene.model(), *a.data, *c.data));
+  const PileResult again = GeneratePile(scene, 1, 0);
+  EXPECT_EQ(again.steps, CachedPile(0).steps);
+  EXPECT_TRUE(SameQpos(scene.model(), *again.data, *CachedPile(0).data));
+  EXPECT_FALSE(SameQpos(scene.model(), *again.data, *CachedPile(1).data));
   EXPECT_NE(PileSeed(7, 3), PileSeed(7, 4));
   EXPECT_NE(PileSeed(7, 3), PileSeed(8, 3));
 }
 
 TEST(PileTest, OneSceneSharedByTwoThreadsGivesTheSamePiles) {
   const Scene& scene = PaperScene();
+  CachedPile(0);  // settle the references first, on this thread
   PileResult in_thread[2];
-  std::thread t0([&] { in_thread[0] = GeneratePile(scene, 11, 0); });
-  std::thread t1([&] { in_thread[1] = GeneratePile(scene, 11, 1); });
+  std::thread t0([&] { in_thread[0] = GeneratePile(scene, 1, 0); });
+  std::thread t1([&] { in_thread[1] = GeneratePile(scene, 1, 1); });
   t0.join();
   t1.join();
-  const PileResult alone = GeneratePile(scene, 11, 1);
-  EXPECT_TRUE(SameQpos(scene.model(), *in_thread[1].data, *alone.data));
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_TRUE(SameQpos(scene.model(), *in_thread[i].data, *CachedPile(i).data)) << "trial " << i;
+  }
 }
 
 TEST(PileTest, FortyPartsSettleWithoutBufferOverflow) {
