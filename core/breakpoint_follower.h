@@ -124,9 +124,12 @@ struct BreakpointResult {
   std::string reason;
   /// The origin of the search (the highest random point, or the surface it moved to).
   Vec3 origin_W = Vec3::Zero();
-  /// Raw break points.
+  /// Raw break points, in the order of `silhouette.contours`.
   std::vector<BreakChain> chains;
-  /// The chains approximated by polylines (polyline_tolerance), part on the left.
+  /// The chains approximated by polylines (corners refined, polyline_tolerance, edges
+  /// least-squares fitted), part on the left; closed contours first, largest first.
+  /// Accepted by NormalizeSilhouette: a contour that would cross itself or an earlier one
+  /// is replaced by the subsequence of its break points, or dropped with its chain.
   Silhouette silhouette;
   /// Number of measurements made (== trace.size()).
   std::int64_t measurements = 0;

@@ -43,16 +43,27 @@ SearchRegion RegionOf(const HeightMap& map) {
   return region;
 }
 
-// IoU by sampling a 2 mm grid over [-0.25, 0.25]^2: the closed contours of the
-// silhouette (even-odd) against the true rings. Independent of the eval/ scorer.
+// IoU by sampling the centres of a 1 mm grid over the bounding box of both regions (off
+// the millimetre lines the test shapes are drawn on, so no ties): the closed contours of
+// the silhouette (even-odd) against the true rings. Independent of the eval/ scorer.
 double RasterIoU(const Silhouette& s, const Rings& truth) {
   Rings found;
   for (const Contour& c : s.contours) {
     if (c.closed) found.push_back(c.points);
   }
+  Vec2 lo = Vec2::Constant(1e9), hi = Vec2::Constant(-1e9);
+  for (const Rings* rings : {static_cast<const Rings*>(&found), &truth}) {
+    for (const auto& ring : *rings) {
+      for (const Vec2& p : ring) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+      }
+    }
+  }
+  const double cell = 0.001;
   long inter = 0, uni = 0;
-  for (double y = -0.25; y <= 0.25; y += 0.002) {
-    for (double x = -0.25; x <= 0.25; x += 0.002) {
+  for (double y = std::floor(lo.y() / cell) * cell + 0.5 * cell; y < hi.y(); y += cell) {
+    for (double x = std::floor(lo.x() / cell) * cell + 0.5 * cell; x < hi.x(); x += cell) {
       const bool a = InsideRings(found, {x, y});
       const bool b = InsideRings(truth, {x, y});
       inter += (a && b) ? 1 : 0;
