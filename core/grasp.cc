@@ -284,6 +284,10 @@ struct Pose {
   Interval delta_range;
 };
 
+bool ApertureAdmissible(const Context& ctx, double w) {
+  return w > 0.0 && w <= ctx.grasper.max_opening;
+}
+
 bool Finish(const Context& ctx, GraspType type, int p, int q, const Pose& pose, double t1,
             double t2, const Segment2& c1, const Segment2& c2, std::vector<Grasp>* out) {
   const double w = t2 - t1;
@@ -333,10 +337,13 @@ void SolveValley(const Context& ctx, GraspType type, int p, int q, double theta,
   }
   if (range.Empty()) return;
 
-  // Trim by the collision of both finger bodies (flush fingers: the valley is flat).
+  // Trim by the collision of both finger bodies (flush fingers: the valley is flat, so
+  // the aperture can be checked first).
   const FingerContact f1 = ContactAt(ctx, p, theta, range.Mid());
   const FingerContact f2 = ContactAt(ctx, q, phi2, -range.Mid());
   if (!f1.valid || !f2.valid) return;
+  const bool flat = Flush(ctx, p, theta) && Flush(ctx, q, phi2);
+  if (flat && !ApertureAdmissible(ctx, -f2.height - f1.height)) return;
   std::vector<Interval> pieces{range};
   if (Flush(ctx, p, theta)) {
     pieces = IntersectPieces(pieces, FreeWindows(ctx, theta, f1.height, range.lo, range.hi));
@@ -408,6 +415,7 @@ void SolveTunnel(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
   const Vec2 ga = Gradient(b.end1, g.leg1.b - g.leg1.a, theta);
   const Vec2 gb = Gradient(b.end2, g.leg2.b - g.leg2.a, theta);
   if (!ProperlyCross({-f1.s_hi, 0.0}, {-f1.s_lo, 0.0}, ga, gb)) return;
+  if (!ApertureAdmissible(ctx, -b.height - f1.height)) return;
   if (!FingerFree(ctx, theta, f1.height, delta)) return;
   if (!FingerFree(ctx, phi2, b.height, b.center)) return;
   Pose pose;
@@ -428,6 +436,19 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
   const Interval common = IntersectCircular(
       ctx.orientation[p], {ctx.orientation[q].lo - M_PI, ctx.orientation[q].hi - M_PI});
   if (!(common.Width() > 0.0)) return;
+  {
+    // Cheap bounds first: both bridge centres lie in their regions' bounding circles; over
+    // the interval the offset between the circles' centres turns by at most its width. No
+    // common delta, or an aperture above the opening everywhere: no butterfly.
+    const Box2& r1 = ctx.set.geometry[p].region;
+    const Box2& r2 = ctx.set.geometry[q].region;
+    const Vec2 c = 0.5 * (r1.lo + r1.hi) - 0.5 * (r2.lo + r2.hi);
+    const double reach = 0.5 * ((r1.hi - r1.lo).norm() + (r2.hi - r2.lo).norm()) +
+                         c.norm() * 0.5 * common.Width() + ctx.eps;
+    const double mid = common.Mid();
+    if (std::abs(c.dot(Direction(mid))) > reach) return;
+    if (std::abs(c.dot(LeftNormal(mid))) > reach + ctx.grasper.max_opening) return;
+  }
   // f(theta) = delta of finger 1's bridge - delta of finger 2's; roots by sampling and
   // bisection over the open common interval.
   const auto f = [&](double t, bool* defined) {
@@ -436,11 +457,10 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
     *defined = b1.defined && b2.defined;
     return b1.center + b2.center;
   };
-  constexpr int kSamples = 24;
   double prev_t = 0.0, prev_f = 0.0;
   bool prev_ok = false;
-  for (int i = 1; i < kSamples; ++i) {
-    const double t = common.lo + common.Width() * i / kSamples;
+  for (int i = 1; i < planner::kButterflySamples; ++i) {
+    const double t = planner::ChebyshevSample(common.lo, common.hi, i, planner::kButterflySamples);
     bool ok = false;
     const double v = f(t, &ok);
     if (ok && prev_ok && ((prev_f < 0.0) != (v < 0.0) || v == 0.0)) {
@@ -468,7 +488,8 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
         const Vec2 q1 = Gradient(b2.end1, g2.leg1.b - g2.leg1.a, theta);
         const Vec2 q2 = Gradient(b2.end2, g2.leg2.b - g2.leg2.a, theta);
         const double delta = b1.center;
-        if (ProperlyCross(p1, p2, q1, q2) && FingerFree(ctx, theta, b1.height, delta) &&
+        if (ProperlyCross(p1, p2, q1, q2) && ApertureAdmissible(ctx, -b2.height - b1.height) &&
+            FingerFree(ctx, theta, b1.height, delta) &&
             FingerFree(ctx, theta + M_PI, b2.height, b2.center)) {
           Pose pose;
           pose.theta = theta;
@@ -533,6 +554,11 @@ std::vector<Grasp> SortedGrasps(std::vector<Grasp> grasps) {
     return a.theta < b.theta;
   });
   return grasps;
+}
+
+/// Euclidean distance between two boxes (0 when they overlap).
+double BoxGap(const Box2& a, const Box2& b) {
+  return (a.lo - b.hi).cwiseMax(b.lo - a.hi).cwiseMax(Vec2::Zero()).norm();
 }
 
 /// An orientation interval as pieces of [0, 2 pi).
@@ -623,6 +649,7 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
   // 2. In each cell, sort the finger-2 orientation sets (shifted by pi) and pair each
   //    finger-1 set only with those inside its angular window.
   std::vector<std::pair<int, int>> pairs;
+  pairs.reserve(8 * static_cast<size_t>(n));
   std::vector<std::pair<Interval, int>> first, second;
   for (const uint64_t key : keys) {
     const std::vector<int>& members = cells[key];
@@ -636,18 +663,26 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
       if (t != PrimitiveType::kConvex) AddPieces(grown, k, &first);  // S or C as finger 1
       AddPieces({grown.lo - M_PI, grown.hi - M_PI}, k, &second);
     }
-    std::sort(second.begin(), second.end(),
-              [](const auto& a, const auto& b) { return a.first.lo < b.first.lo; });
-    double widest = 0.0;
-    for (const auto& s : second) widest = std::max(widest, s.first.Width());
-    for (const auto& [x, p] : first) {
-      auto it = std::lower_bound(second.begin(), second.end(), x.lo - widest,
-                                 [](const auto& s, double v) { return s.first.lo < v; });
-      for (; it != second.end() && it->first.lo <= x.hi; ++it) {
-        const int q = it->second;
-        if (it->first.hi < x.lo || p == q) continue;
-        if (Admissible(ctx, p, q)) pairs.emplace_back(p, q);
+    // Interval join: every overlapping (finger 1, finger 2) pair has one interval whose
+    // lower end lies inside the other; find those by binary search in both sorted lists.
+    const auto by_lo = [](const auto& a, const auto& b) { return a.first.lo < b.first.lo; };
+    std::sort(first.begin(), first.end(), by_lo);
+    std::sort(second.begin(), second.end(), by_lo);
+    const auto emit = [&](int p, int q) {
+      if (p != q && Admissible(ctx, p, q) &&
+          BoxGap(ctx.set.geometry[p].region, ctx.set.geometry[q].region) <= reach) {
+        pairs.emplace_back(p, q);
       }
+    };
+    for (const auto& [x, p] : first) {  // second's lower end in [x.lo, x.hi]
+      auto it = std::lower_bound(second.begin(), second.end(), x.lo,
+                                 [](const auto& y, double v) { return y.first.lo < v; });
+      for (; it != second.end() && it->first.lo <= x.hi; ++it) emit(p, it->second);
+    }
+    for (const auto& [y, q] : second) {  // first's lower end in (y.lo, y.hi]
+      auto it = std::upper_bound(first.begin(), first.end(), y.lo,
+                                 [](double v, const auto& x) { return v < x.first.lo; });
+      for (; it != first.end() && it->first.lo <= y.hi; ++it) emit(it->second, q);
     }
   }
   std::sort(pairs.begin(), pairs.end());

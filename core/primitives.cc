@@ -87,7 +87,8 @@ StraightContact StraightAt(const Segment2& seg, double phi, double c, double fin
 
 Bridge BridgeAt(const PrimitiveGeometry& g, double phi, double finger_length) {
   Bridge out;
-  const Vec2 u = Direction(phi), n = LeftNormal(phi);
+  const double cp = std::cos(phi), sp = std::sin(phi);
+  const Vec2 u(cp, sp), n(-sp, cp);
   const Vec2 d1 = g.leg1.b - g.leg1.a, d2 = g.leg2.b - g.leg2.a;
   const double l1 = d1.norm(), l2 = d2.norm();
   const Vec2 b1 = d1 / l1, b2 = d2 / l2;
@@ -117,6 +118,10 @@ Bridge BridgeAt(const PrimitiveGeometry& g, double phi, double finger_length) {
 
 PrimitiveSet BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper) {
   PrimitiveSet set;
+  size_t vertices = 0;
+  for (const auto& c : silhouette.contours) vertices += c.points.size();
+  set.primitives.reserve(4 * vertices);
+  set.geometry.reserve(4 * vertices);
   const double L = grasper.finger_length;
   const double cone = std::atan(grasper.friction);
   const auto add = [&set](Primitive p, PrimitiveGeometry g) {
@@ -217,7 +222,20 @@ PrimitiveSet BuildPrimitives(const Silhouette& silhouette, const Grasper& graspe
               const double far = std::max({(e1.a - e2.a).norm(), (e1.a - e2.b).norm(),
                                            (e1.b - e2.a).norm(), (e1.b - e2.b).norm()});
               if (far < L) continue;
-              for (int k = i + 2; k < i + m; ++k) g.chain.push_back(at(k));
+              // Each vertex between must be above some jaw X Y (X on leg 1, Y on leg 2):
+              // Cross(Y - X, v - X) is bilinear in the two leg parameters, so its largest
+              // value is at a pair of leg end points.
+              bool possible = true;
+              for (int k = i + 2; possible && k < i + m; ++k) {
+                const Vec2& v = at(k);
+                double best = -1.0;
+                for (const Vec2& x : {e1.a, e1.b}) {
+                  for (const Vec2& y : {e2.a, e2.b}) best = std::max(best, Cross(y - x, v - x));
+                }
+                possible = best > 0.0;
+                g.chain.push_back(v);
+              }
+              if (!possible) continue;
             }
             const double lo = beta2 + std::max(spread - 0.5 * M_PI, 0.0);
             const double hi = beta2 + std::min(spread, 0.5 * M_PI);
@@ -225,8 +243,8 @@ PrimitiveSet BuildPrimitives(const Silhouette& silhouette, const Grasper& graspe
             if (m >= 2) {
               // Keep a wide notch only if the bridge exists somewhere (sampled).
               bool exists = false;
-              for (int k = 1; k < 32 && !exists; ++k) {
-                exists = BridgeAt(g, lo + (hi - lo) * k / 32.0, L).valid;
+              for (int k = 1; k < kNotchSamples && !exists; ++k) {
+                exists = BridgeAt(g, ChebyshevSample(lo, hi, k, kNotchSamples), L).valid;
               }
               if (!exists) continue;
             }

@@ -8,6 +8,7 @@
 // c = delta; finger 2 is the jaw at phi = theta + pi, c = -delta, height -t2.
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include "core/grasp.h"
@@ -40,6 +41,14 @@ PrimitiveSet BuildPrimitives(const Silhouette& silhouette, const Grasper& graspe
 /// legs of a C primitive plus one. Longer slots and notches are not bridged.
 constexpr int kMaxBridgeSpan = 8;
 constexpr int kMaxNotchSpan = 4;
+
+/// Orientation samples of an open interval (lo, hi), k = 1 .. count - 1, denser towards
+/// the ends (where a bridge turns parallel to a leg and its position changes fastest).
+inline double ChebyshevSample(double lo, double hi, int k, int count) {
+  return lo + (hi - lo) * 0.5 * (1.0 - std::cos(M_PI * k / count));
+}
+constexpr int kNotchSamples = 12;      ///< existence test of a wide notch's bridge
+constexpr int kButterflySamples = 16;  ///< root bracketing of a butterfly
 
 /// A jaw resting on a notch: its ends on the two legs.
 struct Bridge {
