@@ -209,7 +209,8 @@ FingerContact ContactAt(const Context& ctx, int k, double phi, double c) {
 
 /// Lateral range (own frame) of jaw positions touching an S or V primitive (the valley):
 /// S: the window overlaps the edge's projection [s0, s1] with positive length; V: the
-/// vertex strictly inside the window. Open ranges, returned shrunk by eps.
+/// vertex strictly inside the window. Open ranges, returned shrunk by eps. A slot bridge
+/// (S chord): the window contains both corners, |delta - d| <= (L - l) / 2.
 Interval ValleyRange(const Context& ctx, int k, double phi) {
   const Primitive& p = ctx.set.primitives[k];
   const double L = ctx.grasper.finger_length;
@@ -220,6 +221,8 @@ Interval ValleyRange(const Context& ctx, int k, double phi) {
     const double s = 0.5 * (s0 + s1);
     return {s - 0.5 * L + ctx.eps, s + 0.5 * L - ctx.eps};
   }
+  // A slot bridge touches only where the jaw covers both corners (else it is a V).
+  if (p.bridge) return {s1 - 0.5 * L, s0 + 0.5 * L};
   return {s0 - 0.5 * L + ctx.eps, s1 + 0.5 * L - ctx.eps};
 }
 

@@ -205,15 +205,15 @@ TEST(GraspTest, UChannelBridgesItsSlotWhenTheFingerIsLonger) {
   }
   {
     // L = 0.05 > slot: the jaw bridges the slot resting on the corners (0.07, 0.06) and
-    // (0.03, 0.06): a trapezoid with the bottom, w 0.06, the jaw overlapping the chord
-    // x in [0.03, 0.07]: delta in (0.03 - 0.025, 0.07 + 0.025) = (0.005, 0.095). The slot
-    // floor is out of reach (the jaw is longer than the slot).
+    // (0.03, 0.06): a trapezoid with the bottom, w 0.06. A bridge touches only while the
+    // jaw covers both corners (x in [0.03, 0.07]): delta in [0.07 - 0.025, 0.03 + 0.025] =
+    // [0.045, 0.055]. The slot floor is out of reach (the jaw is longer than the slot).
     const auto grasps = FindGrasps(s, Default(0.05));
     bool bridge = false;
     for (const auto& g : grasps) {
       EXPECT_GT(g.aperture, 0.0201) << Describe(grasps);
       if (g.type == GraspType::kTrapezoid && std::abs(g.aperture - 0.06) < 1e-12 &&
-          std::abs(g.delta_range.lo - 0.005) < 1e-9 && std::abs(g.delta_range.hi - 0.095) < 1e-9) {
+          std::abs(g.delta_range.lo - 0.045) < 1e-9 && std::abs(g.delta_range.hi - 0.055) < 1e-9) {
         bridge = true;
         EXPECT_NEAR(g.contacts[1].a.y(), 0.06, 1e-12);
         EXPECT_NEAR(std::abs(g.contacts[1].b.x() - g.contacts[1].a.x()), 0.04, 1e-12);
