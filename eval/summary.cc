@@ -273,15 +273,10 @@ nlohmann::ordered_json Summarize(const RunInfo& info, const std::vector<TrialRec
               [](const TrialRecord* a, const TrialRecord* b) { return a->index < b->index; });
   }
 
-  OrderedJson run;
-  run["seed"] = info.seed;
-  run["trials"] = info.trials;
-  run["criteria"] = info.criteria;
-  run["shard"] = {{"index", info.shard_index}, {"count", info.shard_count}};
-  run["overrides"] = info.overrides;
-  run["scenario_hash"] = info.scenario_hash;
-  run["binpick_version"] = info.binpick_version;
-  run["mujoco_version"] = info.mujoco_version;
+  // The run block is run.json without the informative file name and the scenario body.
+  OrderedJson run = RunInfoToJson(info);
+  run.erase("scenario_file");
+  run.erase("scenario");
 
   OrderedJson j;
   j["run"] = run;
