@@ -20,6 +20,20 @@ constexpr double kMinimumRadius = 1e-6;  // a local minimum holds at least this 
 // of descent between two directions: w is piecewise smooth).
 constexpr int kProbeDirections = 32;
 
+// Clips a segment whose ends lie at strip coordinates sa and sb (along the jaw, from its
+// centre) to the jaw strip |s| <= half: [*lo, *hi] is the parameter range of the piece
+// inside (0 = end a, 1 = end b). False when the segment misses the strip; a segment
+// across the strip direction (sa == sb) is kept whole or dropped whole.
+bool ClipSegmentToStrip(double sa, double sb, double half, double* lo, double* hi) {
+  *lo = 0.0;
+  *hi = 1.0;
+  if (sa == sb) return std::abs(sa) <= half;
+  const double lm = (-half - sa) / (sb - sa), lp = (half - sa) / (sb - sa);
+  *lo = std::max(0.0, std::min(lm, lp));
+  *hi = std::min(1.0, std::max(lm, lp));
+  return *lo <= *hi;
+}
+
 }  // namespace
 
 std::string LocalMinimumCheck::Describe() const {
@@ -112,14 +126,7 @@ void ApertureOracle::EvaluateProjected(const std::vector<double>& pu, const std:
     const size_t a = static_cast<size_t>(segment.a), b = static_cast<size_t>(segment.b);
     const double sa = pu[a] - e, sb = pu[b] - e;
     double lo = 0.0, hi = 1.0;
-    if (sa == sb) {
-      if (std::abs(sa) > half) continue;
-    } else {
-      const double lm = (-half - sa) / (sb - sa), lp = (half - sa) / (sb - sa);
-      lo = std::max(0.0, std::min(lm, lp));
-      hi = std::min(1.0, std::max(lm, lp));
-      if (lo > hi) continue;
-    }
+    if (!ClipSegmentToStrip(sa, sb, half, &lo, &hi)) continue;
     const double na = pn[a], nb = pn[b];
     const double h_lo = lo == 0.0 ? na : na + lo * (nb - na);
     const double h_hi = hi == 1.0 ? nb : na + hi * (nb - na);
@@ -472,14 +479,7 @@ std::vector<ApertureOracle::Touch> ApertureOracle::Touches(double theta, double 
     const Vec2& pb = points_[static_cast<size_t>(segments_[k].b)];
     const double sa = pa.dot(u) - e, sb = pb.dot(u) - e;
     double lo = 0.0, hi = 1.0;
-    if (sa == sb) {
-      if (std::abs(sa) > half) continue;
-    } else {
-      const double lm = (-half - sa) / (sb - sa), lp = (half - sa) / (sb - sa);
-      lo = std::max(0.0, std::min(lm, lp));
-      hi = std::min(1.0, std::max(lm, lp));
-      if (lo > hi) continue;
-    }
+    if (!ClipSegmentToStrip(sa, sb, half, &lo, &hi)) continue;
     const double na = pa.dot(n), nb = pb.dot(n);
     const double h_lo = na + lo * (nb - na), h_hi = na + hi * (nb - na);
     const double s_lo = sa + lo * (sb - sa), s_hi = sa + hi * (sb - sa);
