@@ -16,7 +16,11 @@ using sim::ThrowJsonError;
 
 core::Silhouette ParseSilhouetteJson(const std::string& text, const std::string& file) {
   const nlohmann::json root = ParseJsonOrThrow(text, file);
-  RequireObjectWithKeys(root, {"contours", "measurements", "origin", "status"}, file, "");
+  RequireObjectWithKeys(root,
+                        {"contours", "measurements", "origin", "status", "scenario", "seed",
+                         "index", "pile_status", "points", "returns", "sensor_time_s", "truth",
+                         "score", "score_origin_part", "ply"},
+                        file, "");
   if (!root.contains("contours")) ThrowJsonError(file, "contours", "missing", nullptr);
   const nlohmann::json& contours = root["contours"];
   if (!contours.is_array()) ThrowJsonError(file, "contours", "expected an array", contours);

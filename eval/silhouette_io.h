@@ -14,8 +14,10 @@ namespace binpick::eval {
 /// Parses and validates a silhouette document. `file` names the source in errors.
 /// Throws core::InputError naming the file, the JSON path and the value for malformed
 /// JSON, unknown keys, wrong types, non-finite numbers or a point that is not [x, y].
-/// The keys `measurements`, `origin` and `status` written by `binpick silhouette` are
-/// accepted and ignored. The result is not normalised (see core::NormalizeSilhouette).
+/// The other keys written by `binpick silhouette` (`measurements`, `origin`, `status`, and
+/// with --scenario `scenario`, `seed`, `index`, `pile_status`, `points`, `returns`,
+/// `sensor_time_s`, `truth`, `score`, `score_origin_part`, `ply`) are accepted and
+/// ignored. The result is not normalised (see core::NormalizeSilhouette).
 core::Silhouette ParseSilhouetteJson(const std::string& text, const std::string& file);
 
 /// Reads `path` ("-" or /dev/stdin for standard input) and parses it.

@@ -9,9 +9,8 @@
 
 #include "core/errors.h"
 #include "eval/cli/command_registry.h"
-#include "eval/output_file.h"
 #include "eval/ply_writer.h"
-#include "sim/json_checks.h"
+#include "sim/scenario.h"
 #include "sim/sensor_def.h"
 #include "sim/sensor_flat_targets.h"
 
@@ -26,34 +25,13 @@ struct Options {
   std::string ply_format = "binary";
 };
 
-// The scenario's `sensor` and `bin` sections (the other sections are not needed here and
-// are not checked by this command). `bin` keys as in sim/scenario.h.
-void ReadScenario(const std::string& path, sim::SensorDef& sensor,
-                  sim::FlatTargetOptions& targets) {
-  const nlohmann::json j = sim::ParseJsonOrThrow(ReadFileOrThrow(path), path);
-  if (!j.is_object()) sim::ThrowJsonError(path, "", "expected an object", j);
-  if (j.contains("sensor")) sensor = sim::ParseSensorDef(j["sensor"], path, "sensor");
-  if (!j.contains("bin")) return;
-  const nlohmann::json& bin = j["bin"];
-  sim::RequireObjectWithKeys(bin, {"inner_size", "height", "wall_thickness", "friction"}, path,
-                             "bin");
-  auto positive = [&](const nlohmann::json& v, const std::string& where) {
-    const double x = sim::RequireFiniteNumber(v, path, where);
-    if (x <= 0.0 || x > 10.0) sim::ThrowJsonError(path, where, "expected a length in (0, 10] m", v);
-    return x;
-  };
-  if (bin.contains("inner_size")) {
-    const nlohmann::json& size = bin["inner_size"];
-    if (!size.is_array() || size.size() != 2) {
-      sim::ThrowJsonError(path, "bin.inner_size", "expected [x, y]", size);
-    }
-    targets.inner_x = positive(size[0], "bin.inner_size[0]");
-    targets.inner_y = positive(size[1], "bin.inner_size[1]");
-  }
-  if (bin.contains("height")) targets.wall_height = positive(bin["height"], "bin.height");
-  if (bin.contains("wall_thickness")) {
-    targets.wall_thickness = positive(bin["wall_thickness"], "bin.wall_thickness");
-  }
+// The plates of a scenario's bin: its inner size, walls, and heights floor, half and rim.
+// The scenario is loaded and validated as every command loads it (sim::LoadScenario).
+void TargetsFromScenario(const sim::Scenario& scenario, sim::FlatTargetOptions& targets) {
+  targets.inner_x = scenario.bin.inner_size[0];
+  targets.inner_y = scenario.bin.inner_size[1];
+  targets.wall_height = scenario.bin.height;
+  targets.wall_thickness = scenario.bin.wall_thickness;
   targets.heights = {0.0, 0.5 * targets.wall_height, targets.wall_height};
 }
 
@@ -80,7 +58,11 @@ nlohmann::json LevelJson(const sim::FlatTargetLevel& l, bool with_height) {
 void Run(const Options& o) {
   sim::SensorDef sensor;
   sim::FlatTargetOptions targets;
-  if (!o.scenario.empty()) ReadScenario(o.scenario, sensor, targets);
+  if (!o.scenario.empty()) {
+    const sim::Scenario scenario = sim::LoadScenario(o.scenario);
+    sensor = scenario.sensor;
+    TargetsFromScenario(scenario, targets);
+  }
   if (o.grid < 1 || o.grid > 1000) {
     throw core::InputError("--grid: expected an integer in [1, 1000], got " +
                            std::to_string(o.grid));

@@ -1,9 +1,11 @@
-// `binpick silhouette`: break-point following (paper section II) on a height map or a
-// 16-bit PNG depth image; prints the silhouette in the format `binpick grasps` reads.
+// `binpick silhouette`: break-point following (paper section II) on a height map, a
+// 16-bit PNG depth image, or the simulated laser sensor over a settled pile of a scenario;
+// prints the silhouette in the format `binpick grasps` reads.
 //
-// The input is one of --heightmap or --depth-png; a further source (a simulated pile)
-// can be added as one more option that builds a core::RangeSensor and a SearchRegion:
-// everything after MakeInput is independent of where the measurements come from.
+// The input is one of --heightmap, --depth-png or --scenario. With --scenario the pile of
+// trial --index of seed --seed is settled exactly as `binpick pick` / `binpick trials`
+// settle it, the search uses the same streams (sim/silhouette_trial.h), and the result is
+// scored against the pile's ground truth: the top-view outline of its topmost part.
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -20,8 +22,16 @@
 #include "eval/cli/command_registry.h"
 #include "eval/heightmap_io.h"
 #include "eval/output_file.h"
+#include "eval/ply_writer.h"
 #include "eval/silhouette_io.h"
+#include "eval/silhouette_score.h"
 #include "eval/svg.h"
+#include "sim/gripper_model.h"
+#include "sim/pick_trial.h"
+#include "sim/pile.h"
+#include "sim/scenario.h"
+#include "sim/silhouette_trial.h"
+#include "sim/workpiece.h"
 
 namespace binpick::eval::cli {
 namespace {
@@ -34,14 +44,18 @@ struct SilhouetteOptions {
   std::string origin;
   std::string sensor_height;
   std::string seed = "1";
-  std::string noise_mm = "0";
-  std::string dropout = "0";
-  std::string spot_mm = "0";
+  std::string noise_mm;  // "" = 0 (height maps only)
+  std::string dropout;
+  std::string spot_mm;
   std::string region;
   std::string floor_z;
   std::string interior;
   std::vector<std::string> set;
   std::string svg;
+  std::string scenario;
+  std::string index;  // "" = 0 (scenarios only)
+  std::string ply;
+  std::string ply_format = "binary";
 };
 
 double ParseNumber(const std::string& option, const std::string& text) {
@@ -148,7 +162,9 @@ struct Input {
 
 Input MakeInput(const SilhouetteOptions& o, std::uint64_t seed) {
   const bool json = !o.heightmap.empty(), png = !o.depth_png.empty();
-  core::ThrowUnless(json != png, "give exactly one of --heightmap FILE.json or --depth-png FILE");
+  core::ThrowUnless(
+      json != png,
+      "give exactly one of --heightmap FILE.json, --depth-png FILE or --scenario FILE.json");
   if (json) {
     core::ThrowUnless(
         o.depth_scale.empty() && o.cell.empty() && o.origin.empty() && o.sensor_height.empty(),
@@ -171,11 +187,16 @@ Input MakeInput(const SilhouetteOptions& o, std::uint64_t seed) {
     map = ReadDepthPng(o.depth_png, d);
   }
   core::HeightMapSensorOptions sensor_options;
-  sensor_options.noise_sigma = 0.001 * ParseNonNegative("--noise-mm", o.noise_mm);
-  sensor_options.dropout_probability = ParseNonNegative("--dropout", o.dropout);
+  if (!o.noise_mm.empty()) {
+    sensor_options.noise_sigma = 0.001 * ParseNonNegative("--noise-mm", o.noise_mm);
+  }
+  if (!o.dropout.empty()) {
+    sensor_options.dropout_probability = ParseNonNegative("--dropout", o.dropout);
+  }
   core::ThrowUnless(sensor_options.dropout_probability < 1.0,
                     "option --dropout: expected a probability in [0, 1), got '" + o.dropout + "'");
-  sensor_options.spot_radius = 0.001 * ParseNonNegative("--spot-mm", o.spot_mm);
+  if (!o.spot_mm.empty())
+    sensor_options.spot_radius = 0.001 * ParseNonNegative("--spot-mm", o.spot_mm);
   // The sensor's stream is not the algorithm's: derived from the seed, distinct.
   sensor_options.seed = core::SplitMix64(seed ^ 0x5e4502ULL);
 
@@ -204,8 +225,9 @@ Input MakeInput(const SilhouetteOptions& o, std::uint64_t seed) {
 }
 
 // Figure 3a of the paper: the laser's path (dotted), the measured points by purpose,
-// and the approximated silhouette.
-std::string SilhouetteFigureSvg(const core::BreakpointResult& r, const Input& input) {
+// and the approximated silhouette; the true outline (grey) when it is known.
+std::string SilhouetteFigureSvg(const core::BreakpointResult& r, const Input& input,
+                                const core::Silhouette* truth = nullptr) {
   SvgDocument svg(800.0);
   SvgStyle frame;
   frame.stroke = "#cccccc";
@@ -222,6 +244,12 @@ std::string SilhouetteFigureSvg(const core::BreakpointResult& r, const Input& in
   laser.stroke_width = 0.6;
   laser.dash = "2 2";
   if (path.size() >= 2) svg.Polyline(path, false, laser);
+  if (truth != nullptr) {
+    SvgStyle true_outline;
+    true_outline.stroke = "#555555";
+    true_outline.stroke_width = 1.5;
+    for (const core::Contour& c : truth->contours) svg.Polyline(c.points, c.closed, true_outline);
+  }
   for (const core::MeasurementRecord& m : r.trace) {
     SvgStyle dot;
     dot.stroke = "none";
@@ -260,14 +288,41 @@ std::string SilhouetteFigureSvg(const core::BreakpointResult& r, const Input& in
   std::ostringstream caption;
   caption << "binpick silhouette: " << core::BreakpointStatusName(r.status) << ", "
           << r.measurements << " measurements (grey random, blue march, orange follow, red "
-          << "bisection, hollow = no return; green = silhouette)";
+          << "bisection, hollow = no return; green = silhouette"
+          << (truth != nullptr ? "; dark grey = true outline)" : ")");
   svg.Text({input.lo.x(), input.hi.y()}, caption.str(), 11.0);
   return svg.ToString();
 }
 
-void Run(const SilhouetteOptions& o) {
-  // Options and input first, then the extraction; outputs only once all succeeded.
-  const std::uint64_t seed = ParseSeed(o.seed);
+// Every returned point of the height-map sensor's run (it knows no cameras or spread).
+std::vector<PlyPoint> TracePoints(const core::BreakpointResult& r) {
+  std::vector<PlyPoint> points;
+  for (const core::MeasurementRecord& m : r.trace) {
+    if (m.p_WS) points.push_back({*m.p_WS, 0, 0.0});
+  }
+  return points;
+}
+
+std::vector<PlyPoint> LaserPoints(const std::vector<sim::RecordedPoint>& recorded) {
+  std::vector<PlyPoint> points;
+  points.reserve(recorded.size());
+  for (const sim::RecordedPoint& p : recorded) {
+    points.push_back({p.p_WS, static_cast<std::uint8_t>(p.cameras_used), p.depth_spread});
+  }
+  return points;
+}
+
+// The silhouette document shared by both modes (what `binpick grasps` reads).
+nlohmann::json ResultJson(const core::BreakpointResult& r) {
+  nlohmann::json out = SilhouetteToJson(r.silhouette);
+  out["measurements"] = r.measurements;
+  out["origin"] = {r.origin_W.x(), r.origin_W.y(), r.origin_W.z()};
+  out["status"] = core::BreakpointStatusName(r.status);
+  return out;
+}
+
+void RunHeightMap(const SilhouetteOptions& o, std::uint64_t seed, const PlyFormat ply_format) {
+  core::ThrowUnless(o.index.empty(), "option --index goes with --scenario");
   core::BreakpointParams params;
   for (const std::string& s : o.set) ApplySetting(s, &params);
   core::ValidateBreakpointParams(params);
@@ -275,15 +330,166 @@ void Run(const SilhouetteOptions& o) {
   const core::BreakpointResult r =
       core::FollowBreakpoints(*input.sensor, input.region, params, seed);
 
-  nlohmann::json out = SilhouetteToJson(r.silhouette);
-  out["measurements"] = r.measurements;
-  out["origin"] = {r.origin_W.x(), r.origin_W.y(), r.origin_W.z()};
-  out["status"] = core::BreakpointStatusName(r.status);
+  nlohmann::json out = ResultJson(r);
   if (!o.svg.empty()) WriteFileAtomically(o.svg, SilhouetteFigureSvg(r, input));
+  if (!o.ply.empty()) {
+    WritePlyFile(o.ply, TracePoints(r), ply_format,
+                 {"binpick silhouette", "seed " + std::to_string(seed)});
+  }
   std::printf("%s\n", out.dump().c_str());
   if (r.status != core::BreakpointStatus::kOk) {
     std::fprintf(stderr, "binpick: note: no workpiece: %s\n", r.reason.c_str());
   }
+}
+
+// Index of the scene part whose geom a vertical ray down through xy meets first, or -1.
+int PartUnder(const sim::Scene& scene, const mjData& data, const core::Vec2& xy) {
+  const mjModel& m = scene.model();
+  const mjtNum from[3] = {xy.x(), xy.y(), 10.0};
+  const mjtNum down[3] = {0.0, 0.0, -1.0};
+  mjtByte groups[mjNGROUP] = {};
+  groups[sim::kPartGeomGroup] = 1;
+  int geom = -1;
+  if (mj_ray(&m, &data, from, down, groups, 0, -1, &geom) < 0.0 || geom < 0) return -1;
+  for (size_t i = 0; i < scene.parts().size(); ++i) {
+    if (scene.parts()[i].body_id == m.geom_bodyid[geom]) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+// Finite numbers as they are; +inf (no silhouette) as null.
+nlohmann::json FiniteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
+
+// The scores of `found` against `truth`, or null when there is no true outline.
+nlohmann::json ScoreJson(const core::Silhouette& found, const core::Silhouette& truth) {
+  bool has_area = false;
+  for (const core::Contour& c : truth.contours) has_area |= c.closed && c.points.size() >= 3;
+  if (!has_area) return nullptr;
+  const SilhouetteScore score = ScoreSilhouette(found, truth);
+  return {{"iou", score.iou},
+          {"hausdorff_mm", FiniteOrNull(1e3 * score.hausdorff)},
+          {"coverage", score.coverage},
+          {"area_m2", score.area},
+          {"true_area_m2", score.true_area}};
+}
+
+void RunScenario(const SilhouetteOptions& o, std::uint64_t seed, const PlyFormat ply_format) {
+  // Options that only make sense for height maps are refused, not ignored.
+  const struct {
+    const char* name;
+    const std::string& value;
+  } height_map_only[] = {{"--depth-scale", o.depth_scale}, {"--cell", o.cell},
+                         {"--origin", o.origin},           {"--sensor-height", o.sensor_height},
+                         {"--noise-mm", o.noise_mm},       {"--dropout", o.dropout},
+                         {"--spot-mm", o.spot_mm},         {"--region", o.region},
+                         {"--floor-z", o.floor_z},         {"--interior", o.interior}};
+  for (const auto& option : height_map_only) {
+    core::ThrowUnless(option.value.empty(), std::string("option ") + option.name +
+                                                " goes with --heightmap or --depth-png, not "
+                                                "--scenario (the sensor and the bin are the "
+                                                "scenario's)");
+  }
+  std::int64_t index = 0;
+  if (!o.index.empty()) {
+    const double v = ParseNumber("--index", o.index);
+    core::ThrowUnless(v >= 0.0 && v == std::floor(v) && v < 2147483647.0,
+                      "option --index: expected a trial index >= 0, got '" + o.index + "'");
+    index = static_cast<std::int64_t>(v);
+  }
+  const sim::Scenario scenario = sim::LoadScenario(o.scenario);
+  core::BreakpointParams params = scenario.planner.silhouette;
+  for (const std::string& s : o.set) ApplySetting(s, &params);
+  core::ValidateBreakpointParams(params);
+
+  // The pick trial's scene (bin, parts, gripper and table), so that the pile is the one
+  // `binpick pick` settles; the sensor does not see the gripper.
+  const sim::PickTrial trial(scenario);
+  const sim::Scene& scene = trial.scene();
+  const sim::GripperIds ids = sim::FindGripperIds(scene.model());
+  const std::vector<int> hidden = {ids.hand_body, ids.finger_body[0], ids.finger_body[1]};
+  const sim::PileResult pile = sim::GeneratePile(scene, seed, static_cast<int>(index));
+
+  nlohmann::json out;
+  sim::TrialSilhouette extracted;
+  const core::Silhouette& truth = pile.truth.topmost_outline;
+  if (pile.status == sim::PileStatus::kExploded) {
+    // As in a pick trial: nothing is measured on a pile that blew up.
+    out = SilhouetteToJson(core::Silhouette());
+    out["measurements"] = 0;
+    out["origin"] = nullptr;
+    out["status"] = "no_workpiece";
+  } else {
+    extracted = sim::ExtractTrialSilhouette(scene.model(), *pile.data, scenario, params, hidden,
+                                            seed, index, !o.ply.empty());
+    out = ResultJson(extracted.result);
+  }
+  const core::BreakpointResult& r = extracted.result;
+  out["scenario"] = o.scenario;
+  out["seed"] = seed;
+  out["index"] = index;
+  out["pile_status"] = sim::PileStatusName(pile.status);
+  out["points"] = extracted.stats.points;
+  out["returns"] = extracted.stats.returns;
+  out["sensor_time_s"] = extracted.stats.sensor_time;
+
+  // The truth: the topmost part, and the part under the search origin.
+  nlohmann::json t;
+  t["topmost_part"] = pile.truth.topmost;
+  t["topmost_model"] =
+      pile.truth.topmost >= 0
+          ? nlohmann::json(pile.truth.parts[static_cast<size_t>(pile.truth.topmost)].model)
+          : nlohmann::json(nullptr);
+  const bool searched =
+      pile.status != sim::PileStatus::kExploded && r.status == core::BreakpointStatus::kOk;
+  const int origin_part = searched ? PartUnder(scene, *pile.data, r.origin_W.head<2>()) : -1;
+  t["origin_part"] = origin_part;
+  t["origin_on_topmost"] = origin_part >= 0 && origin_part == pile.truth.topmost;
+  out["truth"] = t;
+  out["score"] = ScoreJson(r.silhouette, truth);  // null: no part in the bin
+  // The part the search followed need not be the topmost one (the origin is the highest
+  // of a few random points): its own outline scores the following itself.
+  core::Silhouette followed;
+  if (origin_part >= 0) {
+    const sim::PartTruth& part = pile.truth.parts[static_cast<size_t>(origin_part)];
+    followed = sim::TopViewOutline(scene.workpieces()[static_cast<size_t>(part.workpiece)],
+                                   part.p_WP, part.q_WP);
+  }
+  out["score_origin_part"] = ScoreJson(r.silhouette, followed);
+
+  if (!o.ply.empty()) {
+    WritePlyFile(o.ply, LaserPoints(extracted.points), ply_format,
+                 {"binpick silhouette", "scenario " + o.scenario, "seed " + std::to_string(seed),
+                  "index " + std::to_string(index)});
+    out["ply"] = o.ply;
+  }
+  if (!o.svg.empty()) {
+    Input frame;
+    const core::SearchRegion region = sim::BinSearchRegion(scenario.bin);
+    frame.lo = region.min_W;
+    frame.hi = region.max_W;
+    WriteFileAtomically(o.svg, SilhouetteFigureSvg(r, frame, &truth));
+  }
+  std::printf("%s\n", out.dump().c_str());
+  if (pile.status == sim::PileStatus::kExploded) {
+    std::fprintf(stderr, "binpick: note: pile %s: %s\n", sim::PileStatusName(pile.status),
+                 pile.detail.c_str());
+  } else if (r.status != core::BreakpointStatus::kOk) {
+    std::fprintf(stderr, "binpick: note: no workpiece: %s\n", r.reason.c_str());
+  }
+}
+
+void Run(const SilhouetteOptions& o) {
+  // Options and input first, then the extraction; outputs only once all succeeded.
+  const std::uint64_t seed = ParseSeed(o.seed);
+  const PlyFormat ply_format = ParsePlyFormat(o.ply_format);
+  if (o.scenario.empty()) {
+    RunHeightMap(o, seed, ply_format);
+    return;
+  }
+  core::ThrowUnless(o.heightmap.empty() && o.depth_png.empty(),
+                    "give exactly one of --heightmap FILE.json, --depth-png FILE or --scenario "
+                    "FILE.json");
+  RunScenario(o, seed, ply_format);
 }
 
 void SetupSilhouette(CLI::App& app) {
@@ -309,6 +515,12 @@ void SetupSilhouette(CLI::App& app) {
   app.add_option("--set", o->set,
                  "NAME=VALUE: a break-point parameter (dz, follow_step, ...), repeatable");
   app.add_option("--svg", o->svg, "also draw measured points, laser path and silhouette");
+  app.add_option("--scenario", o->scenario,
+                 "scenario JSON: settle its pile and follow on the simulated laser sensor; "
+                 "scores the silhouette against the topmost part's true outline");
+  app.add_option("--index,--trial", o->index, "trial index of the pile (--scenario; default 0)");
+  app.add_option("--ply", o->ply, "also write every returned point to this PLY file");
+  app.add_option("--ply-format", o->ply_format, "binary (default) or ascii");
   app.callback([o] { Run(*o); });
 }
 

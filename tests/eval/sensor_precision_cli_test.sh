@@ -34,6 +34,31 @@ rc=$?
 set -e
 [ "$rc" -eq 2 ]
 grep -q "bad.json: sensor.spot_diameter" "$tmp/err.txt"
+# The scenario is loaded as every command loads it: every section is validated.
+bad_scenario() {  # bad_scenario JSON PATTERN
+  echo "$1" >"$tmp/bad2.json"
+  set +e
+  "$bin" sensor-precision --grid 3 --scenario "$tmp/bad2.json" --ply "$tmp/bad.ply" \
+    >"$tmp/out.txt" 2>"$tmp/err.txt"
+  rc=$?
+  set -e
+  [ "$rc" -eq 2 ] || { echo "exit $rc for $1"; exit 1; }
+  [ "$(grep -c '^binpick: error:' "$tmp/err.txt")" -eq 1 ] || { cat "$tmp/err.txt"; exit 1; }
+  grep -q "binpick: error: .*$2" "$tmp/err.txt" || { cat "$tmp/err.txt"; exit 1; }
+  [ ! -s "$tmp/out.txt" ] && [ ! -e "$tmp/bad.ply" ]
+}
+bad_scenario '{"sensor": {"spot_diameter": 0.0007}, "colour": 1}' "bad2.json: colour"
+bad_scenario '{"workpieces": [{"model": "flange", "density": -1}]}' "bad2.json: workpieces\[0\].density"
+bad_scenario '{"bin": {"inner_size": [0.75]}}' "bad2.json: bin.inner_size"
+bad_scenario '{"bin": {"height": "tall"}}' "bad2.json: bin.height.*tall"
+# The bin of the scenario sets the plates: a lower bin, a lower top plate.
+echo '{"bin": {"inner_size": [0.5, 0.4], "height": 0.3}}' >"$tmp/small.json"
+"$bin" sensor-precision --grid 3 --scenario "$tmp/small.json" >"$tmp/small_out.json"
+python3 - "$tmp/small_out.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert [l["height_m"] for l in d["by_height"]] == [0.0, 0.15, 0.3], d["by_height"]
+PY
 set +e
 "$bin" sensor-precision --grid 0 2>/dev/null
 rc=$?
