@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "eval/clearing_summary.h"
 #include "eval/output_file.h"
 #include "eval/statistics.h"
 
@@ -94,6 +95,10 @@ OrderedJson CriterionSummary(const std::vector<const TrialRecord*>& records) {
                             : OrderedJson(nullptr);
   j["wall_time_per_trial_s"] = OrNull(Mean(wall));
   j["planning_time_s"] = QuantileSummary(planning, false);
+  // --clear runs only (eval/clearing_summary.h).
+  if (OrderedJson clearing = ClearingSummary(records); !clearing.is_null()) {
+    j["clearing"] = std::move(clearing);
+  }
   return j;
 }
 

@@ -1,10 +1,9 @@
 // `binpick trials`: Monte-Carlo pick trials of a scenario, in parallel, with the paired
 // comparison of ranking criteria (see eval/trial_runner.h and the README, "Trials").
 //
-// The runner, the statistics, resuming, sharding and sweeps are complete and tested
-// (tests/eval/trial_runner_test.cc, with a deterministic stand-in trial). The one
-// missing piece is the complete physical pick trial (issue 6): until PickTrialFactory()
-// returns it, the command checks its options and then says plainly that it cannot run.
+// Each trial settles one pile and lets every criterion pick from it
+// (eval/pick_trial_worker.h: one sim::PickTrial, i.e. one compiled scene and mjData, per
+// thread).
 #include <unistd.h>
 
 #include <cstdio>
@@ -17,8 +16,10 @@
 #include "core/errors.h"
 #include "eval/cli/command_registry.h"
 #include "eval/output_file.h"
+#include "eval/pick_trial_worker.h"
 #include "eval/summary.h"
 #include "eval/trial_runner.h"
+#include "sim/scenario.h"
 
 namespace binpick::eval::cli {
 namespace {
@@ -34,14 +35,31 @@ struct TrialsArgs {
   std::string shard = "0/1";
   bool resume = false;
   std::vector<std::string> sets;
+  int clear = 0;  // --clear[=K]: K, the failures in a row that end a clearing run; 0: off
 };
 
-/// The trial that settles one pile and lets every criterion pick from it. Null until the
-/// complete pick trial exists; wiring it in is this one function.
-TrialWorkerFactory PickTrialFactory() { return nullptr; }
-
-/// The MuJoCo version written into records; set together with PickTrialFactory.
-std::string MujocoVersionForRecords() { return ""; }
+// After the table: each criterion's clearing figures (--clear).
+void PrintClearing(const nlohmann::ordered_json& summary) {
+  for (const auto& item : summary.at("criteria").items()) {
+    const auto it = item.value().find("clearing");
+    if (it == item.value().end() || it->is_null()) continue;
+    const nlohmann::ordered_json& c = *it;
+    const auto number = [](const nlohmann::ordered_json& v, double scale) {
+      return v.is_number() ? v.get<double>() * scale : -1.0;
+    };
+    std::printf(
+        "clearing %s: %lld/%lld parts picked (clearance %.1f%%), %lld/%lld bins emptied, "
+        "reliability %.1f%% of %lld attempts, %.0f picks/h\n",
+        item.key().c_str(), static_cast<long long>(c.at("picked").get<std::int64_t>()),
+        static_cast<long long>(c.at("parts").get<std::int64_t>()),
+        number(c.at("clearance_rate"), 100.0),
+        static_cast<long long>(c.at("cleared_runs").get<std::int64_t>()),
+        static_cast<long long>(c.at("runs").get<std::int64_t>()),
+        number(c.at("reliability"), 100.0),
+        static_cast<long long>(c.at("attempts").get<std::int64_t>()),
+        number(c.at("picks_per_hour"), 1.0));
+  }
+}
 
 template <typename T>
 T ScenarioValue(const nlohmann::json& scenario, const char* section, const char* key, T fallback,
@@ -59,47 +77,43 @@ T ScenarioValue(const nlohmann::json& scenario, const char* section, const char*
 
 void RunTrialsCommand(const TrialsArgs& args) {
   // The scenario (as JSON: the trial's factory validates it) and the sweep.
-  nlohmann::json scenario = nlohmann::json::object();
-  if (!args.scenario.empty()) {
-    const std::string text = ReadFileOrThrow(args.scenario);
-    scenario = nlohmann::json::parse(text, nullptr, false);
-    core::ThrowUnless(!scenario.is_discarded() && scenario.is_object(),
-                      args.scenario + ": not a JSON object");
-  }
+  const std::string file = args.scenario.empty() ? sim::DefaultScenarioPath() : args.scenario;
+  nlohmann::json scenario = nlohmann::json::parse(ReadFileOrThrow(file), nullptr, false);
+  core::ThrowUnless(!scenario.is_discarded() && scenario.is_object(), file + ": not a JSON object");
   std::vector<SetOption> sets;
   for (const std::string& s : args.sets) sets.push_back(ParseSetOption(s));
   const std::vector<SweepPoint> points = SweepPoints(scenario, sets);
 
   RunOptions options;
   options.out_dir = args.out;
-  options.scenario_file = args.scenario.empty() ? "scenarios/paper.json" : args.scenario;
-  options.trials = args.trials >= 0 ? args.trials
-                                    : ScenarioValue<std::int64_t>(scenario, "trials", "count", 200,
-                                                                  args.scenario);
+  options.scenario_file = file;
+  options.trials = args.trials >= 0
+                       ? args.trials
+                       : ScenarioValue<std::int64_t>(scenario, "trials", "count", 200, file);
   options.seed = args.seed_given
                      ? args.seed
-                     : ScenarioValue<std::uint64_t>(scenario, "trials", "seed", 1, args.scenario);
-  int threads = args.threads >= 0
-                    ? args.threads
-                    : ScenarioValue<int>(scenario, "trials", "threads", 0, args.scenario);
+                     : ScenarioValue<std::uint64_t>(scenario, "trials", "seed", 1, file);
+  int threads =
+      args.threads >= 0 ? args.threads : ScenarioValue<int>(scenario, "trials", "threads", 0, file);
   if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   options.threads = threads;
-  options.criteria = ParseCriteriaList(
-      args.criteria.empty()
-          ? ScenarioValue<std::string>(scenario, "planner", "criterion", "paper", args.scenario)
-          : args.criteria);
+  options.criteria =
+      ParseCriteriaList(args.criteria.empty() ? ScenarioValue<std::string>(
+                                                    scenario, "planner", "criterion", "paper", file)
+                                              : args.criteria);
   options.shard = ParseShard(args.shard);
   options.resume = args.resume;
   core::ThrowUnless(options.trials >= 0, "--trials must be >= 0");
   core::ThrowUnless(options.threads >= 1, "--threads must be >= 0");
+  CheckCriteriaExist(options.criteria);
 
-  const TrialWorkerFactory factory = PickTrialFactory();
-  if (!factory) {
-    throw std::runtime_error(
-        "trials: this build of binpick has no complete pick trial yet (issue 6), so no trial "
-        "can run; the options are valid and nothing was written");
-  }
-  options.mujoco_version = MujocoVersionForRecords();
+  core::ThrowUnless(args.clear >= 0, "--clear: K must be >= 1, got " + std::to_string(args.clear));
+  // A clearing run is a different experiment: run.json records it with the overrides, so
+  // --resume and merge refuse to mix it with plain trials or another K.
+  if (args.clear > 0) options.overrides.push_back("--clear=" + std::to_string(args.clear));
+  const TrialWorkerFactory factory =
+      args.clear > 0 ? ClearingWorkers(file, args.clear) : PickTrialWorkers(file);
+  options.mujoco_version = MujocoVersion();
 
   // Ctrl-C / SIGTERM: finish the running trials, write valid files, exit 130 / 143.
   StopOnSignals signals;
@@ -110,6 +124,7 @@ void RunTrialsCommand(const TrialsArgs& args) {
   for (size_t k = 0; k < results.size(); ++k) {
     if (!points[k].folder.empty()) std::printf("\n%s\n", points[k].folder.c_str());
     std::fputs(FormatSummaryTable(results[k].summary).c_str(), stdout);
+    PrintClearing(results[k].summary);
   }
   std::printf("results in %s/\n", args.out.c_str());
   if (signals.signal() != 0) {
@@ -142,12 +157,14 @@ void SetupTrials(CLI::App& app) {
   app.add_option("--set", args->sets,
                  "PATH=V1,V2,...: set a scenario value; several values sweep it")
       ->allow_extra_args(false);
+  app.add_flag("--clear{" + std::to_string(sim::kDefaultClearFailures) + "}", args->clear,
+               "Clear each pile: pick until the bin is empty or K picks in a row fail "
+               "(--clear=K; default K " +
+                   std::to_string(sim::kDefaultClearFailures) + ")");
   app.callback([args] { RunTrialsCommand(*args); });
 }
 
 }  // namespace
-BINPICK_REGISTER_COMMAND(trials, "trials",
-                         "Monte-Carlo pick trials with paired criteria (needs the complete pick "
-                         "trial: not built yet)",
+BINPICK_REGISTER_COMMAND(trials, "trials", "Monte-Carlo pick trials with paired criteria",
                          SetupTrials);
 }  // namespace binpick::eval::cli

@@ -25,9 +25,7 @@ expect 2 "--criteria: 'paper' appears twice" -- "$binpick" trials --criteria pap
 expect 2 "cannot read '$tmp/missing.json'" -- "$binpick" trials --scenario "$tmp/missing.json" --out "$tmp/a"
 [ ! -e "$tmp/a" ] || fail "a rejected run created its output folder"
 
-# Without the complete pick trial the command says so plainly and writes nothing.
-expect 1 "no complete pick trial yet" -- "$binpick" trials --trials 3 --out "$tmp/a"
-[ ! -e "$tmp/a" ] || fail "trials created output without running"
+# Runs with the physical trial: tests/eval/trials_run_cli_test.sh.
 
 # merge: two hand-written shards of a 3-trial run (the documented formats).
 write_shard() {  # dir shard_index indices...

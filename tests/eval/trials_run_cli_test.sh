@@ -1,0 +1,107 @@
+#!/usr/bin/env bash
+# `binpick trials` with the physical pick trial: an unwritable --out fails before any
+# trial; kill -9 mid-run, then --resume, gives the files of an uninterrupted run; --clear
+# writes the clearing block. $1 = binpick executable, $2 = source dir.
+set -u
+binpick="$1"
+scenario="$2/tests/data/trials_tiny.json"
+tmp="$(mktemp -d)"
+child=""
+cleanup() {
+  if [ -n "$child" ]; then kill -9 "$child" 2>/dev/null; fi
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# Unwritable output: exit 2, one line, before any trial (no progress line printed).
+: >"$tmp/file"
+"$binpick" trials --scenario "$scenario" --trials 2 --out "$tmp/file/out" >"$tmp/out" 2>"$tmp/err"
+code=$?
+[ "$code" -eq 2 ] || fail "unwritable --out: exit $code ($(cat "$tmp/err"))"
+grep -qF "binpick: error: trials: cannot create output folder '$tmp/file/out'" "$tmp/err" ||
+  fail "unwritable --out: message: $(cat "$tmp/err")"
+[ "$(wc -l <"$tmp/err")" -eq 1 ] || fail "unwritable --out: more than one line: $(cat "$tmp/err")"
+# A misspelt criterion is refused before any trial too.
+"$binpick" trials --scenario "$scenario" --criteria paper,papr --out "$tmp/c" >"$tmp/out" 2>"$tmp/err"
+[ $? -eq 2 ] || fail "unknown criterion accepted: $(cat "$tmp/err")"
+grep -qF "papr" "$tmp/err" || fail "unknown criterion not named: $(cat "$tmp/err")"
+[ ! -e "$tmp/c" ] || fail "a rejected run created its output folder"
+
+run() {  # out_dir extra-args...
+  local out="$1"
+  shift
+  "$binpick" trials --scenario "$scenario" --trials 3 --seed 11 --threads 1 --out "$out" "$@"
+}
+
+# The reference: an uninterrupted run.
+run "$tmp/ref" >"$tmp/ref.out" 2>"$tmp/ref.err" || fail "reference run: $(cat "$tmp/ref.err")"
+grep -q "^paper " "$tmp/ref.out" || fail "no summary table: $(cat "$tmp/ref.out")"
+
+# The same run killed with SIGKILL once its first trial is written, then resumed.
+run "$tmp/killed" >/dev/null 2>&1 &
+child=$!
+for _ in $(seq 1 600); do
+  [ -s "$tmp/killed/trials.jsonl" ] && break
+  kill -0 "$child" 2>/dev/null || break
+  sleep 0.1
+done
+kill -9 "$child" 2>/dev/null
+wait "$child" 2>/dev/null
+child=""
+[ -s "$tmp/killed/trials.jsonl" ] || fail "the run wrote no trial before the kill"
+[ ! -e "$tmp/killed/summary.json" ] || echo "note: the run finished before the kill" >&2
+run "$tmp/killed" >/dev/null 2>"$tmp/err" && fail "a second run without --resume was accepted"
+grep -qF "already holds a run" "$tmp/err" || fail "no 'already holds a run': $(cat "$tmp/err")"
+run "$tmp/killed" --resume >"$tmp/resume.out" 2>"$tmp/err" || fail "resume: $(cat "$tmp/err")"
+
+python3 - "$tmp/ref" "$tmp/killed" <<'PY' || fail "resumed run differs from the uninterrupted one"
+import json, sys
+WALL = {"wall_time_s", "planning_time_s", "wall_time_per_trial_s", "planning_time_per_trial_s", "timing"}
+def strip(j):
+    if isinstance(j, dict):
+        return {k: strip(v) for k, v in j.items() if k not in WALL}
+    if isinstance(j, list):
+        return [strip(v) for v in j]
+    return j
+def lines(d):
+    return [strip(json.loads(l)) for l in open(d + "/trials.jsonl")]
+a, b = sys.argv[1], sys.argv[2]
+assert lines(a) == lines(b), "trials.jsonl differ"
+sa = strip(json.load(open(a + "/summary.json")))
+sb = strip(json.load(open(b + "/summary.json")))
+assert sa == sb, "summary.json differ"
+assert sa["complete"] is True and sa["criteria"]["paper"]["trials"] == 3, sa
+assert open(a + "/run.json").read() == open(b + "/run.json").read()
+for l in lines(a):
+    assert l["outcome"] != "error", l
+    assert l["mujoco_version"] == "2.2.2" and l["points"] > 0, l
+PY
+
+# --clear=2: one clearing run per trial; its block in summary.json; refused on resume of
+# a plain run (a different experiment).
+run "$tmp/ref" --resume --clear=2 >/dev/null 2>"$tmp/err" && fail "--clear resumed a plain run"
+grep -qF "different run" "$tmp/err" || fail "--clear on a plain run: $(cat "$tmp/err")"
+"$binpick" trials --scenario "$scenario" --trials 1 --seed 11 --threads 1 --clear=2 \
+  --out "$tmp/clear" >"$tmp/clear.out" 2>"$tmp/err" || fail "--clear: $(cat "$tmp/err")"
+grep -q "^clearing paper: " "$tmp/clear.out" || fail "--clear printed no clearing line: $(cat "$tmp/clear.out")"
+python3 - "$tmp/clear" <<'PY' || fail "--clear files wrong"
+import json, sys
+d = sys.argv[1]
+line = json.loads(open(d + "/trials.jsonl").readline())
+c = line["details"]["clear"]
+assert c["k"] == 2 and c["parts"] == 2 and c["attempts"] == len(c["outcomes"]) >= 1, c
+assert c["outcomes"][0] == line["outcome"], (c, line["outcome"])
+assert c["picked"] == c["outcomes"].count("success"), c
+assert (c["end"] == "cleared") == (c["parts_left"] == 0), c
+if c["end"] == "failures":  # the last K = 2 attempts failed
+    assert len(c["outcomes"]) >= 2 and "success" not in c["outcomes"][-2:], c
+s = json.load(open(d + "/summary.json"))["criteria"]["paper"]["clearing"]
+assert s["runs"] == 1 and s["parts"] == 2 and s["picked"] == c["picked"], s
+assert s["clearance_rate"] == c["picked"] / 2, s
+assert s["attempts"] == c["attempts"] and s["k"] == 2, s
+assert abs(s["picks_per_hour"] - 3600 * c["picked"] / c["simulated_time_s"]) < 1e-9, s
+assert s["ends"][c["end"]] == 1, s
+assert json.load(open(d + "/run.json"))["overrides"] == ["--clear=2"]
+PY
+echo "trials_run_cli_test: ok"
