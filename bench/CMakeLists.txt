@@ -7,3 +7,7 @@ foreach(src ${bench_sources})
   target_link_libraries(${name} PRIVATE binpick_eval benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE BINPICK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+# trials_bench times binpick's calls to mj_step / mj_forward through linker wraps.
+if(TARGET trials_bench)
+  target_link_options(trials_bench PRIVATE -Wl,--wrap=mj_step -Wl,--wrap=mj_forward)
+endif()
