@@ -1,16 +1,19 @@
 // Planner benchmark: FindGrasps (sorted pairing, O(n log n)) against FindGraspsAllPairs
-// (O(n^2)) on random star polygons and gear outlines of 1e2 .. 1e5 vertices.
+// (O(n^2)) on random star polygons and gear outlines of n = 1e2, 1e3, 1e4 and 1e5 vertices
+// (issue #2).
 //
 // The shapes keep their local feature size as n grows (rings 4 cm wide, vertex spacing
-// ~1 cm, radial noise 5 mm, gear teeth 4 cm), so the number of grasps grows like n and the
-// O(n log n) claim is tested on comparable outlines: the radius grows with n. n counts the
-// vertices of all contours (outer + hole). After the Google
-// Benchmark runs, a summary prints time / (n log2 n), its spread over n, and the
-// speed-up over all pairs (all pairs up to 1e3 vertices only: 1e4 takes minutes).
+// ~1 cm with 5 mm of radial noise on the star, gear teeth of pitch ~4 cm), so the number of
+// grasps grows like n and the O(n log n) claim is tested on comparable outlines: the
+// radius grows with n. n counts the vertices of all contours (outer + hole), exactly.
+// After the Google Benchmark runs, a summary prints, per shape and n, the median process
+// CPU time of FindGrasps, time / (n log2 n) and that ratio normalised by the mean over the
+// sizes, the spread against the +-30% target, the time at 1,000 vertices against the 1 ms
+// target, and the speed-up over all pairs (all pairs up to 1e3 vertices only: 1e4 takes
+// minutes).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -39,21 +42,21 @@ uint64_t SplitMix(uint64_t* s) {
 }
 double Unit(uint64_t* s) { return static_cast<double>(SplitMix(s) >> 11) * 0x1.0p-53; }
 
-/// A ring whose outer contour is star-shaped: vertex i at angle 2 pi (i + 0.5 u) / n,
-/// radius R + 0.005 v (vertex spacing ~1 cm), and a hole 4 cm inside (n / 4 vertices), so
-/// that grasps across the wall exist at every size.
+/// A ring whose outer contour is a random star polygon: vertex i at angle 2 pi (i + 0.5 u) / m,
+/// radius R + 0.005 v (u, v uniform in [0, 1); vertex spacing ~1 cm), and a regular hole
+/// 4 cm inside, so that grasps across the wall exist at every size. n = m + n / 5 vertices.
 Silhouette Star(int n, uint64_t seed) {
+  const int holes = std::max(8, n / 5), m = n - holes;
   const double spacing = 0.01;
-  const double radius = std::max(0.08, n * spacing / (2.0 * M_PI));
+  const double radius = std::max(0.08, m * spacing / (2.0 * M_PI));
   Contour outer, hole;
-  for (int i = 0; i < n; ++i) {
-    const double a = 2.0 * M_PI * (i + 0.5 * Unit(&seed)) / n;
+  for (int i = 0; i < m; ++i) {
+    const double a = 2.0 * M_PI * (i + 0.5 * Unit(&seed)) / m;
     const double r = radius + 0.005 * Unit(&seed);
     outer.points.push_back({r * std::cos(a), r * std::sin(a)});
   }
-  const int m = std::max(8, n / 4);
-  for (int i = 0; i < m; ++i) {
-    const double a = 2.0 * M_PI * i / m;
+  for (int i = 0; i < holes; ++i) {
+    const double a = 2.0 * M_PI * i / holes;
     hole.points.push_back({(radius - 0.04) * std::cos(a), (radius - 0.04) * std::sin(a)});
   }
   Silhouette s;
@@ -62,9 +65,10 @@ Silhouette Star(int n, uint64_t seed) {
   return NormalizeSilhouette(s);
 }
 
-/// A gear rim: n / 4 trapezoidal teeth of pitch ~4 cm, 1 cm deep, on a rim 4 cm wide.
+/// A gear rim: n / 5 trapezoidal teeth of pitch ~4 cm, 1 cm deep (4 vertices each), on a rim
+/// 4 cm wide with a regular bore of n / 5 vertices: n vertices.
 Silhouette Gear(int n) {
-  const int teeth = std::max(3, n / 4);
+  const int teeth = std::max(3, n / 5);
   const double root = std::max(0.06, teeth * 0.04 / (2.0 * M_PI));
   Contour c, hole;
   for (int k = 0; k < teeth; ++k) {
@@ -74,7 +78,7 @@ Silhouette Gear(int n) {
       c.points.push_back({r * std::cos(a + frac * w), r * std::sin(a + frac * w)});
     }
   }
-  const int m = std::max(8, teeth);
+  const int m = std::max(8, n - 4 * teeth);
   for (int i = 0; i < m; ++i) {
     const double a = 2.0 * M_PI * i / m;
     hole.points.push_back({(root - 0.04) * std::cos(a), (root - 0.04) * std::sin(a)});
@@ -129,19 +133,6 @@ BENCHMARK(BM_FindGraspsAllPairs)
     ->ArgNames({"n", "gear"})
     ->Unit(benchmark::kMillisecond);
 
-/// Median wall time of `runs` calls, in seconds.
-template <typename F>
-double Median(int runs, F&& f) {
-  std::vector<double> t;
-  for (int i = 0; i < runs; ++i) {
-    const auto a = std::chrono::steady_clock::now();
-    f();
-    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
-}
-
 /// Median process CPU time of `runs` calls, in seconds (the machine may be shared).
 template <typename F>
 double CpuMedian(int runs, F&& f) {
@@ -156,35 +147,47 @@ double CpuMedian(int runs, F&& f) {
 }
 
 void Summary() {
-  std::printf("\nplanner summary (median process CPU time, one thread)\n");
-  std::printf("%-5s %8s %8s %12s %16s %12s %9s\n", "shape", "n", "grasps", "FindGrasps",
-              "per n log2 n", "all pairs", "speed-up");
+  constexpr int kSizes[] = {100, 1000, 10000, 100000};
+  std::printf("\nplanner summary (median process CPU time of FindGrasps, one thread)\n");
+  std::printf("%-5s %8s %8s %12s %14s %11s %12s %9s\n", "shape", "n", "grasps", "FindGrasps",
+              "per n log2 n", "normalised", "all pairs", "speed-up");
   for (const bool gear : {false, true}) {
-    std::vector<double> ratios;
-    for (const int n : {100, 1000, 10000, 100000}) {
+    std::vector<double> ratios, times, counts, sizes, slows;
+    for (const int n : kSizes) {
       const Silhouette s = Shape(gear, n);
       const Grasper g;
       const double vertices = static_cast<double>(Vertices(s));
       size_t count = 0;
       const int runs = n <= 1000 ? 51 : (n <= 10000 ? 11 : 5);
       const double fast = CpuMedian(runs, [&] { count = FindGrasps(s, g).size(); });
-      const double ratio = fast / (vertices * std::log2(vertices));
-      ratios.push_back(ratio);
-      double slow = 0.0;
-      if (n <= 1000) slow = CpuMedian(3, [&] { FindGraspsAllPairs(s, g); });
+      ratios.push_back(fast / (vertices * std::log2(vertices)));
+      times.push_back(fast);
+      counts.push_back(static_cast<double>(count));
+      sizes.push_back(vertices);
+      slows.push_back(n <= 1000 ? CpuMedian(3, [&] { FindGraspsAllPairs(s, g); }) : 0.0);
+    }
+    double mean = 0.0;
+    for (const double r : ratios) mean += r / static_cast<double>(ratios.size());
+    for (size_t i = 0; i < ratios.size(); ++i) {
       char slow_text[32] = "(skipped)", speed_text[32] = "-";
-      if (slow > 0.0) {
-        std::snprintf(slow_text, sizeof slow_text, "%.3f ms", slow * 1e3);
-        std::snprintf(speed_text, sizeof speed_text, "%.1fx", slow / fast);
+      if (slows[i] > 0.0) {
+        std::snprintf(slow_text, sizeof slow_text, "%.3f ms", slows[i] * 1e3);
+        std::snprintf(speed_text, sizeof speed_text, "%.1fx", slows[i] / times[i]);
       }
-      std::printf("%-5s %8.0f %8zu %9.3f ms %13.2f ns %12s %9s\n", gear ? "gear" : "star", vertices,
-                  count, fast * 1e3, ratio * 1e9, slow_text, speed_text);
+      std::printf("%-5s %8.0f %8.0f %9.3f ms %11.2f ns %11.3f %12s %9s\n", gear ? "gear" : "star",
+                  sizes[i], counts[i], times[i] * 1e3, ratios[i] * 1e9, ratios[i] / mean, slow_text,
+                  speed_text);
     }
     const double lo = *std::min_element(ratios.begin(), ratios.end());
     const double hi = *std::max_element(ratios.begin(), ratios.end());
-    const double mid = 0.5 * (lo + hi);
-    std::printf("%-5s time/(n log2 n) spread: %.2f .. %.2f ns, +-%.0f%% about the middle\n",
-                gear ? "gear" : "star", lo * 1e9, hi * 1e9, 100.0 * (hi - mid) / mid);
+    const double half_spread = 100.0 * (hi - lo) / (hi + lo);
+    std::printf(
+        "%-5s time/(n log2 n) from %.2f to %.2f ns: +-%.0f%% about the middle "
+        "(target +-30%%: %s)\n",
+        gear ? "gear" : "star", lo * 1e9, hi * 1e9, half_spread,
+        half_spread <= 30.0 ? "met" : "MISSED");
+    std::printf("%-5s 1,000 vertices: %.3f ms (target < 1 ms: %s)\n", gear ? "gear" : "star",
+                times[1] * 1e3, times[1] < 1e-3 ? "met" : "MISSED");
   }
 }
 

@@ -16,8 +16,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
-#include <unordered_map>
 #include <utility>
 
 #include "core/errors.h"
@@ -51,36 +51,70 @@ std::string Number(double v) {
 // ----------------------------------------------------------------------------------------
 // Planner context: primitives, the edge grid for collision checks, tolerances.
 
-struct Context {
-  Context(const Silhouette& s, const Grasper& g);
-  const Grasper& grasper;
+/// Memory the planner reuses from one call to the next on the same thread (its vectors
+/// keep their capacity), so that repeated calls do not touch fresh pages: the primitives,
+/// the edge grid and the pairing's temporaries. Kept until the thread ends.
+struct Scratch {
   PrimitiveSet set;
-  std::vector<Interval> orientation;  ///< per primitive, with the angle tolerance folded in
+  std::vector<Interval> orientation, join_orientation;
+  std::vector<Segment2> edges;
   SegmentGrid grid;
+  // FindGrasps
+  std::vector<int> prim_cells, prim_cells_start, first_start, second_start, first_cells,
+      second_cells, fill;
+  std::vector<std::pair<Interval, int>> first_all, second_all;
+  std::vector<char> wraps_first, wraps_second;
+  CellTable table;
+};
+
+Scratch& ThreadScratch() {
+  thread_local Scratch scratch;
+  return scratch;
+}
+
+struct Context {
+  Context(const Silhouette& s, const Grasper& g, Scratch* scratch);
+  const Grasper& grasper;
+  PrimitiveSet& set;
+  std::vector<Interval>& orientation;  ///< per primitive, with the angle tolerance folded in
+  /// Per primitive, the orientations at which it can carry a contact of a grasp: as
+  /// `orientation`, except C: only where both bridge ends can fall within its legs.
+  std::vector<Interval>& join_orientation;
+  SegmentGrid& grid;
   double eps = 0.0;  ///< length tolerance, m
 };
 
-std::vector<Segment2> AllEdges(const Silhouette& silhouette) {
-  std::vector<Segment2> edges;
+void AllEdges(const Silhouette& silhouette, std::vector<Segment2>* edges) {
+  edges->clear();
+  size_t count = 0;
+  for (const auto& contour : silhouette.contours) count += contour.points.size();
+  edges->reserve(count);
   for (const auto& contour : silhouette.contours) {
     const auto& p = contour.points;
     const size_t n = p.size();
     const size_t m = contour.closed ? n : n - 1;
-    for (size_t i = 0; i < m; ++i) edges.push_back({p[i], p[(i + 1) % n]});
+    for (size_t i = 0; i < m; ++i) edges->push_back({p[i], p[(i + 1) % n]});
   }
-  return edges;
 }
 
-Context::Context(const Silhouette& s, const Grasper& g)
+Context::Context(const Silhouette& s, const Grasper& g, Scratch* scratch)
     : grasper(g),
-      set(planner::BuildPrimitives(s, g)),
-      grid(AllEdges(s), SegmentGrid::SuggestCellSize(AllEdges(s))) {
+      set(scratch->set),
+      orientation(scratch->orientation),
+      join_orientation(scratch->join_orientation),
+      grid(scratch->grid) {
+  planner::BuildPrimitives(s, g, &set);
+  AllEdges(s, &scratch->edges);
+  grid.Assign(scratch->edges, SegmentGrid::SuggestCellSize(scratch->edges));
+  orientation.clear();
+  join_orientation.clear();
   double scale = g.finger_length + g.finger_thickness;
   for (const auto& e : grid.segments()) {
     scale = std::max({scale, e.a.cwiseAbs().maxCoeff(), e.b.cwiseAbs().maxCoeff()});
   }
   eps = 1e-10 * scale;
   orientation.reserve(set.primitives.size());
+  join_orientation.reserve(set.primitives.size());
   for (size_t i = 0; i < set.primitives.size(); ++i) {
     Interval o = set.geometry[i].orientation;
     switch (set.primitives[i].type) {
@@ -94,6 +128,8 @@ Context::Context(const Silhouette& s, const Grasper& g)
         break;
     }
     orientation.push_back(o);
+    join_orientation.push_back(
+        set.primitives[i].type == PrimitiveType::kConcave ? set.geometry[i].ends_within : o);
   }
 }
 
@@ -104,8 +140,12 @@ Context::Context(const Silhouette& s, const Grasper& g)
 /// The windows c in [c_lo, c_hi] (frame phi) for which the finger rectangle
 /// [c - L/2, c + L/2] x (y - thickness, y) meets no boundary segment (touching is allowed).
 /// Returned as closed, sorted, disjoint intervals.
-std::vector<Interval> FreeWindows(const Context& ctx, double phi, double y, double c_lo,
-                                  double c_hi) {
+/// The finger rectangle over the whole window range [c_lo - L/2, c_hi + L/2] x (y -
+/// thickness, y) at orientation phi: calls forbid(f) for each boundary segment crossing it,
+/// f the open interval of windows c whose rectangle that segment enters.
+template <typename Forbid>
+void ForEachForbidden(const Context& ctx, double phi, double y, double c_lo, double c_hi,
+                      Forbid&& forbid) {
   const double L = ctx.grasper.finger_length, thick = ctx.grasper.finger_thickness;
   const double eps = ctx.eps;
   const Vec2 u = Direction(phi), n = LeftNormal(phi);
@@ -119,7 +159,6 @@ std::vector<Interval> FreeWindows(const Context& ctx, double phi, double y, doub
       box.hi = box.hi.cwiseMax(p);
     }
   }
-  std::vector<Interval> forbidden;
   ctx.grid.ForEachCandidate(box, [&](int k) {
     const Segment2& e = ctx.grid.segments()[k];
     const double s0 = e.a.dot(u), s1 = e.b.dot(u), y0 = e.a.dot(n), y1 = e.b.dot(n);
@@ -136,8 +175,17 @@ std::vector<Interval> FreeWindows(const Context& ctx, double phi, double y, doub
     const double sa = s0 + ta * (s1 - s0), sb = s0 + tb * (s1 - s0);
     const double m = std::min(sa, sb), M = std::max(sa, sb);
     const Interval f{m - 0.5 * L + eps, M + 0.5 * L - eps};  // open: touching is fine
-    if (f.lo < f.hi && f.hi > c_lo && f.lo < c_hi) forbidden.push_back(f);
+    if (f.lo < f.hi && f.hi > c_lo && f.lo < c_hi) forbid(f);
   });
+}
+
+/// The windows c in [c_lo, c_hi] (frame phi) for which the finger rectangle
+/// [c - L/2, c + L/2] x (y - thickness, y) meets no boundary segment (touching is allowed).
+/// Returned as closed, sorted, disjoint intervals.
+std::vector<Interval> FreeWindows(const Context& ctx, double phi, double y, double c_lo,
+                                  double c_hi) {
+  std::vector<Interval> forbidden;
+  ForEachForbidden(ctx, phi, y, c_lo, c_hi, [&](const Interval& f) { forbidden.push_back(f); });
   // Allowed = [c_lo, c_hi] minus the union of the open forbidden intervals.
   std::sort(forbidden.begin(), forbidden.end(),
             [](const Interval& a, const Interval& b) { return a.lo < b.lo; });
@@ -153,8 +201,12 @@ std::vector<Interval> FreeWindows(const Context& ctx, double phi, double y, doub
   return free;
 }
 
+/// !FreeWindows(ctx, phi, y, c, c).empty(), without building the list: the window c is
+/// free unless an open forbidden interval contains it.
 bool FingerFree(const Context& ctx, double phi, double y, double c) {
-  return !FreeWindows(ctx, phi, y, c, c).empty();
+  bool free = true;
+  ForEachForbidden(ctx, phi, y, c, c, [&](const Interval&) { free = false; });
+  return free;
 }
 
 std::vector<Interval> IntersectPieces(const std::vector<Interval>& a,
@@ -406,6 +458,7 @@ Bridge BridgeFor(const Context& ctx, int q, double theta, bool second) {
 void SolveTunnel(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
   const double theta = ctx.set.primitives[p].a;
   const double phi2 = theta + M_PI;
+  if (!planner::AngleIn(phi2, ctx.set.geometry[q].ends_within)) return;  // bridge invalid
   const Bridge b = BridgeFor(ctx, q, theta, true);
   if (!b.valid) return;
   const double delta = -b.center;
@@ -439,6 +492,15 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
   const Interval common = IntersectCircular(
       ctx.orientation[p], {ctx.orientation[q].lo - M_PI, ctx.orientation[q].hi - M_PI});
   if (!(common.Width() > 0.0)) return;
+  // Both bridges valid at the root: theta within both ends-within-legs sets (a superset).
+  const Interval& wp = ctx.set.geometry[p].ends_within;
+  const Interval& wq = ctx.set.geometry[q].ends_within;
+  if (wp.Empty() || wq.Empty()) return;
+  const Interval both = IntersectCircular(wp, {wq.lo - M_PI, wq.hi - M_PI});
+  if (both.Empty()) return;
+  // `both` in the branch of `common` (both are expressed near orientation[p]).
+  const double branch = kTwoPi * std::round((common.Mid() - both.Mid()) / kTwoPi);
+  const Interval feasible{both.lo + branch, both.hi + branch};
   {
     // Cheap bounds first: both bridge centres lie in their regions' bounding circles; over
     // the interval the offset between the circles' centres turns by at most its width. No
@@ -460,27 +522,57 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
     *defined = b1.defined && b2.defined;
     return b1.center + b2.center;
   };
+  // Samples whose neighbouring brackets both miss `feasible` are not evaluated (a root
+  // there gives no butterfly); a bracket with a sign change is solved by the Illinois
+  // variant of regula falsi (superlinear, bracketing) down to a few ulps.
+  const auto sample = [&](int i) {
+    return planner::ChebyshevSample(common.lo, common.hi, i, planner::kButterflySamples);
+  };
+  const auto bracket_feasible = [&](double a, double c) {
+    return c >= feasible.lo && a <= feasible.hi;
+  };
   double prev_t = 0.0, prev_f = 0.0;
   bool prev_ok = false;
   for (int i = 1; i < planner::kButterflySamples; ++i) {
-    const double t = planner::ChebyshevSample(common.lo, common.hi, i, planner::kButterflySamples);
+    const double t = sample(i);
+    const bool left = i > 1 && bracket_feasible(sample(i - 1), t);
+    const bool right = i + 1 < planner::kButterflySamples && bracket_feasible(t, sample(i + 1));
+    if (!left && !right) {
+      prev_t = t;
+      prev_ok = false;
+      continue;
+    }
     bool ok = false;
     const double v = f(t, &ok);
-    if (ok && prev_ok && ((prev_f < 0.0) != (v < 0.0) || v == 0.0)) {
-      double a = prev_t, fa = prev_f, c = t;
-      for (int it = 0; it < 60; ++it) {
-        const double m = 0.5 * (a + c);
+    if (ok && prev_ok && ((prev_f < 0.0) != (v < 0.0) || v == 0.0) && bracket_feasible(prev_t, t)) {
+      double a = prev_t, fa = prev_f, c = t, fc = v;
+      int side = 0;
+      for (int it = 0; it < 200; ++it) {
+        const double tol = 4.0 * std::numeric_limits<double>::epsilon() *
+                           std::max({1.0, std::abs(a), std::abs(c)});
+        if (!(c - a > tol) || fc == 0.0) break;
+        double m = (fa * c - fc * a) / (fa - fc);
+        if (!(m > a && m < c)) m = 0.5 * (a + c);
         bool okm = false;
         const double fm = f(m, &okm);
         if (!okm) break;
+        if (fm == 0.0) {
+          a = c = m;
+          break;
+        }
         if ((fa < 0.0) == (fm < 0.0)) {
           a = m;
           fa = fm;
+          if (side == -1) fc *= 0.5;
+          side = -1;
         } else {
           c = m;
+          fc = fm;
+          if (side == 1) fa *= 0.5;
+          side = 1;
         }
       }
-      const double theta = 0.5 * (a + c);
+      const double theta = fc == 0.0 ? c : 0.5 * (a + c);
       const Bridge b1 = BridgeFor(ctx, p, theta, false);
       const Bridge b2 = BridgeFor(ctx, q, theta, true);
       if (b1.valid && b2.valid) {
@@ -564,13 +656,100 @@ double BoxGap(const Box2& a, const Box2& b) {
   return (a.lo - b.hi).cwiseMax(b.lo - a.hi).cwiseMax(Vec2::Zero()).norm();
 }
 
-/// An orientation interval as pieces of [0, 2 pi).
+/// An orientation interval as pieces of [0, 2 pi) tagged with the primitive: `prim` for the
+/// first piece, `~prim` for the second (when the interval wraps past 2 pi).
 void AddPieces(const Interval& in, int prim, std::vector<std::pair<Interval, int>>* out) {
   double lo = std::fmod(in.lo, kTwoPi);
   if (lo < 0.0) lo += kTwoPi;
   const double hi = lo + in.Width();
   out->push_back({{lo, std::min(hi, kTwoPi)}, prim});
-  if (hi > kTwoPi) out->push_back({{0.0, hi - kTwoPi}, prim});
+  if (hi > kTwoPi) out->push_back({{0.0, hi - kTwoPi}, ~prim});  // ~prim: the wrapped piece
+}
+
+/// Frame of an S primitive at its own orientation a: u(a), n(a), the projection [s0, s1]
+/// of its segment on u and its height h.
+struct StraightFrame {
+  Vec2 u = Vec2::Zero(), n = Vec2::Zero();
+  double s0 = 0.0, s1 = 0.0, h = 0.0;
+};
+
+StraightFrame FrameOf(const Primitive& p) {
+  StraightFrame f;
+  f.u = Direction(p.a);
+  f.n = LeftNormal(p.a);
+  f.s0 = std::min(p.segment.a.dot(f.u), p.segment.b.dot(f.u));
+  f.s1 = std::max(p.segment.a.dot(f.u), p.segment.b.dot(f.u));
+  f.h = p.h;
+  return f;
+}
+
+/// Projections of a box's corners on u and n: [s_lo, s_hi] x [y_lo, y_hi].
+void ProjectBox(const Box2& b, const Vec2& u, const Vec2& n, Interval* s, Interval* y) {
+  const double cu = 0.5 * (b.lo + b.hi).dot(u), cn = 0.5 * (b.lo + b.hi).dot(n);
+  const Vec2 half = 0.5 * (b.hi - b.lo);
+  const double ru = half.x() * std::abs(u.x()) + half.y() * std::abs(u.y());
+  const double rn = half.x() * std::abs(n.x()) + half.y() * std::abs(n.y());
+  *s = {cu - ru, cu + ru};
+  *y = {cn - rn, cn + rn};
+}
+
+/// Cheap necessary conditions for Solve(p, q) to produce a grasp, from where the two
+/// contacts must lie (README "Planner conventions"). Used by FindGrasps only, so the
+/// comparison with FindGraspsAllPairs (which tests every pair) checks them.
+/// - triangle (S, V), theta = a_S: the vertex projects inside the edge, at a height in
+///   (0, max_opening] above it (frame a_S);
+/// - trapezoid (S, S), frictionless: the other edge overlaps the edge's projection at a
+///   height in (0, max_opening] (within the 1e-9 rad of antiparallel tolerance);
+/// - tunnel (S, C), theta = a_S: the bridge's midpoint lies in the C's bounding box, its
+///   delta within the S's valley (s0 - L/2, s1 + L/2) and its height in (0, max_opening];
+/// - butterfly (C, C): the two bridge midpoints M1, M2 share delta, so M2 - M1 = w n(theta)
+///   with 0 < w <= max_opening, M_k in its C's box and theta where both bridges can exist:
+///   the box of M2 - M1 must meet that fan of directions within max_opening.
+bool MayPair(const Context& ctx, const std::vector<StraightFrame>& frames, int p, int q) {
+  using T = PrimitiveType;
+  const Primitive& P = ctx.set.primitives[p];
+  const Primitive& Q = ctx.set.primitives[q];
+  const double W = ctx.grasper.max_opening, L = ctx.grasper.finger_length;
+  const double tol = 10.0 * ctx.eps;
+  if (P.type == T::kStraight) {
+    const StraightFrame& f = frames[p];
+    if (Q.type == T::kConvex) {
+      const Vec2 v = 0.5 * (Q.segment.a + Q.segment.b);
+      const double s = v.dot(f.u), y = v.dot(f.n) - f.h;
+      return s > f.s0 - tol && s < f.s1 + tol && y > -tol && y < W + tol;
+    }
+    if (Q.type == T::kStraight) {
+      if (ctx.grasper.friction > 0.0) return true;  // theta may turn by the friction cone
+      const double grow = (P.l + Q.l + W + L) * (4.0 * kAngleTolerance) + tol;
+      const double sa = Q.segment.a.dot(f.u), sb = Q.segment.b.dot(f.u);
+      const double ya = Q.segment.a.dot(f.n) - f.h, yb = Q.segment.b.dot(f.n) - f.h;
+      return std::max(sa, sb) > f.s0 - grow && std::min(sa, sb) < f.s1 + grow &&
+             std::max(ya, yb) > -grow && std::min(ya, yb) < W + grow;
+    }
+    Interval s, y;  // C: its box against the bridge's admissible midpoints
+    ProjectBox(ctx.set.geometry[q].region, f.u, f.n, &s, &y);
+    return s.hi > f.s0 - 0.5 * L - tol && s.lo < f.s1 + 0.5 * L + tol && y.hi > f.h - tol &&
+           y.lo < f.h + W + tol;
+  }
+  if (P.type != T::kConcave || Q.type != T::kConcave) return true;
+  const Interval& wp = ctx.set.geometry[p].ends_within;
+  const Interval& wq = ctx.set.geometry[q].ends_within;
+  const Interval fan = IntersectCircular(wp, {wq.lo - M_PI, wq.hi - M_PI});
+  if (fan.Empty()) return false;
+  const Box2& bp = ctx.set.geometry[p].region;
+  const Box2& bq = ctx.set.geometry[q].region;
+  const Vec2 lo = bq.lo - bp.hi - Vec2::Constant(tol), hi = bq.hi - bp.lo + Vec2::Constant(tol);
+  if (lo.cwiseMax(-hi).cwiseMax(Vec2::Zero()).norm() > W + tol) return false;
+  // The fan spans at most pi/2: the box is outside it when all its corners lie strictly
+  // clockwise of the first direction or strictly counter-clockwise of the last.
+  const Vec2 n_lo = LeftNormal(fan.lo - 1e-9), n_hi = LeftNormal(fan.hi + 1e-9);
+  const Vec2 corners[4] = {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
+  bool before = true, after = true;
+  for (const Vec2& c : corners) {
+    before = before && Cross(n_lo, c) < 0.0;
+    after = after && Cross(n_hi, c) > 0.0;
+  }
+  return !before && !after;
 }
 
 }  // namespace
@@ -607,7 +786,7 @@ double GraspReach(const Grasper& grasper) {
 
 std::vector<Grasp> FindGraspsAllPairs(const Silhouette& silhouette, const Grasper& grasper) {
   ValidateGrasper(grasper);
-  const Context ctx(silhouette, grasper);
+  const Context ctx(silhouette, grasper, &ThreadScratch());
   const int n = static_cast<int>(ctx.set.primitives.size());
   std::vector<Grasp> grasps;
   for (int p = 0; p < n; ++p) {
@@ -621,80 +800,145 @@ std::vector<Grasp> FindGraspsAllPairs(const Silhouette& silhouette, const Graspe
 
 std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasper) {
   ValidateGrasper(grasper);
-  const Context ctx(silhouette, grasper);
+  Scratch& scratch = ThreadScratch();
+  const Context ctx(silhouette, grasper, &scratch);
   const int n = static_cast<int>(ctx.set.primitives.size());
+  std::vector<StraightFrame> frames(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    if (ctx.set.primitives[k].type == PrimitiveType::kStraight) {
+      frames[k] = FrameOf(ctx.set.primitives[k]);
+    }
+  }
 
   // 1. Bucket the primitives by space: each in the cells of its contact region grown by
-  //    half the reach, so two primitives of one grasp share at least one cell.
+  //    half the reach, so two primitives of one grasp share at least one cell. A pair is
+  //    handled only in the first cell its two cell ranges share (no duplicates to sort out).
   const double reach = GraspReach(grasper) * (1.0 + 1e-9) + ctx.eps;
   const double cell = reach;
-  std::unordered_map<uint64_t, std::vector<int>> cells;
-  cells.reserve(2 * static_cast<size_t>(n) + 1);
   const auto coord = [cell](double v) { return static_cast<int64_t>(std::floor(v / cell)); };
+  const auto key_of = [](int64_t ix, int64_t iy) { return CellTable::Key(ix, iy); };
+  struct Range {
+    int64_t x0, x1, y0, y1;
+  };
+  std::vector<Range> ranges(static_cast<size_t>(n));
+  CellTable& table = scratch.table;
+  table.Clear();
+  table.Reserve(static_cast<size_t>(n));
+  // The cells of each primitive (CSR), as indices into the table.
+  std::vector<int>& prim_cells = scratch.prim_cells;
+  std::vector<int>& prim_cells_start = scratch.prim_cells_start;
+  prim_cells.clear();
+  prim_cells_start.assign(static_cast<size_t>(n) + 1, 0);
   for (int k = 0; k < n; ++k) {
     const Box2& r = ctx.set.geometry[k].region;
-    const int64_t x0 = coord(r.lo.x() - 0.5 * reach), x1 = coord(r.hi.x() + 0.5 * reach);
-    const int64_t y0 = coord(r.lo.y() - 0.5 * reach), y1 = coord(r.hi.y() + 0.5 * reach);
-    for (int64_t ix = x0; ix <= x1; ++ix) {
-      for (int64_t iy = y0; iy <= y1; ++iy) {
-        const uint64_t key =
-            (static_cast<uint64_t>(ix) << 32) ^ (static_cast<uint64_t>(iy) & 0xffffffffULL);
-        cells[key].push_back(k);
+    Range& g = ranges[k];
+    g = {coord(r.lo.x() - 0.5 * reach), coord(r.hi.x() + 0.5 * reach),
+         coord(r.lo.y() - 0.5 * reach), coord(r.hi.y() + 0.5 * reach)};
+    for (int64_t ix = g.x0; ix <= g.x1; ++ix) {
+      for (int64_t iy = g.y0; iy <= g.y1; ++iy) prim_cells.push_back(table.Insert(key_of(ix, iy)));
+    }
+    prim_cells_start[k + 1] = static_cast<int>(prim_cells.size());
+  }
+  const int cells = table.Size();
+
+  // 2. The orientation sets as pieces of [0, 2 pi), sorted once by their lower end (finger 1:
+  //    S and C; finger 2: all, shifted by pi), then distributed to the cells in that order,
+  //    so that every cell's lists are sorted.
+  std::vector<std::pair<Interval, int>>& first_all = scratch.first_all;
+  std::vector<std::pair<Interval, int>>& second_all = scratch.second_all;
+  first_all.clear();
+  second_all.clear();
+  for (int k = 0; k < n; ++k) {
+    const Interval& o = ctx.join_orientation[k];
+    const Interval grown{o.lo - kPairSlack, o.hi + kPairSlack};
+    if (ctx.set.primitives[k].type != PrimitiveType::kConvex) AddPieces(grown, k, &first_all);
+    AddPieces({grown.lo - M_PI, grown.hi - M_PI}, k, &second_all);
+  }
+  const auto by_lo = [](const auto& a, const auto& b) {
+    return a.first.lo < b.first.lo || (a.first.lo == b.first.lo && a.second < b.second);
+  };
+  std::sort(first_all.begin(), first_all.end(), by_lo);
+  std::sort(second_all.begin(), second_all.end(), by_lo);
+  // A primitive whose set wraps has two pieces; two such sets (widths < pi each) overlap in
+  // both their upper and their lower pieces: that pair is taken from the lower ones only.
+  std::vector<char>& wraps_first = scratch.wraps_first;
+  std::vector<char>& wraps_second = scratch.wraps_second;
+  wraps_first.assign(static_cast<size_t>(n), 0);
+  wraps_second.assign(static_cast<size_t>(n), 0);
+  for (auto& piece : first_all) {
+    if (piece.second < 0) wraps_first[~piece.second] = 1;
+  }
+  for (auto& piece : second_all) {
+    if (piece.second < 0) wraps_second[~piece.second] = 1;
+  }
+  const auto prim_of = [](int tagged) { return tagged < 0 ? ~tagged : tagged; };
+  // Per cell, the indices of its pieces in the sorted lists (so in sorted order).
+  const auto distribute = [&](const std::vector<std::pair<Interval, int>>& all,
+                              std::vector<int>* start, std::vector<int>* out) {
+    start->assign(static_cast<size_t>(cells) + 1, 0);
+    for (const auto& piece : all) {
+      const int k = prim_of(piece.second);
+      for (int c = prim_cells_start[k]; c < prim_cells_start[k + 1]; ++c) {
+        ++(*start)[prim_cells[c] + 1];
       }
     }
-  }
-  // Cells in a deterministic order (the result is sorted anyway).
-  std::vector<uint64_t> keys;
-  keys.reserve(cells.size());
-  for (const auto& kv : cells) keys.push_back(kv.first);
-  std::sort(keys.begin(), keys.end());
-
-  // 2. In each cell, sort the finger-2 orientation sets (shifted by pi) and pair each
-  //    finger-1 set only with those inside its angular window.
-  std::vector<std::pair<int, int>> pairs;
-  pairs.reserve(8 * static_cast<size_t>(n));
-  std::vector<std::pair<Interval, int>> first, second;
-  for (const uint64_t key : keys) {
-    const std::vector<int>& members = cells[key];
-    if (members.size() < 2) continue;
-    first.clear();
-    second.clear();
-    for (const int k : members) {
-      const Interval& o = ctx.orientation[k];
-      const Interval grown{o.lo - kPairSlack, o.hi + kPairSlack};
-      const PrimitiveType t = ctx.set.primitives[k].type;
-      if (t != PrimitiveType::kConvex) AddPieces(grown, k, &first);  // S or C as finger 1
-      AddPieces({grown.lo - M_PI, grown.hi - M_PI}, k, &second);
-    }
-    // Interval join: every overlapping (finger 1, finger 2) pair has one interval whose
-    // lower end lies inside the other; find those by binary search in both sorted lists.
-    const auto by_lo = [](const auto& a, const auto& b) { return a.first.lo < b.first.lo; };
-    std::sort(first.begin(), first.end(), by_lo);
-    std::sort(second.begin(), second.end(), by_lo);
-    const auto emit = [&](int p, int q) {
-      if (p != q && Admissible(ctx, p, q) &&
-          BoxGap(ctx.set.geometry[p].region, ctx.set.geometry[q].region) <= reach) {
-        pairs.emplace_back(p, q);
+    for (int c = 0; c < cells; ++c) (*start)[c + 1] += (*start)[c];
+    out->resize(static_cast<size_t>((*start)[cells]));
+    std::vector<int>& fill = scratch.fill;
+    fill.assign(start->begin(), start->end() - 1);
+    for (int i = 0; i < static_cast<int>(all.size()); ++i) {
+      const int k = prim_of(all[i].second);
+      for (int c = prim_cells_start[k]; c < prim_cells_start[k + 1]; ++c) {
+        (*out)[fill[prim_cells[c]]++] = i;
       }
-    };
-    for (const auto& [x, p] : first) {  // second's lower end in [x.lo, x.hi]
-      auto it = std::lower_bound(second.begin(), second.end(), x.lo,
-                                 [](const auto& y, double v) { return y.first.lo < v; });
-      for (; it != second.end() && it->first.lo <= x.hi; ++it) emit(p, it->second);
     }
-    for (const auto& [y, q] : second) {  // first's lower end in (y.lo, y.hi]
-      auto it = std::upper_bound(first.begin(), first.end(), y.lo,
-                                 [](double v, const auto& x) { return v < x.first.lo; });
-      for (; it != first.end() && it->first.lo <= y.hi; ++it) emit(it->second, q);
-    }
-  }
-  std::sort(pairs.begin(), pairs.end());
-  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  };
+  std::vector<int>& first_start = scratch.first_start;
+  std::vector<int>& second_start = scratch.second_start;
+  std::vector<int>& first_cells = scratch.first_cells;
+  std::vector<int>& second_cells = scratch.second_cells;
+  distribute(first_all, &first_start, &first_cells);
+  distribute(second_all, &second_start, &second_cells);
 
-  // 3. Solve each candidate pair.
+  // 3. In each cell, pair each finger-1 set only with the finger-2 sets inside its angular
+  //    window (interval join: every overlapping pair has one interval whose lower end lies
+  //    inside the other; found by binary search in both sorted lists), filter by the
+  //    contacts' positions (MayPair) and solve.
   std::vector<Grasp> grasps;
-  for (const auto& [p, q] : pairs) {
-    if (OrientationsMeet(ctx, p, q)) Solve(ctx, p, q, &grasps);
+  for (int c = 0; c < cells; ++c) {
+    const auto f_begin = first_cells.begin() + first_start[c];
+    const auto f_end = first_cells.begin() + first_start[c + 1];
+    const auto s_begin = second_cells.begin() + second_start[c];
+    const auto s_end = second_cells.begin() + second_start[c + 1];
+    if (f_begin == f_end || s_begin == s_end) continue;
+    const uint64_t here = table.KeyAt(c);
+    const auto emit = [&](int tagged_p, int tagged_q) {
+      const int p = prim_of(tagged_p), q = prim_of(tagged_q);
+      const Range& a = ranges[p];
+      const Range& b = ranges[q];
+      if (key_of(std::max(a.x0, b.x0), std::max(a.y0, b.y0)) != here) return;
+      if (p == q || !Admissible(ctx, p, q)) return;
+      if (wraps_first[p] && wraps_second[q] && (tagged_p >= 0 || tagged_q >= 0)) return;
+      if (BoxGap(ctx.set.geometry[p].region, ctx.set.geometry[q].region) > reach) return;
+      if (!MayPair(ctx, frames, p, q) || !OrientationsMeet(ctx, p, q)) return;
+      Solve(ctx, p, q, &grasps);
+    };
+    for (auto xi = f_begin; xi != f_end; ++xi) {  // second's lower end in [x.lo, x.hi]
+      const auto& x = first_all[*xi];
+      auto it = std::lower_bound(s_begin, s_end, x.first.lo,
+                                 [&](int y, double v) { return second_all[y].first.lo < v; });
+      for (; it != s_end && second_all[*it].first.lo <= x.first.hi; ++it) {
+        emit(x.second, second_all[*it].second);
+      }
+    }
+    for (auto yi = s_begin; yi != s_end; ++yi) {  // first's lower end in (y.lo, y.hi]
+      const auto& y = second_all[*yi];
+      auto it = std::upper_bound(f_begin, f_end, y.first.lo,
+                                 [&](double v, int x) { return v < first_all[x].first.lo; });
+      for (; it != f_end && first_all[*it].first.lo <= y.first.hi; ++it) {
+        emit(first_all[*it].second, y.second);
+      }
+    }
   }
   return SortedGrasps(std::move(grasps));
 }

@@ -7,11 +7,11 @@ namespace binpick::core {
 namespace {
 
 // The paper's parameters (l, a, d, h) of an oriented segment.
-void SetParameters(const Segment2& seg, Primitive* p) {
+void SetParameters(const Segment2& seg, Primitive* p, const double* angle = nullptr) {
   const Vec2 delta = seg.b - seg.a;
   p->segment = seg;
   p->l = delta.norm();
-  p->a = std::atan2(delta.y(), delta.x());
+  p->a = angle != nullptr ? *angle : std::atan2(delta.y(), delta.x());
   const Vec2 mid = 0.5 * (seg.a + seg.b);
   p->d = mid.dot(Direction(p->a));
   p->h = mid.dot(LeftNormal(p->a));
@@ -89,23 +89,33 @@ Bridge BridgeAt(const PrimitiveGeometry& g, double phi, double finger_length) {
   Bridge out;
   const double cp = std::cos(phi), sp = std::sin(phi);
   const Vec2 u(cp, sp), n(-sp, cp);
-  const Vec2 d1 = g.leg1.b - g.leg1.a, d2 = g.leg2.b - g.leg2.a;
-  const double l1 = d1.norm(), l2 = d2.norm();
-  const Vec2 b1 = d1 / l1, b2 = d2 / l2;
+  Vec2 b1 = g.unit1, b2 = g.unit2;
+  double l1 = g.len1, l2 = g.len2;
+  if (!(l1 > 0.0)) {  // legs not prepared by BuildPrimitives
+    const Vec2 d1 = g.leg1.b - g.leg1.a, d2 = g.leg2.b - g.leg2.a;
+    l1 = d1.norm();
+    l2 = d2.norm();
+    b1 = d1 / l1;
+    b2 = d2 / l2;
+  }
   const double b1n = b1.dot(n), b1u = b1.dot(u), b2n = b2.dot(n), b2u = b2.dot(u);
-  // Leg 1 rises into the notch, leg 2 comes down out of it; both lean outwards.
-  if (!(b1n > 0.0 && b1u > 0.0 && b2n < 0.0 && b2u > 0.0)) return out;
-  const double c1 = b1u / b1n, c2 = b2u / b2n;  // ds/dy along each leg; c1 > 0 > c2
+  // Leg 1 rises into the notch, leg 2 comes down out of it; both lean outwards, by more
+  // than 1e-9 rad: a leg parallel or perpendicular to the jaw (a right-angle corner at the
+  // end of the orientation set) is a flush or vertex contact, not a bridge.
+  constexpr double kLean = 1e-9;
+  if (!(b1n > kLean && b1u > kLean && b2n < -kLean && b2u > kLean)) return out;
+  // The jaw from end1 = A1 + tau1 b1 to end2 = A2 + tau2 b2 = end1 + L u: a 2x2 linear
+  // system, well conditioned even where a leg turns parallel to the jaw (b.n -> 0).
   const Vec2& a1 = g.leg1.a;
   const Vec2& a2 = g.leg2.a;
-  const double a1u = a1.dot(u), a1n = a1.dot(n), a2u = a2.dot(u), a2n = a2.dot(n);
-  // s2(t) - s1(t) = (a2u - a1u) - a2n c2 + a1n c1 + t (c2 - c1) = L.
-  const double t = (finger_length - (a2u - a1u) + a2n * c2 - a1n * c1) / (c2 - c1);
-  const double tau1 = (t - a1n) / b1n, tau2 = (t - a2n) / b2n;
+  const Vec2 w = (a2 - a1) - finger_length * u;
+  const double x = Cross(b1, b2);  // -sin(spread) < 0
+  const double tau1 = Cross(w, b2) / x, tau2 = Cross(w, b1) / x;
   out.defined = true;
-  out.height = t;
   out.end1 = a1 + tau1 * b1;
   out.end2 = a2 + tau2 * b2;
+  const double t = 0.5 * (out.end1.dot(n) + out.end2.dot(n));
+  out.height = t;
   out.center = 0.5 * (out.end1.dot(u) + out.end2.dot(u));
   if (!(tau1 >= 0.0 && tau1 <= l1 && tau2 >= 0.0 && tau2 <= l2)) return out;
   const double eps = 1e-12 * (l1 + l2);
@@ -116,18 +126,82 @@ Bridge BridgeAt(const PrimitiveGeometry& g, double phi, double finger_length) {
   return out;
 }
 
+Interval EndsWithinLegs(const PrimitiveGeometry& g, double beta2, double spread,
+                        double finger_length) {
+  const double L = finger_length;
+  const Vec2& b1 = g.unit1;
+  const Vec2& b2 = g.unit2;
+  const double X = Cross(b1, b2);  // -sin(spread) < 0
+  const Vec2 D = g.leg2.a - g.leg1.a;
+  const double k1 = Cross(D, b2), k2 = Cross(D, b1);
+  // Slack on tau (m): covers the rounding of this closed form and of BridgeAt's (the same
+  // linear system, solved with the legs' cross products).
+  const double eps = 1e-9 * (g.len1 + g.len2 + L + D.norm()) / std::max(std::abs(X), 1e-300);
+  // x = phi - beta2 in the open set (x_lo, x_hi) within (0, pi/2); there
+  // sin(beta2 - phi) = -sin x and sin(beta1 - phi) = sin(spread - x).
+  const double x_lo = std::max(spread - 0.5 * M_PI, 0.0), x_hi = std::min(spread, 0.5 * M_PI);
+  double lo = x_lo, hi = x_hi;
+  const Interval none{1.0, 0.0};
+  // tau_1 <= l_1: sin x >= -vA.
+  const double va = -(k1 - (g.len1 + eps) * X) / L;
+  if (va >= 1.0) return none;
+  if (va > 0.0) lo = std::max(lo, std::asin(va));
+  // tau_1 >= 0: sin x <= -vB.
+  const double vb = -(k1 + eps * X) / L;
+  if (vb <= 0.0) return none;
+  if (vb < 1.0) hi = std::min(hi, std::asin(vb));
+  // tau_2 <= l_2: sin(spread - x) <= vC.
+  const double vc = (k2 - (g.len2 + eps) * X) / L;
+  if (vc <= 0.0) return none;
+  if (vc < 1.0) lo = std::max(lo, spread - std::asin(vc));
+  // tau_2 >= 0: sin(spread - x) >= vD.
+  const double vd = (k2 + eps * X) / L;
+  if (vd >= 1.0) return none;
+  if (vd > 0.0) hi = std::min(hi, spread - std::asin(vd));
+  constexpr double kSlack = 1e-9;  // rad: rounding of atan2, asin and of u(phi) in BridgeAt
+  lo = std::max(lo - kSlack, x_lo);
+  hi = std::min(hi + kSlack, x_hi);
+  if (lo > hi) return none;
+  return {beta2 + lo, beta2 + hi};
+}
+
 PrimitiveSet BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper) {
   PrimitiveSet set;
+  BuildPrimitives(silhouette, grasper, &set);
+  return set;
+}
+
+void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, PrimitiveSet* out) {
+  PrimitiveSet& set = *out;
+  set.primitives.clear();
+  set.geometry.clear();
   size_t vertices = 0;
   for (const auto& c : silhouette.contours) vertices += c.points.size();
-  set.primitives.reserve(4 * vertices);
-  set.geometry.reserve(4 * vertices);
+  set.primitives.reserve(3 * vertices);
+  set.geometry.reserve(3 * vertices);
   const double L = grasper.finger_length;
   const double cone = std::atan(grasper.friction);
   const auto add = [&set](Primitive p, PrimitiveGeometry g) {
     set.primitives.push_back(p);
     set.geometry.push_back(std::move(g));
   };
+  // Per contour, once: edge vectors, lengths and directions (atan2), reused by every pass.
+  const size_t contours = silhouette.contours.size();
+  std::vector<std::vector<Vec2>> edge_vecs(contours);
+  std::vector<std::vector<double>> edge_lens(contours), edge_angles(contours);
+  for (size_t ci = 0; ci < contours; ++ci) {
+    const auto& P = silhouette.contours[ci].points;
+    const size_t n = P.size();
+    edge_vecs[ci].resize(n);
+    edge_lens[ci].resize(n);
+    edge_angles[ci].resize(n);
+    for (size_t k = 0; k < n; ++k) {
+      const Vec2 d = P[k + 1 < n ? k + 1 : 0] - P[k];
+      edge_vecs[ci][k] = d;
+      edge_lens[ci][k] = d.norm();
+      edge_angles[ci][k] = Angle(d);
+    }
+  }
   // Pass 1: S edges; pass 2: S bridges; pass 3: V; pass 4: C (deterministic order).
   for (int pass = 0; pass < 4; ++pass) {
     for (int ci = 0; ci < static_cast<int>(silhouette.contours.size()); ++ci) {
@@ -136,8 +210,13 @@ PrimitiveSet BuildPrimitives(const Silhouette& silhouette, const Grasper& graspe
       const int n = static_cast<int>(P.size());
       const bool closed = contour.closed;
       const int edges = closed ? n : n - 1;
-      const auto at = [&](int k) -> const Vec2& { return P[((k % n) + n) % n]; };
+      // Vertex index k, for k in [-n, 2n) without a division in the common case.
+      const auto wrap = [n](int k) { return k < 0 ? k + n : (k >= n ? k - n : k); };
+      const auto at = [&](int k) -> const Vec2& { return P[wrap(k)]; };
       const auto edge = [&](int k) { return Segment2{at(k), at(k + 1)}; };
+      const std::vector<Vec2>& edge_vec = edge_vecs[ci];
+      const std::vector<double>& edge_len = edge_lens[ci];
+      const std::vector<double>& edge_angle = edge_angles[ci];
 
       if (pass == 0) {
         for (int i = 0; i < edges; ++i) {
@@ -145,8 +224,8 @@ PrimitiveSet BuildPrimitives(const Silhouette& silhouette, const Grasper& graspe
           p.type = PrimitiveType::kStraight;
           p.contour = ci;
           p.vertex = i;
-          p.end_vertex = (i + 1) % n;
-          SetParameters(edge(i), &p);
+          p.end_vertex = wrap(i + 1);
+          SetParameters(edge(i), &p, &edge_angle[i]);  // the same atan2 of the same vector
           PrimitiveGeometry g;
           g.orientation = Around(p.a - cone, p.a + cone);
           g.region = SegmentBox(p.segment);
@@ -173,8 +252,8 @@ PrimitiveSet BuildPrimitives(const Silhouette& silhouette, const Grasper& graspe
             Primitive p;
             p.type = PrimitiveType::kStraight;
             p.contour = ci;
-            p.vertex = i % n;
-            p.end_vertex = (i + m) % n;
+            p.vertex = wrap(i);
+            p.end_vertex = wrap(i + m);
             p.bridge = true;
             SetParameters({pi, pj}, &p);
             PrimitiveGeometry g;
@@ -185,10 +264,12 @@ PrimitiveSet BuildPrimitives(const Silhouette& silhouette, const Grasper& graspe
         }
       } else if (pass == 2) {
         for (int i = closed ? 0 : 1; i < (closed ? n : n - 1); ++i) {
-          const Vec2 din = at(i) - at(i - 1), dout = at(i + 1) - at(i);
+          const int e_in = wrap(i - 1), e_out = i;
+          const Vec2& din = edge_vec[e_in];
+          const Vec2& dout = edge_vec[e_out];
           if (!(Cross(din, dout) > 0.0)) continue;
-          const double beta_in = Angle(din);
-          const double turn = WrapAngle(Angle(dout) - beta_in);  // in (0, pi)
+          const double beta_in = edge_angle[e_in];
+          const double turn = WrapAngle(edge_angle[e_out] - beta_in);  // in (0, pi)
           Primitive p;
           p.type = PrimitiveType::kConvex;
           p.contour = ci;
@@ -207,14 +288,11 @@ PrimitiveSet BuildPrimitives(const Silhouette& silhouette, const Grasper& graspe
         for (int i = 0; i < edges; ++i) {
           for (int m = 1; m <= kMaxNotchSpan && m <= n - 2; ++m) {
             if (!closed && i + m >= edges) break;
-            const Segment2 e1 = edge(i), e2 = edge(i + m);
-            const Vec2 b1 = e1.b - e1.a, b2 = e2.b - e2.a;
-            const double beta1 = Angle(b1), beta2 = Angle(b2);
+            const int j = wrap(i + m);
+            const double beta1 = edge_angle[i], beta2 = edge_angle[j];
             const double spread = WrapAngle(beta1 - beta2);
             if (!(spread > 1e-9 && spread < M_PI - 1e-9)) continue;
-            PrimitiveGeometry g;
-            g.leg1 = e1;
-            g.leg2 = e2;
+            const Segment2 e1 = edge(i), e2 = edge(j);
             if (m >= 2) {
               // A jaw of length L must fit between the legs: their distance <= L <= the
               // largest distance between their end points.
@@ -222,6 +300,20 @@ PrimitiveSet BuildPrimitives(const Silhouette& silhouette, const Grasper& graspe
               const double far = std::max({(e1.a - e2.a).norm(), (e1.a - e2.b).norm(),
                                            (e1.b - e2.a).norm(), (e1.b - e2.b).norm()});
               if (far < L) continue;
+            }
+            PrimitiveGeometry g;
+            g.leg1 = e1;
+            g.leg2 = e2;
+            g.len1 = edge_len[i];
+            g.len2 = edge_len[j];
+            g.unit1 = edge_vec[i] / g.len1;
+            g.unit2 = edge_vec[j] / g.len2;
+            const double lo = beta2 + std::max(spread - 0.5 * M_PI, 0.0);
+            const double hi = beta2 + std::min(spread, 0.5 * M_PI);
+            // Where both ends can fall within the legs (closed form): no orientation, no C.
+            const Interval within = EndsWithinLegs(g, beta2, spread, L);
+            if (within.Empty()) continue;
+            if (m >= 2) {
               // Each vertex between must be above some jaw X Y (X on leg 1, Y on leg 2):
               // Cross(Y - X, v - X) is bilinear in the two leg parameters, so its largest
               // value is at a pair of leg end points.
@@ -236,24 +328,25 @@ PrimitiveSet BuildPrimitives(const Silhouette& silhouette, const Grasper& graspe
                 g.chain.push_back(v);
               }
               if (!possible) continue;
-            }
-            const double lo = beta2 + std::max(spread - 0.5 * M_PI, 0.0);
-            const double hi = beta2 + std::min(spread, 0.5 * M_PI);
-            g.orientation = Around(lo, hi);
-            if (m >= 2) {
-              // Keep a wide notch only if the bridge exists somewhere (sampled).
+              // Keep a wide notch only if the bridge exists somewhere (sampled; samples
+              // where the ends cannot fall within the legs are invalid without a test).
               bool exists = false;
               for (int k = 1; k < kNotchSamples && !exists; ++k) {
-                exists = BridgeAt(g, ChebyshevSample(lo, hi, k, kNotchSamples), L).valid;
+                const double phi = ChebyshevSample(lo, hi, k, kNotchSamples);
+                if (phi < within.lo || phi > within.hi) continue;
+                exists = BridgeAt(g, phi, L).valid;
               }
               if (!exists) continue;
             }
+            g.orientation = Around(lo, hi);
+            const double shift = g.orientation.lo - lo;
+            g.ends_within = {within.lo + shift, within.hi + shift};
             g.region = BoxOf({e1.a, e1.b, e2.a, e2.b});
             Primitive p;
             p.type = PrimitiveType::kConcave;
             p.contour = ci;
-            p.vertex = (i + 1) % n;
-            p.end_vertex = (i + m) % n;
+            p.vertex = wrap(i + 1);
+            p.end_vertex = j;
             SetParameters({e1.a, e2.b}, &p);
             add(p, std::move(g));
           }
@@ -261,7 +354,6 @@ PrimitiveSet BuildPrimitives(const Silhouette& silhouette, const Grasper& graspe
       }
     }
   }
-  return set;
 }
 
 }  // namespace planner

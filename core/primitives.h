@@ -27,6 +27,13 @@ struct PrimitiveGeometry {
   // vertices strictly between the bridge ends (the chain that must stay above the jaw).
   Segment2 leg1, leg2;
   std::vector<Vec2> chain;
+  // C only, derived from the legs by BuildPrimitives: unit directions and lengths (BridgeAt
+  // recomputes them when len1 == 0), and the orientations outside which the bridge's two
+  // ends cannot both fall within the legs: a closed superset (grown for rounding) of
+  // {phi : BridgeAt(phi).valid}, in the same 2 pi branch as `orientation`.
+  Vec2 unit1 = Vec2::Zero(), unit2 = Vec2::Zero();
+  double len1 = 0.0, len2 = 0.0;
+  Interval ends_within;
 };
 
 struct PrimitiveSet {
@@ -36,6 +43,8 @@ struct PrimitiveSet {
 
 /// Segments the silhouette (SegmentPrimitives is BuildPrimitives(...).primitives).
 PrimitiveSet BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper);
+/// The same into `out`, whose vectors are cleared and refilled (their memory is reused).
+void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, PrimitiveSet* out);
 
 /// Largest number of edges a slot bridge (S chord) spans, and of edges between the two
 /// legs of a C primitive plus one. Longer slots and notches are not bridged.
@@ -65,6 +74,24 @@ struct Bridge {
 /// linear in t. Valid when both legs lean outwards (b.u > 0, the lower parts of the legs
 /// outside the window), the ends fall within the legs, and the chain lies above the jaw.
 Bridge BridgeAt(const PrimitiveGeometry& g, double phi, double finger_length);
+
+/// The orientations phi in (beta2 + max(spread - pi/2, 0), beta2 + min(spread, pi/2)) (the
+/// C's orientation set, spread = beta1 - beta2 of its legs) at which both bridge ends fall
+/// within the legs, in closed form: on that set the leg parameters of the two ends are
+/// tau_1 = (Cross(D, b2) - L sin(beta2 - phi)) / X and tau_2 = (Cross(D, b1) - L sin(beta1 -
+/// phi)) / X (D = A2 - A1, X = Cross(b1, b2) < 0), both decreasing in phi, so each bound
+/// 0 <= tau_k <= l_k is one arcsine. Grown by a length slack on tau and by 1e-9 rad: a
+/// superset of where BridgeAt is valid (BridgeAt solves the same system). Empty() if none.
+/// `g` needs leg1, leg2, unit1, unit2, len1, len2.
+Interval EndsWithinLegs(const PrimitiveGeometry& g, double beta2, double spread,
+                        double finger_length);
+
+/// Whether angle `phi` lies in the interval `range` taken modulo 2 pi (range width < 2 pi).
+inline bool AngleIn(double phi, const Interval& range) {
+  if (range.Empty()) return false;
+  const double x = std::remainder(phi - range.lo, 2.0 * M_PI);  // in [-pi, pi]
+  return (x >= 0.0 && x <= range.Width()) || (x + 2.0 * M_PI <= range.Width());
+}
 
 /// The jaw at (phi, c) resting on straight primitive segment `seg`: height = min p.n over
 /// the part of the segment inside the window; the contact is that part. valid = false when

@@ -6,33 +6,87 @@
 
 namespace binpick::core {
 
-SegmentGrid::SegmentGrid(std::vector<Segment2> segments, double cell)
-    : segments_(std::move(segments)), cell_(cell), stamp_(segments_.size(), 0u) {
-  assert(cell_ > 0.0 && std::isfinite(cell_));
-  cells_.reserve(2 * segments_.size() + 1);
-  for (int i = 0; i < static_cast<int>(segments_.size()); ++i) {
-    // Register the segment in the cells it passes through, column by column: for each
-    // column of cells the y-range of the segment inside it (a long diagonal segment
-    // costs O(length / cell) cells, not the square of that).
-    Vec2 a = segments_[i].a, b = segments_[i].b;
-    if (a.x() > b.x()) std::swap(a, b);
-    const double slack = 1e-9 * cell_;  // guards against rounding at cell borders
-    const int64_t x0 = CellCoord(a.x() - slack), x1 = CellCoord(b.x() + slack);
-    const double dx = b.x() - a.x();
-    for (int64_t ix = x0; ix <= x1; ++ix) {
-      double ya = a.y(), yb = b.y();
-      if (dx > 0.0) {
-        const double xa = std::max(a.x(), static_cast<double>(ix) * cell_);
-        const double xb = std::min(b.x(), static_cast<double>(ix + 1) * cell_);
-        ya = a.y() + (b.y() - a.y()) * ((xa - a.x()) / dx);
-        yb = a.y() + (b.y() - a.y()) * ((xb - a.x()) / dx);
-      }
-      const int64_t y0 = CellCoord(std::min(ya, yb) - slack);
-      const int64_t y1 = CellCoord(std::max(ya, yb) + slack);
-      for (int64_t iy = y0; iy <= y1; ++iy) {
-        cells_[Key(ix, iy)].push_back(i);
-      }
+void CellTable::Reserve(size_t keys) {
+  keys_.reserve(keys);
+  size_t size = 16;
+  while (size < 2 * keys) size *= 2;
+  if (size > slots_.size()) Rehash(size);
+}
+
+int CellTable::Insert(uint64_t key) {
+  if (2 * (keys_.size() + 1) > slots_.size()) Rehash(std::max<size_t>(16, 2 * slots_.size()));
+  size_t i = Hash(key) & (slots_.size() - 1);
+  while (slots_[i] >= 0) {
+    if (keys_[static_cast<size_t>(slots_[i])] == key) return slots_[i];
+    i = (i + 1) & (slots_.size() - 1);
+  }
+  slots_[i] = static_cast<int>(keys_.size());
+  keys_.push_back(key);
+  return slots_[i];
+}
+
+void CellTable::Rehash(size_t slots) {
+  slots_.assign(slots, -1);
+  for (size_t k = 0; k < keys_.size(); ++k) {
+    size_t i = Hash(keys_[k]) & (slots_.size() - 1);
+    while (slots_[i] >= 0) i = (i + 1) & (slots_.size() - 1);
+    slots_[i] = static_cast<int>(k);
+  }
+}
+
+template <typename F>
+void SegmentGrid::ForEachCellOf(const Segment2& s, F&& f) const {
+  // Column by column: for each column of cells the y-range of the segment inside it (a
+  // long diagonal segment costs O(length / cell) cells, not the square of that).
+  Vec2 a = s.a, b = s.b;
+  if (a.x() > b.x()) std::swap(a, b);
+  const double slack = 1e-9 * cell_;  // guards against rounding at cell borders
+  const int64_t x0 = CellCoord(a.x() - slack), x1 = CellCoord(b.x() + slack);
+  const double dx = b.x() - a.x();
+  for (int64_t ix = x0; ix <= x1; ++ix) {
+    double ya = a.y(), yb = b.y();
+    if (dx > 0.0) {
+      const double xa = std::max(a.x(), static_cast<double>(ix) * cell_);
+      const double xb = std::min(b.x(), static_cast<double>(ix + 1) * cell_);
+      ya = a.y() + (b.y() - a.y()) * ((xa - a.x()) / dx);
+      yb = a.y() + (b.y() - a.y()) * ((xb - a.x()) / dx);
     }
+    const int64_t y0 = CellCoord(std::min(ya, yb) - slack);
+    const int64_t y1 = CellCoord(std::max(ya, yb) + slack);
+    for (int64_t iy = y0; iy <= y1; ++iy) f(ix, iy);
+  }
+}
+
+SegmentGrid::SegmentGrid(std::vector<Segment2> segments, double cell) {
+  segments_ = std::move(segments);
+  Assign(segments_, cell);
+}
+
+void SegmentGrid::Assign(const std::vector<Segment2>& segments, double cell) {
+  assert(cell > 0.0 && std::isfinite(cell));
+  if (&segments != &segments_) segments_.assign(segments.begin(), segments.end());
+  cell_ = cell;
+  stamp_.assign(segments_.size(), 0u);
+  current_stamp_ = 0;
+  // Two passes over the segments' cells (count, then fill): a flat member array per cell.
+  entry_cell_.clear();
+  entry_cell_.reserve(3 * segments_.size());
+  table_.Clear();
+  table_.Reserve(2 * segments_.size() + 1);
+  for (const Segment2& s : segments_) {
+    ForEachCellOf(s, [&](int64_t ix, int64_t iy) {
+      entry_cell_.push_back(table_.Insert(CellTable::Key(ix, iy)));
+    });
+  }
+  const int cells = table_.Size();
+  start_.assign(static_cast<size_t>(cells) + 1, 0);
+  for (const int c : entry_cell_) ++start_[static_cast<size_t>(c) + 1];
+  for (int c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+  members_.resize(entry_cell_.size());
+  fill_.assign(start_.begin(), start_.end() - 1);
+  size_t e = 0;
+  for (int i = 0; i < static_cast<int>(segments_.size()); ++i) {
+    ForEachCellOf(segments_[i], [&](int64_t, int64_t) { members_[fill_[entry_cell_[e++]]++] = i; });
   }
 }
 

@@ -2,8 +2,8 @@
 // NormalizeSilhouette and the finger collision checks of the grasp planner.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "core/geometry.h"
@@ -16,12 +16,56 @@ struct Box2 {
   Vec2 hi = Vec2::Zero();
 };
 
-/// Buckets segments by the grid cells their bounding boxes overlap. Only non-empty cells
-/// are stored, so the memory is O(number of segments + total cells overlapped).
+/// Open-addressing hash table of occupied grid cells: 64-bit cell key -> dense index
+/// 0, 1, ... in order of first insertion (deterministic).
+class CellTable {
+ public:
+  /// Key of cell (ix, iy); injective for |ix|, |iy| < 2^31.
+  static uint64_t Key(int64_t ix, int64_t iy) {
+    return (static_cast<uint64_t>(ix) << 32) ^ (static_cast<uint64_t>(iy) & 0xffffffffULL);
+  }
+  /// Prepares for about `keys` distinct keys (the table grows beyond that if needed).
+  void Reserve(size_t keys);
+  /// Removes every key, keeping the memory.
+  void Clear() {
+    std::fill(slots_.begin(), slots_.end(), -1);
+    keys_.clear();
+  }
+  /// Index of `key`, inserted if new.
+  int Insert(uint64_t key);
+  /// Index of `key`, or -1.
+  int Find(uint64_t key) const {
+    if (slots_.empty()) return -1;
+    for (size_t i = Hash(key) & (slots_.size() - 1);; i = (i + 1) & (slots_.size() - 1)) {
+      const int s = slots_[i];
+      if (s < 0 || keys_[static_cast<size_t>(s)] == key) return s;
+    }
+  }
+  int Size() const { return static_cast<int>(keys_.size()); }
+  uint64_t KeyAt(int index) const { return keys_[static_cast<size_t>(index)]; }
+
+ private:
+  static uint64_t Hash(uint64_t z) {
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+  void Rehash(size_t slots);
+  std::vector<int> slots_;
+  std::vector<uint64_t> keys_;
+};
+
+/// Buckets segments by the grid cells they pass through. Only non-empty cells are stored
+/// (a hash table over a flat member array), so the memory is O(number of segments + total
+/// cells overlapped).
 class SegmentGrid {
  public:
   /// `cell` > 0 is the cell side in metres.
   SegmentGrid(std::vector<Segment2> segments, double cell);
+  SegmentGrid() = default;  ///< empty; fill with Assign.
+
+  /// Rebuilds the grid over `segments` (copied), reusing this grid's memory.
+  void Assign(const std::vector<Segment2>& segments, double cell);
 
   /// A cell size giving O(1) segments per cell on average for these segments.
   static double SuggestCellSize(const std::vector<Segment2>& segments);
@@ -29,20 +73,23 @@ class SegmentGrid {
   const std::vector<Segment2>& segments() const { return segments_; }
   double cell() const { return cell_; }
 
-  /// Calls visit(index) once for every segment whose cell range meets `box` (a superset of
-  /// the segments meeting the box). Not thread-safe (uses an internal visit stamp).
+  /// Calls visit(index) once for every segment whose cells meet `box` (a superset of the
+  /// segments meeting the box). Not thread-safe (uses an internal visit stamp).
   template <typename Visit>
   void ForEachCandidate(const Box2& box, Visit&& visit) const;
 
  private:
   int64_t CellCoord(double v) const;
-  static uint64_t Key(int64_t ix, int64_t iy) {
-    return (static_cast<uint64_t>(ix) << 32) ^ (static_cast<uint64_t>(iy) & 0xffffffffULL);
-  }
+  /// Calls f(ix, iy) for every cell the segment passes through (column by column).
+  template <typename F>
+  void ForEachCellOf(const Segment2& s, F&& f) const;
 
   std::vector<Segment2> segments_;
-  double cell_;
-  std::unordered_map<uint64_t, std::vector<int>> cells_;
+  double cell_ = 1.0;
+  CellTable table_;
+  std::vector<int> start_;              ///< members of cell c: members_[start_[c] .. start_[c + 1])
+  std::vector<int> members_;            ///< segment indices, ascending within a cell
+  std::vector<int> entry_cell_, fill_;  ///< construction scratch (kept for reuse)
   mutable std::vector<uint32_t> stamp_;
   mutable uint32_t current_stamp_ = 0;
 };
@@ -57,9 +104,10 @@ void SegmentGrid::ForEachCandidate(const Box2& box, Visit&& visit) const {
   const int64_t y0 = CellCoord(box.lo.y()), y1 = CellCoord(box.hi.y());
   for (int64_t ix = x0; ix <= x1; ++ix) {
     for (int64_t iy = y0; iy <= y1; ++iy) {
-      const auto it = cells_.find(Key(ix, iy));
-      if (it == cells_.end()) continue;
-      for (const int s : it->second) {
+      const int c = table_.Find(CellTable::Key(ix, iy));
+      if (c < 0) continue;
+      for (int k = start_[c]; k < start_[c + 1]; ++k) {
+        const int s = members_[k];
         if (stamp_[s] == current_stamp_) continue;
         stamp_[s] = current_stamp_;
         visit(s);

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 namespace binpick::core {
 namespace {
@@ -65,6 +67,50 @@ TEST(PrimitivesTest, BridgeOverARightAngleNotchInClosedForm) {
   EXPECT_FALSE(planner::BridgeAt(geometry, 0.8, 0.03).valid);
   // A finger longer than the legs allow: the ends fall off the 0.0707 legs.
   EXPECT_FALSE(planner::BridgeAt(geometry, 0.0, 0.2).valid);
+}
+
+TEST(PrimitivesTest, EndsWithinLegsContainsEveryValidBridge) {
+  // Jagged star outlines with many notches (adjacent and up to four edges apart): for
+  // every C primitive, every orientation at which BridgeAt is valid lies in its closed-
+  // form ends-within-legs set, and the set is no wider than the orientation set.
+  uint64_t state = 0x5eedULL;
+  const auto unit = [&state] {
+    uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  };
+  int valid = 0, outside = 0, concave = 0;
+  for (int shape = 0; shape < 40; ++shape) {
+    const int n = 12 + shape;
+    std::vector<Vec2> points;
+    for (int i = 0; i < n; ++i) {
+      const double a = 2.0 * M_PI * (i + 0.6 * unit()) / n;
+      const double r = 0.05 * (0.5 + 0.5 * unit());
+      points.push_back({r * std::cos(a), r * std::sin(a)});
+    }
+    Grasper g;
+    g.finger_length = shape % 2 == 0 ? 0.03 : 0.012;
+    const auto set = planner::BuildPrimitives(Polygon(points), g);
+    for (size_t k = 0; k < set.primitives.size(); ++k) {
+      if (set.primitives[k].type != PrimitiveType::kConcave) continue;
+      ++concave;
+      const auto& geometry = set.geometry[k];
+      ASSERT_FALSE(geometry.ends_within.Empty());
+      EXPECT_GE(geometry.ends_within.lo, geometry.orientation.lo - 1e-12);
+      EXPECT_LE(geometry.ends_within.hi, geometry.orientation.hi + 1e-12);
+      constexpr int kSamples = 400;
+      for (int j = 0; j <= kSamples; ++j) {
+        const double phi = geometry.orientation.lo + geometry.orientation.Width() * j / kSamples;
+        if (!planner::BridgeAt(geometry, phi, g.finger_length).valid) continue;
+        ++valid;
+        if (!planner::AngleIn(phi, geometry.ends_within)) ++outside;
+      }
+    }
+  }
+  EXPECT_GT(concave, 100);
+  EXPECT_GT(valid, 10000);
+  EXPECT_EQ(outside, 0);
 }
 
 TEST(PrimitivesTest, SlotNarrowerThanTheFingerGetsABridge) {
