@@ -179,7 +179,8 @@ Silhouette NormalizeSilhouette(const Silhouette& input) {
   }
   const SegmentGrid grid(edges, SegmentGrid::SuggestCellSize(edges));
   for (int e = 0; e < static_cast<int>(edges.size()); ++e) {
-    const auto [ce, ie] = owner[e];
+    // Plain locals, not a structured binding: C++17 lambdas cannot capture bindings.
+    const int ce = owner[e].first, ie = owner[e].second;
     const auto& contour = out.contours[ce];
     const int n = static_cast<int>(contour.points.size());
     grid.ForEachCandidate(SegmentBox(edges[e]), [&](int f) {

@@ -187,6 +187,36 @@ void WeldVertices(ConvexPiece* piece, double tolerance) {
   piece->triangles = std::move(triangles);
 }
 
+// Why the piece's triangles do not bound a solid, or "" when they do: every edge of a
+// closed, consistently oriented surface is used by exactly two triangles, once in each
+// direction. A hole, a fin or a flipped triangle leaves the volume, the mass and the
+// inside of the piece undefined.
+std::string ClosedSurfaceDefect(const ConvexPiece& piece) {
+  std::map<std::pair<int, int>, int> directed;
+  for (const auto& t : piece.triangles) {
+    for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
+  }
+  const auto point = [&piece](int i) {
+    const Vec3& v = piece.vertices[static_cast<size_t>(i)];
+    std::ostringstream s;
+    s.precision(6);
+    s << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+    return s.str();
+  };
+  for (const auto& [edge, count] : directed) {
+    const std::string name = "edge " + point(edge.first) + "-" + point(edge.second) + " m";
+    if (count > 1) {
+      return name + " is used by " + std::to_string(count) +
+             " triangles in the same direction (a flipped triangle, or more than two "
+             "triangles on one edge)";
+    }
+    if (directed.count({edge.second, edge.first}) == 0) {
+      return name + " has a triangle on one side only (the surface has a hole)";
+    }
+  }
+  return "";
+}
+
 // A piece that is exactly a rectangular box: 8 vertices v0 + {0,1}e1 + {0,1}e2 + {0,1}e3.
 void DetectBox(ConvexPiece* piece, double tolerance) {
   const auto& v = piece->vertices;
@@ -304,6 +334,9 @@ Workpiece LoadWorkpiece(const std::string& path, double unit_scale, const std::s
     WeldVertices(&piece, 1e-9 * extent);
     const auto hull = ConvexHull3(piece.vertices);
     core::ThrowUnless(!hull.empty(), label + ": the piece is flat or degenerate (zero volume)");
+    const std::string defect = ClosedSurfaceDefect(piece);
+    core::ThrowUnless(defect.empty(), label + ": not a closed surface: " + defect +
+                                          "; repair the mesh (each piece must be watertight)");
 
     double volume = 0.0;
     Vec3 moment;

@@ -49,6 +49,8 @@ struct Workpiece {
 /// Workpiece::warnings saying so. Several meshes that are not convex each use their
 /// hull, also with a warning. Throws core::InputError naming the file for a missing or
 /// unreadable file, a file without triangles, a degenerate (flat or zero-volume) piece,
+/// a piece that is not a closed, consistently oriented surface (an edge not shared by
+/// exactly two triangles, one in each direction: a hole, a fin, a flipped triangle),
 /// NaN/inf coordinates, or unit_scale not finite and > 0.
 Workpiece LoadWorkpiece(const std::string& path, double unit_scale = 1.0,
                         const std::string& name = "");

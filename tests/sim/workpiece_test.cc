@@ -196,6 +196,45 @@ TEST(WorkpieceTest, MissingBrokenAndEmptyFilesNameTheFile) {
   EXPECT_THROW(BuiltinModelPath("sprocket"), core::InputError);
 }
 
+TEST(WorkpieceTest, OpenAndInconsistentSurfacesAreRejectedNamingTheEdge) {
+  // A unit cube: 8 corners, 12 triangles facing out.
+  const std::string corners =
+      "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n";
+  const std::string sides =
+      "f 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n"
+      "f 5 6 7\nf 5 7 8\n";
+  const std::string bottom = "f 1 3 2\nf 1 4 3\n";
+  const Workpiece cube = LoadWorkpiece(WriteTemp("cube.obj", corners + sides + bottom));
+  EXPECT_NEAR(cube.volume, 1.0, 1e-12);
+  EXPECT_TRUE(cube.warnings.empty());
+
+  struct Case {
+    std::string name, obj, message;
+  };
+  const Case cases[] = {
+      // No bottom: every vertex is on the hull, so the convexity test alone passes it,
+      // but its "volume" would depend on where the origin is.
+      {"open_box.obj", corners + sides, "has a triangle on one side only"},
+      // One bottom triangle flipped.
+      {"flipped.obj", corners + sides + "f 1 2 3\nf 1 4 3\n", "same direction"},
+      // The bottom twice: four triangles on its edges.
+      {"fin.obj", corners + sides + bottom + bottom, "same direction"}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string path = WriteTemp(c.name, c.obj);
+    try {
+      LoadWorkpiece(path);
+      ADD_FAILURE() << "expected InputError";
+    } catch (const core::InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(path), std::string::npos) << what;
+      EXPECT_NE(what.find("not a closed surface"), std::string::npos) << what;
+      EXPECT_NE(what.find(c.message), std::string::npos) << what;
+      EXPECT_NE(what.find("edge ("), std::string::npos) << what;  // the value: which edge
+    }
+  }
+}
+
 TEST(WorkpieceTest, FlangeLyingFlatShowsItsHoleFromAbove) {
   const Workpiece f = LoadWorkpiece(BuiltinModelPath("flange"));
   const core::Silhouette flat =
