@@ -8,6 +8,13 @@ foreach(lib binpick_core binpick_sim binpick_eval)
     target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
   endif()
 endforeach()
+# Warnings are policed by the gcc builds. clang also flags a float initialising a double
+# (-Wdouble-promotion, MuJoCo's float arrays in sim/) and unused private fields, which gcc
+# accepts: here they only warn.
+if(TARGET binpick_sim)
+  target_compile_options(binpick_sim PRIVATE -Wno-error=double-promotion
+                                             -Wno-error=unused-private-field)
+endif()
 set(binpick_fuzz_libs_breakpoint_fuzz binpick_core)
 set(binpick_fuzz_libs_scenario_fuzz binpick_sim)
 set(binpick_fuzz_libs_mesh_fuzz binpick_sim)
