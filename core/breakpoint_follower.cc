@@ -126,6 +126,9 @@ bool UsableContour(const Contour& c, const std::vector<Contour>& others) {
   return true;
 }
 
+// Band inside the bin's inner walls treated as the wall (see Follower::NearWall).
+constexpr double kWallBand = 0.005;
+
 enum class Side { kTop, kBottom, kHigher };
 
 // Puts back the corners that chords between break points cut off. Between points i and
@@ -211,6 +214,29 @@ class Follower {
   // Measures `target`, retrying once a little aside on no return; nullopt when both fail.
   std::optional<double> MeasureRetry(const Vec2& target, const Vec2& aside, MeasurementKind kind);
 
+  // Outside the bin's inner rectangle: the wall. A wall is higher than any part, but it
+  // bounds the part leaning on it rather than being a part to isolate.
+  bool OutsideInterior(const Vec2& p) const {
+    return region_.interior_min_W && region_.interior_max_W &&
+           ((p - *region_.interior_min_W).minCoeff() < 0.0 ||
+            (*region_.interior_max_W - p).minCoeff() < 0.0);
+  }
+  bool Excluded(const Vec2& p) const {
+    for (const SearchRegion::Disc& d : region_.excluded) {
+      if ((p - d.center_W).norm() <= d.radius) return true;
+    }
+    return false;
+  }
+  // Within kWallBand of the wall or beyond: a reading there can be the wall's top (the
+  // spot is not a point, and a height map interpolates).
+  bool NearWall(const Vec2& p) const {
+    return region_.interior_min_W && region_.interior_max_W &&
+           ((p - *region_.interior_min_W).minCoeff() < kWallBand ||
+            (*region_.interior_max_W - p).minCoeff() < kWallBand);
+  }
+  // A higher surface here bounds the part instead of becoming the origin.
+  bool Bounding(const Vec2& p) const { return NearWall(p) || Excluded(p); }
+
   bool ChooseOrigin();
   MarchResult March(double angle, double limit);
   Located Bisect(Vec2 top, double top_z, Vec2 bottom, double top_ref);
@@ -256,11 +282,25 @@ void Follower::NoWorkpiece(const std::string& reason) {
 }
 
 // Step i): the highest of n random points of the region.
+// Random draws that land in excluded areas or by the wall are not measured; this many
+// per point at most (an exclusion covering nearly the whole region ends the search).
+constexpr int kMaxDrawsPerPoint = 20;
+
 bool Follower::ChooseOrigin() {
   std::optional<Vec3> best;
   const Vec2 size = region_.max_W - region_.min_W;
-  for (int i = 0; i < params_.num_random_points && !Exhausted(); ++i) {
-    const Vec2 target = region_.min_W + Vec2(Random01() * size.x(), Random01() * size.y());
+  const auto on_floor = [&]() {
+    return region_.floor_z && best && best->z() < *region_.floor_z + params_.dz;
+  };
+  const int most = std::max(params_.num_random_points, params_.max_random_points);
+  int draws = 0;
+  for (int i = 0; i < most && !Exhausted() && draws < kMaxDrawsPerPoint * most; ++i) {
+    if (i >= params_.num_random_points && !on_floor()) break;
+    Vec2 target;
+    do {
+      target = region_.min_W + Vec2(Random01() * size.x(), Random01() * size.y());
+    } while (Bounding(target) && ++draws < kMaxDrawsPerPoint * most);
+    if (Bounding(target)) break;
     const auto z = MeasureZ(target, MeasurementKind::kRandom);
     if (z && (!best || *z > best->z())) best = Vec3(target.x(), target.y(), *z);
   }
@@ -286,6 +326,15 @@ Follower::MarchResult Follower::March(double angle, double limit) {
     const auto z = MeasureZ(p, MeasurementKind::kMarch);
     if (!z) continue;
     const Sample& a = recent.back();
+    if (*z > a.z + params_.dz && Bounding(p)) {
+      // The wall (or an excluded part): the edge of the part is where the march meets it.
+      out.outcome = Outcome::kBreak;
+      out.top = a.p;
+      out.top_z = a.z;
+      out.bottom = p;
+      out.bottom_z = *z;
+      return out;
+    }
     if (*z > a.z + params_.dz) {
       out.outcome = Outcome::kHigher;
       out.higher = Vec3(p.x(), p.y(), *z);
@@ -399,7 +448,8 @@ std::vector<Vec2> Follower::FollowOneWay(const Located& start, double heading, i
       if (!z) return std::nullopt;
       const Side s = Classify(*z, top_ref);
       if (s == Side::kTop) top_ref += 0.5 * (*z - top_ref);
-      if (s == Side::kHigher && !higher_ && result_.restarts < params_.max_restarts) {
+      if (s == Side::kHigher && !higher_ && result_.restarts < params_.max_restarts &&
+          !Bounding(q)) {
         // Confirm with a second reading a little farther on before moving the origin.
         const Vec2 q2 = p + 1.25 * r * Direction(a);
         const auto z2 = MeasureZ(q2, MeasurementKind::kFollow);
@@ -503,9 +553,7 @@ BreakpointResult Follower::Run() {
       NoWorkpiece("the origin is at floor height (z = " + Num(origin_.z()) + ")");
       return result_;
     }
-    if (region_.interior_min_W && region_.interior_max_W &&
-        ((o - *region_.interior_min_W).minCoeff() < 0.0 ||
-         (*region_.interior_max_W - o).minCoeff() < 0.0)) {
+    if (OutsideInterior(o)) {
       NoWorkpiece("the origin (" + Num(o.x()) + ", " + Num(o.y()) + ") is on the bin wall");
       return result_;
     }
@@ -630,6 +678,20 @@ const char* BreakpointStatusName(BreakpointStatus status) {
   return "unknown";
 }
 
+SearchRegion::Disc DiscAround(const BreakpointResult& result, double margin) {
+  SearchRegion::Disc disc;
+  std::vector<Vec2> points{result.origin_W.head<2>()};
+  for (const BreakChain& chain : result.chains) {
+    points.insert(points.end(), chain.points.begin(), chain.points.end());
+  }
+  Vec2 sum = Vec2::Zero();
+  for (const Vec2& p : points) sum += p;
+  disc.center_W = sum / static_cast<double>(points.size());
+  for (const Vec2& p : points) disc.radius = std::max(disc.radius, (p - disc.center_W).norm());
+  disc.radius += margin;
+  return disc;
+}
+
 void ValidateBreakpointParams(const BreakpointParams& p) {
   auto positive = [](double v, const char* name) {
     ThrowUnless(std::isfinite(v) && v > 0.0, std::string("breakpoint params: ") + name +
@@ -640,6 +702,7 @@ void ValidateBreakpointParams(const BreakpointParams& p) {
                              " must be >= " + std::to_string(lo) + ", got " + std::to_string(v));
   };
   at_least(p.num_random_points, 1, "num_random_points");
+  at_least(p.max_random_points, 1, "max_random_points");
   positive(p.dz, "dz");
   positive(p.march_step, "march_step");
   positive(p.follow_step, "follow_step");

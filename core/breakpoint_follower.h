@@ -35,6 +35,10 @@ namespace binpick::core {
 struct BreakpointParams {
   /// n of step i): random points measured to choose the origin.
   int num_random_points = 20;
+  /// When the floor height is known and all n points lie on the floor (a sparse pile),
+  /// more random points are drawn, one at a time, until one lies above it: at most this
+  /// many points in all (never fewer than num_random_points).
+  int max_random_points = 400;
   /// Δz: a height jump larger than this between neighbouring measurements is a break.
   /// Must exceed the sensor noise by a wide margin (>= 5 sigma of the difference of two
   /// readings); parts thinner than dz are not separated from what they lie on.
@@ -93,6 +97,14 @@ struct SearchRegion {
   /// outside it lies on the bin wall and is "no workpiece".
   std::optional<Vec2> interior_min_W;
   std::optional<Vec2> interior_max_W;
+  /// Areas already dealt with (e.g. a part found earlier that could not be grasped): no
+  /// random point is drawn inside them, and a higher surface met inside them bounds the
+  /// part being followed, like the bin wall, instead of becoming the new origin.
+  struct Disc {
+    Vec2 center_W = Vec2::Zero();
+    double radius = 0.0;
+  };
+  std::vector<Disc> excluded;
 };
 
 enum class BreakpointStatus {
@@ -138,6 +150,10 @@ struct BreakpointResult {
   /// Every measurement, in order.
   std::vector<MeasurementRecord> trace;
 };
+
+/// The disc around a search's result (its origin and every break point), grown by
+/// `margin`: to exclude that part from a later search.
+SearchRegion::Disc DiscAround(const BreakpointResult& result, double margin);
 
 /// Runs steps i)-vi) against `sensor`. Deterministic for a given seed and sensor.
 /// Never throws for what the scene looks like (no workpiece, no returns): see status.

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -367,7 +368,81 @@ TEST(BreakpointFollowerTest, OriginAtFloorHeightIsNoWorkpiece) {
   const BreakpointResult r = FollowBreakpoints(sensor, region, {}, 3);
   EXPECT_EQ(r.status, BreakpointStatus::kNoWorkpiece);
   EXPECT_NE(r.reason.find("floor"), std::string::npos) << r.reason;
-  EXPECT_EQ(r.measurements, BreakpointParams{}.num_random_points);
+  // Every point on the floor: more are drawn, up to max_random_points, before giving up.
+  const BreakpointParams defaults;
+  EXPECT_EQ(r.measurements, std::max(defaults.num_random_points, defaults.max_random_points));
+}
+
+TEST(BreakpointFollowerTest, SparsePileDrawsMoreRandomPointsUntilOneHitsAPart) {
+  // A 6 cm part in a 40 cm field: n = 20 points all miss it for most seeds.
+  HeightMap map = Floor();
+  const Rings part{Rectangle({0.1, -0.08}, 0.06, 0.06, 0.3)};
+  PaintRegion(map, part, 0.04);
+  SearchRegion region = RegionOf(map);
+  region.floor_z = 0.0;
+  BreakpointParams only_n;
+  only_n.max_random_points = only_n.num_random_points;
+  int missed_with_n = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    HeightMapSensor a(map, {});
+    missed_with_n += FollowBreakpoints(a, region, only_n, seed).status != BreakpointStatus::kOk;
+    HeightMapSensor b(map, {});
+    const BreakpointResult r = FollowBreakpoints(b, region, {}, seed);
+    EXPECT_EQ(r.status, BreakpointStatus::kOk) << "seed " << seed << ": " << r.reason;
+    EXPECT_NEAR(r.origin_W.z(), 0.04, 1e-12) << "seed " << seed;
+  }
+  EXPECT_GT(missed_with_n, 0);  // the extra draws were needed, not just lucky seeds
+}
+
+TEST(BreakpointFollowerTest, BinWallBoundsAPartAgainstItInsteadOfBecomingTheOrigin) {
+  // A part pushed against the +x wall: marches towards the wall meet a higher surface.
+  HeightMap map = MakeFlatHeightMap(0.002, Vec2(-0.395, -0.395), 396, 396, 0.5);
+  PaintRegion(map, {Rectangle({0.0, 0.0}, 0.75, 0.75, 0.0)}, 0.0);
+  const Rings part{Rectangle({0.33, 0.0}, 0.09, 0.12, 0.0)};  // x from 0.285 to 0.375
+  PaintRegion(map, part, 0.05);
+  SearchRegion region;
+  region.min_W = Vec2(0.29, -0.05);  // every random point on the part
+  region.max_W = Vec2(0.37, 0.05);
+  region.interior_min_W = Vec2(-0.375, -0.375);
+  region.interior_max_W = Vec2(0.375, 0.375);
+  region.floor_z = 0.0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    HeightMapSensor sensor(map, {});
+    const BreakpointResult r = FollowBreakpoints(sensor, region, {}, seed);
+    ASSERT_EQ(r.status, BreakpointStatus::kOk) << "seed " << seed << ": " << r.reason;
+    EXPECT_NEAR(r.origin_W.z(), 0.05, 1e-12);
+    EXPECT_EQ(r.restarts, 0);
+    for (const BreakChain& chain : r.chains) {
+      for (const Vec2& p : chain.points) EXPECT_LE(p.x(), 0.375 + 0.003) << "seed " << seed;
+    }
+  }
+}
+
+TEST(BreakpointFollowerTest, ExcludedPartIsNeitherTheOriginNorARestart) {
+  HeightMap map = Floor();
+  const Rings lower{Rectangle({-0.05, 0.0}, 0.18, 0.08, 0.2)};
+  const Rings upper{Rectangle({0.05, 0.02}, 0.16, 0.06, -0.7)};
+  PaintRegion(map, lower, 0.03);
+  PaintRegion(map, upper, 0.06);
+  SearchRegion region = RegionOf(map);
+  region.floor_z = 0.0;
+  HeightMapSensor first_sensor(map, {});
+  const BreakpointResult first = FollowBreakpoints(first_sensor, region, {}, 1);
+  ASSERT_EQ(first.status, BreakpointStatus::kOk);
+  ASSERT_NEAR(first.origin_W.z(), 0.06, 1e-12);  // the upper part
+  const SearchRegion::Disc disc = DiscAround(first, 0.01);
+  for (const BreakChain& chain : first.chains) {
+    for (const Vec2& p : chain.points) EXPECT_LE((p - disc.center_W).norm(), disc.radius);
+  }
+  region.excluded.push_back(disc);
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    HeightMapSensor sensor(map, {});
+    const BreakpointResult r = FollowBreakpoints(sensor, region, {}, seed);
+    ASSERT_EQ(r.status, BreakpointStatus::kOk) << "seed " << seed << ": " << r.reason;
+    EXPECT_NEAR(r.origin_W.z(), 0.03, 1e-12) << "seed " << seed;  // the lower part
+    EXPECT_EQ(r.restarts, 0) << "seed " << seed;
+    EXPECT_GT((r.origin_W.head<2>() - disc.center_W).norm(), disc.radius);
+  }
 }
 
 // A 75 cm bin: 2 cm walls 15 cm high around the floor, one part inside.
@@ -378,27 +453,23 @@ HeightMap Bin() {
   return map;
 }
 
-TEST(BreakpointFollowerTest, OriginOnBinWallIsNoWorkpiece) {
+TEST(BreakpointFollowerTest, RandomPointsOnTheBinWallAreNotDrawn) {
   const HeightMap map = Bin();
-  SearchRegion region = RegionOf(map);  // the sensor's field covers the walls
+  SearchRegion region = RegionOf(map);  // the sensor's field covers the walls (10% of it)
   region.interior_min_W = Vec2(-0.375, -0.375);
   region.interior_max_W = Vec2(0.375, 0.375);
   region.floor_z = 0.0;
-  int on_wall = 0;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     HeightMapSensor sensor(map, {});
     const BreakpointResult r = FollowBreakpoints(sensor, region, {}, seed);
-    if (r.origin_W.z() > 0.1) {
-      ++on_wall;
-      EXPECT_EQ(r.status, BreakpointStatus::kNoWorkpiece);
-      EXPECT_NE(r.reason.find("wall"), std::string::npos) << r.reason;
-    } else if (r.status == BreakpointStatus::kOk) {
-      EXPECT_NEAR(r.origin_W.z(), 0.05, 1e-12);
-    } else {
-      EXPECT_NE(r.reason.find("floor"), std::string::npos) << r.reason;
+    for (const auto& m : r.trace) {
+      if (m.kind == MeasurementKind::kRandom) {
+        EXPECT_LE(m.target_W.cwiseAbs().maxCoeff(), 0.375) << "seed " << seed;
+      }
     }
+    ASSERT_EQ(r.status, BreakpointStatus::kOk) << "seed " << seed << ": " << r.reason;
+    EXPECT_NEAR(r.origin_W.z(), 0.05, 1e-12);
   }
-  EXPECT_GT(on_wall, 0);  // 20 points over a field that is 10% wall: most seeds
 }
 
 TEST(BreakpointFollowerTest, DeterministicForASeed) {
