@@ -28,6 +28,11 @@ constexpr double kClosingOvertravel = 0.03;
 
 }  // namespace
 
+Eigen::Vector2d PalmHalfExtents(const GripperDef& def) {
+  return Eigen::Vector2d(0.5 * def.finger_length + 0.005,
+                         0.5 * def.max_opening + def.finger_thickness);
+}
+
 GripperMjcf BuildGripperMjcf(const GripperDef& def) {
   const double half_open = 0.5 * def.max_opening;
   const double t = def.finger_thickness;
@@ -45,7 +50,7 @@ GripperMjcf BuildGripperMjcf(const GripperDef& def) {
   body << "<body name=\"gripper_hand\" pos=\"" << Vec({park.x(), park.y(), park.z()}) << "\">\n"
        << "  <freejoint name=\"gripper_hand_free\"/>\n"
        << "  <geom name=\"gripper_palm\" type=\"box\" group=\"" << kGripperGeomGroup << "\" size=\""
-       << Vec({0.5 * def.finger_length + 0.005, half_open + t, kPalmHalfHeight}) << "\" pos=\""
+       << Vec({PalmHalfExtents(def).x(), PalmHalfExtents(def).y(), kPalmHalfHeight}) << "\" pos=\""
        << Vec({0.0, 0.0, depth + kPalmHalfHeight}) << "\" mass=\"" << Num(def.hand_mass)
        << "\" rgba=\"0.3 0.3 0.35 1\"/>\n";
   // Fingers: slide joints with q = half-opening (ref = fully open), pads as boxes.

@@ -27,6 +27,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <Eigen/Core>
 #include <array>
 #include <string>
 
@@ -49,6 +50,10 @@ struct GripperMjcf {
 /// and the table. Requires a model compiled with angles in radians or degrees alike (no
 /// angles are written) and works with `<compiler autolimits>` true or false.
 GripperMjcf BuildGripperMjcf(const GripperDef& def);
+
+/// Half-extents of the palm along (u, n) of the grasp: it spans the fingers at full
+/// opening, so it is the hand's widest footprint (it sits finger_depth above the tips).
+Eigen::Vector2d PalmHalfExtents(const GripperDef& def);
 
 /// Inserts the fragments into a complete MJCF document: each before the closing tag of
 /// its section, adding the section before </mujoco> when the document has none. Throws

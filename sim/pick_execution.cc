@@ -11,8 +11,8 @@ namespace {
 
 // Instability thresholds: far beyond anything a bin-picking cell does (hand moves at
 // < 1 m/s, parts fall a few decimetres), far below what a diverging solver produces.
-constexpr double kMaxSpeed = 50.0;          // any qvel entry, m/s or rad/s.
-constexpr double kMaxAcceleration = 1.0e5;  // any qacc entry, m/s^2 or rad/s^2.
+constexpr double kMaxSpeed = kMaxPhysicalSpeed;  // any qvel entry, m/s or rad/s.
+constexpr double kMaxAcceleration = 1.0e5;       // any qacc entry, m/s^2 or rad/s^2.
 // Hand rotation limits (yaw), rad/s and rad/s^2.
 constexpr double kMaxYawRate = 2.0;
 constexpr double kMaxYawAcceleration = 10.0;
@@ -287,10 +287,18 @@ double DescentTipHeight(const GripperDef& def, double part_top_z, double landing
 std::vector<Eigen::Vector2d> LandingZone::SamplePoints() const {
   const Eigen::Vector2d u(std::cos(theta), std::sin(theta));
   const Eigen::Vector2d n(-std::sin(theta), std::cos(theta));
+  // An even grid over the rectangle, corners included, no wider apart than `spacing`.
+  const auto steps = [this](double half) {
+    return std::max(1, static_cast<int>(std::ceil(2.0 * half / spacing - 1e-9)));
+  };
+  const int su = steps(half_size.x());
+  const int sn = steps(half_size.y());
   std::vector<Eigen::Vector2d> points;
-  for (int i = -1; i <= 1; ++i) {
-    for (int j = -1; j <= 1; ++j) {
-      points.push_back(center_W + u * (i * half_size.x()) + n * (j * half_size.y()));
+  for (int i = 0; i <= su; ++i) {
+    for (int j = 0; j <= sn; ++j) {
+      const double a = (2.0 * i / su - 1.0) * half_size.x();
+      const double b = (2.0 * j / sn - 1.0) * half_size.y();
+      points.push_back(center_W + u * a + n * b);
     }
   }
   return points;
@@ -301,12 +309,17 @@ std::array<LandingZone, 2> FingerLandingZones(const GripperDef& def,
                                               double aperture) {
   const double opening = std::min(aperture + 2.0 * def.approach_margin, def.max_opening);
   const Eigen::Vector2d n(-std::sin(theta), std::cos(theta));
+  // Along n: from just outside the contact line (the finger sweeps through it while
+  // closing) to the back of the opened finger, plus the margin.
+  const double inner = 0.5 * aperture + kLandingContactGap;
+  const double outer = 0.5 * opening + def.finger_thickness + kLandingMargin;
   std::array<LandingZone, 2> zones;
   for (int i = 0; i < 2; ++i) {
     const double side = i == 0 ? -1.0 : 1.0;
     zones[i].theta = theta;
-    zones[i].half_size = Eigen::Vector2d(0.5 * def.finger_length, 0.5 * def.finger_thickness);
-    zones[i].center_W = center_W + n * (side * (0.5 * opening + 0.5 * def.finger_thickness));
+    zones[i].half_size =
+        Eigen::Vector2d(0.5 * def.finger_length + kLandingMargin, 0.5 * (outer - inner));
+    zones[i].center_W = center_W + n * (side * 0.5 * (inner + outer));
   }
   return zones;
 }

@@ -34,6 +34,11 @@
 
 namespace binpick::sim {
 
+/// Any qvel entry (m/s or rad/s) beyond this is a physics failure: far beyond anything a
+/// cell does (a small pin squirting out of a grip spins at a few tens of rad/s), far below
+/// what a diverging solver produces.
+inline constexpr double kMaxPhysicalSpeed = 200.0;
+
 /// A planned top-down grasp and the cell around it, in the world frame W.
 struct PickRequest {
   /// Grasp centre (midpoint between the two contact lines), xy.
@@ -62,18 +67,28 @@ struct PickRequest {
 /// clearance.
 double DescentTipHeight(const GripperDef& def, double part_top_z, double landing_max_z);
 
-/// Footprint of one finger at the start of the descent: a rectangle centred at
-/// `center_W`, with half-extents `half_size` along (u, n) of the grasp.
+/// Margin of the landing zones around a finger's footprint, and their gap to the planned
+/// contact line.
+inline constexpr double kLandingMargin = 0.002;
+inline constexpr double kLandingContactGap = 0.0;
+
+/// Where one finger comes down and sweeps while closing: a rectangle centred at
+/// `center_W`, with half-extents `half_size` along (u, n) of the grasp. Along u it is the
+/// finger's length plus kLandingMargin each side; along n it runs from kLandingContactGap
+/// outside the contact line to the back of the opened finger plus kLandingMargin.
 struct LandingZone {
   Eigen::Vector2d center_W = Eigen::Vector2d::Zero();
   Eigen::Vector2d half_size = Eigen::Vector2d::Zero();
   double theta = 0.0;
-  /// Points to measure in the zone (corners, edge midpoints and centre: 9 points).
+  /// Largest distance between neighbouring sample points.
+  double spacing = 0.0075;
+  /// Points to measure: an even grid over the zone, corners included, at most `spacing`
+  /// apart along u and n.
   std::vector<Eigen::Vector2d> SamplePoints() const;
 };
 
-/// Where the two fingers come down for a grasp (opened to aperture + 2 approach_margin,
-/// capped at max_opening): finger 1 on the -n side, finger 2 on the +n side.
+/// The landing zones of the two fingers for a grasp (opened to aperture +
+/// 2 approach_margin, capped at max_opening): finger 1 on the -n side, finger 2 on +n.
 std::array<LandingZone, 2> FingerLandingZones(const GripperDef& def,
                                               const Eigen::Vector2d& center_W, double theta,
                                               double aperture);

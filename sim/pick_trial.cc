@@ -3,14 +3,18 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <stdexcept>
 
 #include "core/breakpoint_follower.h"
 #include "core/errors.h"
+#include "core/polyline_approximation.h"
 #include "core/ranking.h"
 #include "core/silhouette.h"
 #include "sim/laser_sensor.h"
 #include "sim/pile.h"
+#include "sim/silhouette_trial.h"
 
 namespace binpick::sim {
 namespace {
@@ -21,25 +25,36 @@ double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
 }
 
-// SplitMix64 finaliser: independent streams from (seed, index, stream).
+// SplitMix64 finaliser (PickFrom's streams from its one seed).
 std::uint64_t Mix(std::uint64_t z) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
   return z ^ (z >> 31);
 }
-std::uint64_t StreamSeed(std::uint64_t seed, std::int64_t index, std::uint64_t stream) {
-  return Mix(Mix(seed + 0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(index + 1)) +
-             0x9E3779B97F4A7C15ULL * (stream + 1));
-}
-constexpr std::uint64_t kSilhouetteSensorStream = 1;
-constexpr std::uint64_t kBreakpointStream = 2;
-constexpr std::uint64_t kCheckSensorStream = 100;  // + criterion index.
+// Trial streams: TrialStreamSeed and the stream numbers of sim/silhouette_trial.h.
+// Streams of the k-th part tried in a pick: the ones above + k * kPartStride.
+constexpr std::uint64_t kPartStride = 1000;
+// A part already tried is excluded from the next search within its break points' disc
+// grown by this much (so the next origin is not a point on its rim).
+constexpr double kExclusionMargin = 0.01;
 
-// A grasp whose fingertips could not go deeper than this fraction of the insertion depth
-// below the part's top (something higher lies in a landing zone) is skipped.
+// A grasp whose pads would overlap the part's side by less than this (something high
+// lies in a landing zone, or the part is thin and lies on something) is skipped: at least
+// half the insertion depth, but never more than this for thin parts.
 constexpr double kMinInsertionFraction = 0.5;
-// The part's top is measured this far inside the contacts, towards the grasp centre.
+constexpr double kMinGripHeight = 0.005;
+// Opened fingers must clear the planned contact lines by this much on each side: a few
+// times the silhouette's error, or they come down on the part's top.
+constexpr double kMinSideClearance = 0.004;
+// Simulated time the settled pile runs under the pick physics before it is sensed.
+constexpr double kResettleTime = 0.2;
+// The part's height is measured this far inside the contacts, towards the grasp centre,
+// at these fractions along each contact.
 constexpr double kTopInset = 0.003;
+constexpr double kContactSamples[] = {0.0, 0.15, 0.5, 0.85, 1.0};
+// Landing-zone readings this close to the silhouette (or inside it) would see the part
+// itself; they are not taken. About the silhouette's accuracy (README, "Silhouette").
+constexpr double kOutlineTolerance = 0.003;
 
 std::vector<int> GripperBodies(const GripperIds& ids) {
   return {ids.hand_body, ids.finger_body[0], ids.finger_body[1]};
@@ -61,6 +76,42 @@ int PartUnder(const Scene& scene, const mjData& data, const core::Vec2& xy) {
   return -1;
 }
 
+// Inside the silhouette: even-odd over its closed contours.
+bool InsideOutline(const core::Silhouette& silhouette, const core::Vec2& p) {
+  bool inside = false;
+  for (const core::Contour& contour : silhouette.contours) {
+    if (contour.closed && core::ContourContains(contour, p)) inside = !inside;
+  }
+  return inside;
+}
+
+// Inside the silhouette or within `tolerance` of any of its edges.
+bool OnOutline(const core::Silhouette& silhouette, const core::Vec2& p, double tolerance) {
+  for (const core::Contour& contour : silhouette.contours) {
+    const size_t n = contour.points.size();
+    const size_t edges = contour.closed ? n : n - 1;
+    for (size_t i = 0; i < edges; ++i) {
+      if (core::DistanceToSegment(p, contour.points[i], contour.points[(i + 1) % n]) <= tolerance) {
+        return true;
+      }
+    }
+  }
+  return InsideOutline(silhouette, p);
+}
+
+// Whether the palm (the hand's widest part, far below the rim at any grasp depth) stays
+// inside the bin's inner walls, with a clearance, at the grasp's pose.
+bool PalmInsideBin(const Scenario& scenario, const core::Grasp& grasp) {
+  constexpr double kWallClearance = 0.005;
+  const Eigen::Vector2d half = PalmHalfExtents(scenario.gripper);
+  const core::Vec2 u(std::cos(grasp.theta), std::sin(grasp.theta));
+  const core::Vec2 n(-u.y(), u.x());
+  const core::Vec2 reach = (u * half.x()).cwiseAbs() + (n * half.y()).cwiseAbs();
+  const core::Vec2 limit(0.5 * scenario.bin.inner_size[0] - kWallClearance,
+                         0.5 * scenario.bin.inner_size[1] - kWallClearance);
+  return ((grasp.center.cwiseAbs() + reach) - limit).maxCoeff() <= 0.0;
+}
+
 // The scenario's scene with the gripper and the table added.
 Scene BuildPickScene(const Scenario& scenario) {
   const GripperMjcf gripper = BuildGripperMjcf(scenario.gripper);
@@ -73,30 +124,275 @@ Scene BuildPickScene(const Scenario& scenario) {
   return Scene::Build(scenario, extras);
 }
 
+// A copy of the scene's model with the pick-phase solver settings.
+ModelPtr MakePickModel(const mjModel& scene_model, const PickPhysicsDef& pick) {
+  ModelPtr m(mj_copyModel(nullptr, &scene_model));
+  if (!m) throw std::runtime_error("mj_copyModel failed");
+  m->opt.timestep = pick.timestep;
+  m->opt.solver = pick.solver == "PGS" ? mjSOL_PGS : pick.solver == "CG" ? mjSOL_CG : mjSOL_NEWTON;
+  m->opt.iterations = pick.iterations;
+  m->opt.tolerance = pick.tolerance;
+  m->opt.cone = pick.cone == "elliptic" ? mjCONE_ELLIPTIC : mjCONE_PYRAMIDAL;
+  m->opt.impratio = pick.impratio;
+  m->opt.noslip_iterations = pick.noslip_iterations;
+  return m;
+}
+
 }  // namespace
 
 PickTrial::PickTrial(const Scenario& scenario)
     : scene_(BuildPickScene(scenario)),
+      pick_model_(MakePickModel(scene_.model(), scenario.physics.pick)),
       ids_(FindGripperIds(scene_.model())),
       work_(scene_.MakeData()) {}
+
+// What the sensor and the planner found: shared by every criterion of a trial.
+struct PickTrial::Sensed {
+  core::BreakpointResult silhouette;
+  core::Silhouette normalized;
+  std::vector<core::Grasp> grasps;
+  std::string plan_error;  ///< why there are no grasps, if the silhouette was unusable.
+  double plan_time = 0.0;
+  std::int64_t points = 0;
+  double sensor_time = 0.0;
+  int target = -1;  ///< the part under the origin.
+};
+
+std::vector<core::SearchRegion::Disc> PickTrial::Exclusions(const std::vector<Sensed>& parts) {
+  std::vector<core::SearchRegion::Disc> discs;
+  for (const Sensed& p : parts) discs.push_back(core::DiscAround(p.silhouette, kExclusionMargin));
+  return discs;
+}
+
+PickTrial::Sensed PickTrial::Sense(const mjData& state, std::uint64_t sensor_seed,
+                                   std::uint64_t search_seed,
+                                   const std::vector<core::SearchRegion::Disc>& excluded) const {
+  const Scenario& scenario = scene_.scenario();
+  Sensed out;
+  LaserSensor sensor(scene_.model(), state, scenario.sensor, sensor_seed, GripperBodies(ids_));
+  core::SearchRegion region = BinSearchRegion(scenario.bin);
+  region.excluded = excluded;
+  out.silhouette =
+      core::FollowBreakpoints(sensor, region, scenario.planner.silhouette, search_seed);
+  out.points = sensor.stats().points;
+  out.sensor_time = sensor.stats().sensor_time;
+  if (out.silhouette.status == core::BreakpointStatus::kNoWorkpiece) return out;
+
+  const auto plan_start = Clock::now();
+  try {
+    out.normalized = core::NormalizeSilhouette(out.silhouette.silhouette);
+    out.grasps = core::FindGrasps(out.normalized, ToGrasper(scenario.gripper));
+  } catch (const core::InputError& e) {
+    // A measured outline can cross itself (noise at a tight corner): nothing to plan on.
+    out.plan_error = e.what();
+  }
+  out.plan_time = Seconds(plan_start);
+  out.target = PartUnder(scene_, state, out.silhouette.origin_W.head<2>());
+  return out;
+}
+
+void PickTrial::Record(const Sensed& sensed, PickTrialResult* r) const {
+  r->points += sensed.points;
+  r->sensing_time_s += sensed.sensor_time;
+  r->simulated_time_s += sensed.sensor_time;
+  r->planning_time_s += sensed.plan_time;
+  ++r->parts_tried;
+  if (!r->origin_W.allFinite() && !sensed.silhouette.origin_W.isZero(0.0)) {
+    r->origin_W = sensed.silhouette.origin_W;
+  }
+  if (sensed.silhouette.status == core::BreakpointStatus::kNoWorkpiece) {
+    if (r->parts_tried == 1) {  // later: the earlier part's outcome stands.
+      r->outcome = PickOutcome::kNoWorkpiece;
+      r->detail = sensed.silhouette.reason;
+    }
+    return;
+  }
+  r->origin_W = sensed.silhouette.origin_W;
+  r->grasps_found = static_cast<int>(sensed.grasps.size());
+  r->target_part = sensed.target;
+  r->target_model.clear();
+  if (sensed.target >= 0) {
+    const ScenePart& part = scene_.parts()[static_cast<size_t>(sensed.target)];
+    r->target_model = scene_.workpieces()[static_cast<size_t>(part.workpiece)].name;
+  }
+  if (sensed.grasps.empty()) {
+    r->outcome = PickOutcome::kNoGrasp;
+    r->detail = sensed.plan_error.empty() ? "no stable grasp on the silhouette"
+                                          : "silhouette: " + sensed.plan_error;
+  }
+}
+
+bool PickTrial::PickOnParts(const std::function<const Sensed&(int)>& sensed_at,
+                            const core::Criterion& criterion,
+                            const std::function<std::uint64_t(int)>& check_seed,
+                            const std::function<void()>& prepare, mjData* data,
+                            PickTrialResult* r) {
+  for (int k = 0; k < kMaxPartsTried; ++k) {
+    const Sensed& sensed = sensed_at(k);
+    Record(sensed, r);
+    if (sensed.silhouette.status == core::BreakpointStatus::kNoWorkpiece) return false;
+    if (sensed.grasps.empty()) continue;
+    prepare();
+    RankCheckExecute(sensed, criterion, check_seed(k), data, r);
+    if (r->execution) return true;
+  }
+  return false;
+}
+
+void PickTrial::RankCheckExecute(const Sensed& sensed, const core::Criterion& criterion,
+                                 std::uint64_t check_seed, mjData* data, PickTrialResult* r) {
+  const Scenario& scenario = scene_.scenario();
+  const GripperDef& gripper = scenario.gripper;
+  if (sensed.target < 0) {
+    // The origin is on no part (the floor seen through a gap, say): nothing to aim at.
+    r->outcome = PickOutcome::kNoWorkpiece;
+    r->detail = "the silhouette's origin lies on no part";
+    return;
+  }
+  const auto rank_start = Clock::now();
+  std::vector<core::Grasp> order = sensed.grasps;
+  core::RankGrasps(criterion, core::RankingContext(sensed.normalized, ToGrasper(gripper)), &order);
+  r->planning_time_s += Seconds(rank_start);
+
+  LaserSensor checks(scene_.model(), *data, scenario.sensor, check_seed, GripperBodies(ids_));
+  const auto height = [&checks](const core::Vec2& xy, double* max_z) {
+    if (const auto p = checks.Measure(xy)) *max_z = std::max(*max_z, p->z());
+  };
+  const core::Grasp* chosen = nullptr;
+  int skipped_wall = 0, skipped_wide = 0, skipped_landing = 0;
+  // Known geometry rules grasps out for free; only the measured checks count as tries.
+  int tries = 0;
+  for (size_t g = 0; g < order.size() && tries < kMaxGraspsTried && chosen == nullptr; ++g) {
+    const core::Grasp& grasp = order[g];
+    if (!PalmInsideBin(scenario, grasp)) {
+      ++skipped_wall;  // the hand would come down on the bin wall: known geometry.
+      continue;
+    }
+    if (std::min(grasp.aperture + 2.0 * gripper.approach_margin, gripper.max_opening) -
+            grasp.aperture <
+        2.0 * kMinSideClearance) {
+      ++skipped_wide;  // too close to the maximum opening to come down beside the part.
+      continue;
+    }
+    ++tries;
+    // The part's heights: at the centre and just inside each contact (along it, where
+    // that is on the part). A tilted part is lower at one contact: the fingertips must
+    // get below the lower one, so the descent is set from the lower contact's median
+    // reading (a median, so that a stray reading of what lies below does not count).
+    double top = -std::numeric_limits<double>::infinity();
+    double grip = std::numeric_limits<double>::infinity();
+    height(grasp.center, &top);
+    for (const core::Segment2& contact : grasp.contacts) {
+      std::vector<double> readings;
+      for (const double t : kContactSamples) {
+        const core::Vec2 at = contact.a + t * (contact.b - contact.a);
+        const core::Vec2 to_center = grasp.center - at;
+        const double length = to_center.norm();
+        const core::Vec2 inset =
+            length > kTopInset ? core::Vec2(at + to_center * (kTopInset / length)) : at;
+        // A finger bridging a notch touches at its ends: its middle is over the notch.
+        if (!InsideOutline(sensed.normalized, inset)) continue;
+        double z = -std::numeric_limits<double>::infinity();
+        height(inset, &z);
+        if (std::isfinite(z)) readings.push_back(z);
+      }
+      if (readings.empty()) continue;
+      std::sort(readings.begin(), readings.end());
+      top = std::max(top, readings.back());
+      grip = std::min(grip, readings[readings.size() / 2]);
+    }
+    if (!std::isfinite(top)) top = sensed.silhouette.origin_W.z();
+    if (!std::isfinite(grip)) grip = top;
+    // The landing zones, where they are off the part itself (its own top is not in the
+    // fingers' way: the planner put them outside its outline).
+    double landing = -std::numeric_limits<double>::infinity();
+    for (const LandingZone& zone :
+         FingerLandingZones(gripper, grasp.center, grasp.theta, grasp.aperture)) {
+      for (const Eigen::Vector2d& xy : zone.SamplePoints()) {
+        if (!OnOutline(sensed.normalized, xy, kOutlineTolerance)) height(xy, &landing);
+      }
+    }
+    if (!std::isfinite(landing)) landing = 0.0;  // no return at all: assume the floor.
+    const double tip = DescentTipHeight(gripper, grip, landing);
+    if (grip - tip < std::min(kMinInsertionFraction * gripper.insertion_depth, kMinGripHeight)) {
+      ++skipped_landing;
+      continue;
+    }
+    chosen = &grasp;
+    r->part_top_z = top;
+    r->grip_z = grip;
+    r->landing_max_z = landing;
+  }
+  r->points += checks.stats().points;
+  r->sensing_time_s += checks.stats().sensor_time;
+  r->simulated_time_s += checks.stats().sensor_time;
+  r->grasps_skipped += skipped_wall + skipped_wide + skipped_landing;
+  if (chosen == nullptr) {
+    r->outcome = PickOutcome::kNoGrasp;
+    r->detail = "no admissible grasp among the " + std::to_string(order.size()) + ": " +
+                std::to_string(skipped_landing) + " with occupied landing zones, " +
+                std::to_string(skipped_wall) + " too near the bin wall, " +
+                std::to_string(skipped_wide) + " too wide to open around";
+    return;
+  }
+  r->grasp = *chosen;
+
+  PickRequest request;
+  request.center_W = chosen->center;
+  request.theta = chosen->theta;
+  request.aperture = chosen->aperture;
+  request.part_top_z = r->part_top_z;
+  request.tip_z = DescentTipHeight(gripper, r->grip_z, r->landing_max_z);
+  request.target_body = scene_.parts()[static_cast<size_t>(sensed.target)].body_id;
+  for (const ScenePart& p : scene_.parts()) request.part_bodies.push_back(p.body_id);
+  request.rim_z = scenario.bin.height;
+  request.floor_z = 0.0;
+  r->execution = ExecutePick(*pick_model_, data, ids_, gripper, request);
+  r->outcome = r->execution->outcome;
+  r->detail = r->execution->detail;
+  r->simulated_time_s += r->execution->sim_time;
+}
+
+std::string PickTrial::Resettle(mjData* pile) {
+  mjData* d = work_.get();
+  mj_copyData(d, pick_model_.get(), pile);
+  const int steps = static_cast<int>(std::ceil(kResettleTime / pick_model_->opt.timestep));
+  for (int i = 0; i < steps; ++i) {
+    mj_step(pick_model_.get(), d);
+    for (int k = 0; k < pick_model_->nv; ++k) {
+      if (!std::isfinite(d->qvel[k]) || std::abs(d->qvel[k]) > kMaxPhysicalSpeed) {
+        return "velocity " + std::to_string(d->qvel[k]) + " at dof " + std::to_string(k) +
+               " at t = " + std::to_string(d->time) + " s";
+      }
+    }
+  }
+  mj_copyData(pile, pick_model_.get(), d);
+  return "";
+}
+
+PileResult PickTrial::SettledPile(std::uint64_t seed, std::int64_t index) {
+  PileResult pile = GeneratePile(scene_, seed, static_cast<int>(index));
+  if (pile.status == PileStatus::kExploded) return pile;
+  // The pile settled under the settling physics; it takes the pick physics' contact
+  // forces (another friction cone and impratio jolt it a little) before it is sensed.
+  if (const std::string why = Resettle(pile.data.get()); !why.empty()) {
+    pile.status = PileStatus::kExploded;
+    pile.detail = "under the pick physics: " + why;
+    return pile;
+  }
+  mj_forward(pick_model_.get(), pile.data.get());
+  pile.truth = ComputeGroundTruth(scene_, *pile.data);
+  return pile;
+}
 
 std::vector<PickTrialResult> PickTrial::Run(std::uint64_t seed, std::int64_t index,
                                             const std::vector<std::string>& criteria) {
   const auto trial_start = Clock::now();
-  const Scenario& scenario = scene_.scenario();
-  const GripperDef& gripper = scenario.gripper;
-  const mjModel& model = scene_.model();
   std::vector<const core::Criterion*> ranked;
   for (const std::string& name : criteria) ranked.push_back(&core::FindCriterion(name));
 
   std::vector<PickTrialResult> results(criteria.size());
   for (size_t c = 0; c < criteria.size(); ++c) results[c].criterion = criteria[c];
-  const auto finish_all = [&](PickOutcome outcome, const std::string& detail) {
-    for (PickTrialResult& r : results) {
-      r.outcome = outcome;
-      r.detail = detail;
-    }
-  };
   const auto set_wall_times = [&]() {
     const double shared = Seconds(trial_start);
     double own = 0.0;
@@ -109,142 +405,71 @@ std::vector<PickTrialResult> PickTrial::Run(std::uint64_t seed, std::int64_t ind
   };
 
   // 1. The pile.
-  PileResult pile = GeneratePile(scene_, seed, static_cast<int>(index));
+  PileResult pile = SettledPile(seed, index);
   for (PickTrialResult& r : results) r.pile_status = PileStatusName(pile.status);
   if (pile.status == PileStatus::kExploded) {
-    finish_all(PickOutcome::kPhysicsFailure, "pile: " + pile.detail);
+    for (PickTrialResult& r : results) {
+      r.outcome = PickOutcome::kPhysicsFailure;
+      r.detail = "pile: " + pile.detail;
+    }
     return set_wall_times();
   }
 
-  // 2. The silhouette of the topmost part, by break-point following on the laser sensor.
-  const std::vector<int> hidden = GripperBodies(ids_);
-  LaserSensor sensor(model, *pile.data, scenario.sensor,
-                     StreamSeed(seed, index, kSilhouetteSensorStream), hidden);
-  core::SearchRegion region;
-  const double hx = 0.5 * scenario.bin.inner_size[0];
-  const double hy = 0.5 * scenario.bin.inner_size[1];
-  region.min_W = core::Vec2(-hx, -hy);
-  region.max_W = core::Vec2(hx, hy);
-  region.floor_z = 0.0;
-  region.interior_min_W = region.min_W;
-  region.interior_max_W = region.max_W;
-  const core::BreakpointResult silhouette = core::FollowBreakpoints(
-      sensor, region, scenario.planner.silhouette, StreamSeed(seed, index, kBreakpointStream));
-  const std::int64_t silhouette_points = sensor.stats().points;
-  const double silhouette_time = sensor.stats().sensor_time;
-  for (PickTrialResult& r : results) {
-    r.points = silhouette_points;
-    r.sensing_time_s = r.simulated_time_s = silhouette_time;
-  }
-  if (silhouette.status == core::BreakpointStatus::kNoWorkpiece) {
-    finish_all(PickOutcome::kNoWorkpiece, silhouette.reason);
-    return set_wall_times();
-  }
+  // 2.-3. The silhouette of the topmost part and its stable grasps, shared by every
+  // criterion; the next part's (excluding those before) only when a criterion needs it.
+  std::vector<Sensed> parts;
+  const auto sensed_at = [&](int k) -> const Sensed& {
+    while (static_cast<int>(parts.size()) <= k) {
+      const auto j = static_cast<std::uint64_t>(parts.size());
+      parts.push_back(Sense(
+          *pile.data, TrialStreamSeed(seed, index, kSilhouetteSensorStream + kPartStride * j),
+          TrialStreamSeed(seed, index, kBreakpointStream + kPartStride * j), Exclusions(parts)));
+    }
+    return parts[static_cast<size_t>(k)];
+  };
 
-  // 3. Stable grasps on it (shared by every criterion).
-  const auto plan_start = Clock::now();
-  const core::Grasper grasper = ToGrasper(gripper);
-  std::vector<core::Grasp> grasps;
-  core::Silhouette normalized;
-  std::string plan_error;
-  try {
-    normalized = core::NormalizeSilhouette(silhouette.silhouette);
-    grasps = core::FindGrasps(normalized, grasper);
-  } catch (const core::InputError& e) {
-    // A measured outline can cross itself (noise at a tight corner): nothing to plan on.
-    plan_error = e.what();
-  }
-  const double plan_time = Seconds(plan_start);
-  if (grasps.empty()) {
-    finish_all(PickOutcome::kNoGrasp, plan_error.empty() ? "no stable grasp on the silhouette"
-                                                         : "silhouette: " + plan_error);
-    for (PickTrialResult& r : results) r.planning_time_s = plan_time;
-    return set_wall_times();
-  }
-  // The intended part: the one under the search origin (the highest point found).
-  const int target = PartUnder(scene_, *pile.data, silhouette.origin_W.head<2>());
-  std::vector<int> part_bodies;
-  for (const ScenePart& p : scene_.parts()) part_bodies.push_back(p.body_id);
-
-  // 4. Per criterion: rank, check landing zones, execute.
+  // 4. Per criterion: rank, check landing zones, execute on a copy of the settled pile.
   for (size_t c = 0; c < criteria.size(); ++c) {
-    PickTrialResult& r = results[c];
-    r.grasps_found = static_cast<int>(grasps.size());
-    r.target_part = target;
-    const auto rank_start = Clock::now();
-    std::vector<core::Grasp> order = grasps;
-    core::RankGrasps(*ranked[c], core::RankingContext(normalized, grasper), &order);
-    r.planning_time_s = plan_time + Seconds(rank_start);
-
-    LaserSensor checks(model, *pile.data, scenario.sensor,
-                       StreamSeed(seed, index, kCheckSensorStream + c), hidden);
-    const auto height = [&checks](const core::Vec2& xy, double* max_z) {
-      if (const auto p = checks.Measure(xy)) *max_z = std::max(*max_z, p->z());
+    const auto check_seed = [&](int k) {
+      return TrialStreamSeed(seed, index,
+                             kCheckSensorStream + c + kPartStride * static_cast<std::uint64_t>(k));
     };
-    const core::Grasp* chosen = nullptr;
-    const int tries = std::min<int>(kMaxGraspsTried, static_cast<int>(order.size()));
-    for (int g = 0; g < tries && chosen == nullptr; ++g) {
-      const core::Grasp& grasp = order[static_cast<size_t>(g)];
-      // The part's top: at the centre and just inside both contacts.
-      double top = -std::numeric_limits<double>::infinity();
-      height(grasp.center, &top);
-      for (const core::Segment2& contact : grasp.contacts) {
-        const core::Vec2 mid = 0.5 * (contact.a + contact.b);
-        const core::Vec2 to_center = grasp.center - mid;
-        const double length = to_center.norm();
-        height(length > kTopInset ? core::Vec2(mid + to_center * (kTopInset / length)) : mid, &top);
-      }
-      if (!std::isfinite(top)) top = silhouette.origin_W.z();
-      // The landing zones.
-      double landing = -std::numeric_limits<double>::infinity();
-      for (const LandingZone& zone :
-           FingerLandingZones(gripper, grasp.center, grasp.theta, grasp.aperture)) {
-        for (const Eigen::Vector2d& xy : zone.SamplePoints()) height(xy, &landing);
-      }
-      if (!std::isfinite(landing)) landing = 0.0;  // no return at all: assume the floor.
-      const double tip = DescentTipHeight(gripper, top, landing);
-      if (tip > top - kMinInsertionFraction * gripper.insertion_depth) {
-        ++r.grasps_skipped;
-        continue;
-      }
-      chosen = &grasp;
-      r.part_top_z = top;
-      r.landing_max_z = landing;
-    }
-    r.points += checks.stats().points;
-    r.sensing_time_s += checks.stats().sensor_time;
-    r.simulated_time_s += checks.stats().sensor_time;
-    if (chosen == nullptr) {
-      r.outcome = PickOutcome::kNoGrasp;
-      r.detail = "every tried grasp's landing zones were occupied";
-      continue;
-    }
-    r.grasp = *chosen;
-    if (target < 0) {
-      // The origin is on no part (a wall or the table seen through a gap): nothing to aim at.
-      r.outcome = PickOutcome::kNoWorkpiece;
-      r.detail = "the silhouette's origin lies on no part";
-      continue;
-    }
-
-    // 5. Execute on a copy of the settled pile.
-    mj_copyData(work_.get(), &model, pile.data.get());
-    PickRequest request;
-    request.center_W = chosen->center;
-    request.theta = chosen->theta;
-    request.aperture = chosen->aperture;
-    request.part_top_z = r.part_top_z;
-    request.tip_z = DescentTipHeight(gripper, r.part_top_z, r.landing_max_z);
-    request.target_body = scene_.parts()[static_cast<size_t>(target)].body_id;
-    request.part_bodies = part_bodies;
-    request.rim_z = scenario.bin.height;
-    request.floor_z = 0.0;
-    r.execution = ExecutePick(model, work_.get(), ids_, gripper, request);
-    r.outcome = r.execution->outcome;
-    r.detail = r.execution->detail;
-    r.simulated_time_s += r.execution->sim_time;
+    const auto prepare = [&]() { mj_copyData(work_.get(), pick_model_.get(), pile.data.get()); };
+    PickOnParts(sensed_at, *ranked[c], check_seed, prepare, work_.get(), &results[c]);
   }
   return set_wall_times();
+}
+
+PickTrialResult PickTrial::PickFrom(mjData* data, std::uint64_t stream_seed,
+                                    const std::string& criterion) {
+  const auto start = Clock::now();
+  const core::Criterion& ranked = core::FindCriterion(criterion);
+  PickTrialResult r;
+  r.criterion = criterion;
+  r.pile_status = "settled";
+  if (const std::string why = Resettle(data); !why.empty()) {
+    r.outcome = PickOutcome::kPhysicsFailure;
+    r.detail = "pile under the pick physics: " + why;
+    r.wall_time_s = Seconds(start);
+    return r;
+  }
+  std::vector<Sensed> parts;
+  const auto sensed_at = [&](int k) -> const Sensed& {
+    while (static_cast<int>(parts.size()) <= k) {
+      const auto j = static_cast<std::uint64_t>(parts.size());
+      parts.push_back(Sense(*data, Mix(stream_seed + kSilhouetteSensorStream + kPartStride * j),
+                            Mix(stream_seed + kBreakpointStream + kPartStride * j),
+                            Exclusions(parts)));
+    }
+    return parts[static_cast<size_t>(k)];
+  };
+  const auto check_seed = [&](int k) {
+    return Mix(stream_seed + kCheckSensorStream + kPartStride * static_cast<std::uint64_t>(k));
+  };
+  PickOnParts(
+      sensed_at, ranked, check_seed, [] {}, data, &r);
+  r.wall_time_s = Seconds(start);
+  return r;
 }
 
 nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
@@ -285,8 +510,14 @@ nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
   j["pile_status"] = r.pile_status;
   j["grasps_found"] = r.grasps_found;
   j["grasps_skipped"] = r.grasps_skipped;
+  j["parts_tried"] = r.parts_tried;
   j["target_part"] = r.target_part;
+  j["target_model"] = r.target_model;
+  j["origin"] = r.origin_W.allFinite()
+                    ? ordered_json{r.origin_W.x(), r.origin_W.y(), r.origin_W.z()}
+                    : ordered_json(nullptr);
   j["part_top_z"] = r.part_top_z;
+  j["grip_z"] = r.grip_z;
   j["landing_max_z"] = r.landing_max_z;
   if (e) {
     j["execution"] = {{"descent_stopped", e->descent_stopped},

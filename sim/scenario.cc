@@ -210,7 +210,7 @@ PhysicsDef ParsePhysics(const json& j, const std::string& file) {
   PhysicsDef p;
   Section s(j, file, "physics",
             {"timestep", "integrator", "solver", "iterations", "tolerance", "cone", "impratio",
-             "condim", "noslip_iterations", "nconmax", "njmax", "nstack"});
+             "condim", "noslip_iterations", "nconmax", "njmax", "nstack", "pick"});
   s.Number("timestep", &p.timestep, 0.0, 0.1, true);
   s.Choice("integrator", &p.integrator, {"Euler", "RK4", "implicit"});
   s.Choice("solver", &p.solver, {"PGS", "CG", "Newton"});
@@ -226,17 +226,31 @@ PhysicsDef ParsePhysics(const json& j, const std::string& file) {
   s.Integer("nconmax", &p.nconmax, 0, 10000000);
   s.Integer("njmax", &p.njmax, 0, 10000000);
   s.Integer("nstack", &p.nstack, 0, 1000000000);
+  if (s.Has("pick")) {
+    PickPhysicsDef& k = p.pick;
+    Section t(s.At("pick"), file, s.PathOf("pick"),
+              {"timestep", "solver", "iterations", "tolerance", "cone", "impratio",
+               "noslip_iterations"});
+    t.Number("timestep", &k.timestep, 0.0, 0.1, true);
+    t.Choice("solver", &k.solver, {"PGS", "CG", "Newton"});
+    t.Integer("iterations", &k.iterations, 1, 100000);
+    t.Number("tolerance", &k.tolerance, 0.0, 1.0);
+    t.Choice("cone", &k.cone, {"pyramidal", "elliptic"});
+    t.Number("impratio", &k.impratio, 0.0, 1e4, true);
+    t.Integer("noslip_iterations", &k.noslip_iterations, 0, 100000);
+  }
   return p;
 }
 
 core::BreakpointParams ParseSilhouette(const json& j, const std::string& file) {
   core::BreakpointParams b;
   Section s(j, file, "planner.silhouette",
-            {"num_random_points", "dz", "march_step", "follow_step", "max_distance",
+            {"num_random_points", "max_random_points", "dz", "march_step", "follow_step", "max_distance",
              "bisection_accuracy", "max_unobserved_sector", "min_directions", "max_directions",
              "max_turn", "turn_step", "polyline_tolerance", "max_restarts", "max_measurements"});
   const double kPi = 3.14159265358979323846;
   s.Integer("num_random_points", &b.num_random_points, 1, 1000000);
+  s.Integer("max_random_points", &b.max_random_points, 1, 1000000);
   s.Number("dz", &b.dz, 0.0, 10.0, true);
   s.Number("march_step", &b.march_step, 0.0, 10.0, true);
   s.Number("follow_step", &b.follow_step, 0.0, 10.0, true);
@@ -365,13 +379,22 @@ json ScenarioToJson(const Scenario& sc) {
                   {"noslip_iterations", p.noslip_iterations},
                   {"nconmax", p.nconmax},
                   {"njmax", p.njmax},
-                  {"nstack", p.nstack}};
+                  {"nstack", p.nstack},
+                  {"pick",
+                   {{"timestep", p.pick.timestep},
+                    {"solver", p.pick.solver},
+                    {"iterations", p.pick.iterations},
+                    {"tolerance", p.pick.tolerance},
+                    {"cone", p.pick.cone},
+                    {"impratio", p.pick.impratio},
+                    {"noslip_iterations", p.pick.noslip_iterations}}}};
   j["sensor"] = SensorDefToJson(sc.sensor);
   j["gripper"] = GripperDefToJson(sc.gripper);
   const core::BreakpointParams& b = sc.planner.silhouette;
   j["planner"] = {{"criterion", sc.planner.criterion},
                   {"silhouette",
                    {{"num_random_points", b.num_random_points},
+                    {"max_random_points", b.max_random_points},
                     {"dz", b.dz},
                     {"march_step", b.march_step},
                     {"follow_step", b.follow_step},

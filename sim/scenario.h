@@ -66,6 +66,19 @@ struct DropDef {
 };
 
 /// `physics`: MuJoCo options (see the README's solver comparison).
+/// `physics.pick`: the solver settings while the gripper acts (descent to placing).
+/// A pile settles fastest with a pyramidal cone, but a part held by friction alone slips
+/// out of the fingers unless the cone is elliptic with a high impratio (README, "Gripper").
+struct PickPhysicsDef {
+  double timestep = 0.002;
+  std::string solver = "Newton";
+  int iterations = 50;
+  double tolerance = 1e-8;
+  std::string cone = "elliptic";
+  double impratio = 10.0;
+  int noslip_iterations = 0;
+};
+
 struct PhysicsDef {
   double timestep = 0.004;
   std::string integrator = "Euler";  ///< "Euler", "RK4" or "implicit".
@@ -79,6 +92,7 @@ struct PhysicsDef {
   int nconmax = 0;  ///< contact buffer; 0 = sized from the parts (see scene.h).
   int njmax = 0;    ///< constraint rows; 0 = sized from the parts.
   int nstack = 0;   ///< arena, mjtNums; 0 = sized from the parts.
+  PickPhysicsDef pick;  ///< replaces the solver settings above during a pick.
 };
 
 /// `planner`: grasp ranking and the silhouette search.

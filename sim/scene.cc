@@ -62,9 +62,14 @@ std::string MeshName(int workpiece, int piece) {
 }
 
 // Rows of the constraint Jacobian one contact adds.
+// Rows of the constraint Jacobian one contact adds, in the phase (settling or pick) that
+// needs more; the pads' condim 4 is assumed for the pick.
 int RowsPerContact(const PhysicsDef& p) {
-  if (p.condim == 1) return 1;
-  return p.cone == "elliptic" ? p.condim : 2 * (p.condim - 1);
+  const auto rows = [](const std::string& cone, int condim) {
+    if (condim == 1) return 1;
+    return cone == "elliptic" ? condim : 2 * (condim - 1);
+  };
+  return std::max(rows(p.cone, p.condim), rows(p.pick.cone, std::max(p.condim, 4)));
 }
 
 struct BufferSizes {

@@ -403,11 +403,11 @@ void RunScenario(const SilhouetteOptions& o, std::uint64_t seed, const PlyFormat
 
   // The pick trial's scene (bin, parts, gripper and table), so that the pile is the one
   // `binpick pick` settles; the sensor does not see the gripper.
-  const sim::PickTrial trial(scenario);
+  sim::PickTrial trial(scenario);
   const sim::Scene& scene = trial.scene();
   const sim::GripperIds ids = sim::FindGripperIds(scene.model());
   const std::vector<int> hidden = {ids.hand_body, ids.finger_body[0], ids.finger_body[1]};
-  const sim::PileResult pile = sim::GeneratePile(scene, seed, static_cast<int>(index));
+  const sim::PileResult pile = trial.SettledPile(seed, index);
 
   nlohmann::json out;
   sim::TrialSilhouette extracted;

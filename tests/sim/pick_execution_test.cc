@@ -314,18 +314,36 @@ TEST(PickExecutionTest, DescentHeightIsLimitedByTheLandingZones) {
   EXPECT_DOUBLE_EQ(DescentTipHeight(def, 0.10, 0.095), 0.095 + def.landing_clearance);
 }
 
-TEST(PickExecutionTest, LandingZonesFlankTheGraspAlongN) {
+TEST(PickExecutionTest, LandingZonesCoverTheFingersAndTheirSweep) {
   GripperDef def;
   const auto zones = FingerLandingZones(def, {0.1, 0.2}, kPi / 2, 0.04);
   // theta = pi/2: u = +y, n = -x; finger 1 on -n (+x), finger 2 on +n (-x).
-  const double offset = 0.5 * (0.04 + 2 * def.approach_margin) + 0.5 * def.finger_thickness;
-  EXPECT_NEAR(zones[0].center_W.x(), 0.1 + offset, 1e-12);
-  EXPECT_NEAR(zones[1].center_W.x(), 0.1 - offset, 1e-12);
+  const double inner = 0.5 * 0.04 + kLandingContactGap;
+  const double outer =
+      0.5 * (0.04 + 2 * def.approach_margin) + def.finger_thickness + kLandingMargin;
+  EXPECT_NEAR(zones[0].center_W.x(), 0.1 + 0.5 * (inner + outer), 1e-12);
+  EXPECT_NEAR(zones[1].center_W.x(), 0.1 - 0.5 * (inner + outer), 1e-12);
   EXPECT_NEAR(zones[0].center_W.y(), 0.2, 1e-12);
-  EXPECT_EQ(zones[0].SamplePoints().size(), 9u);
+  // The samples span the zone and are never farther apart than the spacing.
+  const std::vector<Eigen::Vector2d> points = zones[0].SamplePoints();
+  double min_x = 1e9, max_x = -1e9, min_y = 1e9, max_y = -1e9;
+  for (const Eigen::Vector2d& p : points) {
+    min_x = std::min(min_x, p.x());
+    max_x = std::max(max_x, p.x());
+    min_y = std::min(min_y, p.y());
+    max_y = std::max(max_y, p.y());
+  }
+  EXPECT_NEAR(min_x, 0.1 + inner, 1e-12);
+  EXPECT_NEAR(max_x, 0.1 + outer, 1e-12);
+  EXPECT_NEAR(max_y - min_y, def.finger_length + 2 * kLandingMargin, 1e-12);
+  const int along_u = static_cast<int>(std::ceil((max_y - min_y) / zones[0].spacing)) + 1;
+  const int along_n = static_cast<int>(std::ceil((max_x - min_x) / zones[0].spacing)) + 1;
+  EXPECT_EQ(points.size(), static_cast<size_t>(along_u * along_n));
   // The opening is capped at max_opening.
   const auto wide = FingerLandingZones(def, {0.0, 0.0}, 0.0, 0.115);
-  EXPECT_NEAR(wide[1].center_W.y(), 0.5 * def.max_opening + 0.5 * def.finger_thickness, 1e-12);
+  const double wide_inner = 0.5 * 0.115 + kLandingContactGap;
+  const double wide_outer = 0.5 * def.max_opening + def.finger_thickness + kLandingMargin;
+  EXPECT_NEAR(wide[1].center_W.y(), 0.5 * (wide_inner + wide_outer), 1e-12);
 }
 
 }  // namespace

@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "core/breakpoint_follower.h"
+#include "sim/pile.h"
 #include "sim/scenario.h"
 
 namespace binpick::sim {
@@ -48,6 +51,46 @@ TEST(PickTrialTest, SameSeedGivesTheSameRecord) {
   EXPECT_EQ(j["outcome"], PickOutcomeName(ra.outcome));
   EXPECT_TRUE(j.contains("slip_mm"));
   EXPECT_TRUE(j.contains("grasp"));
+}
+
+Scenario LoneChannel() {
+  return ParseScenario(
+      nlohmann::json::parse(R"({"workpieces": [{"model": "u_channel", "count": 1}]})"),
+      "pick_trial_test.json");
+}
+
+TEST(PickTrialTest, LonePartIsSensedGraspedAndPlacedOnTheTable) {
+  PickTrial trial(LoneChannel());
+  const PickTrialResult r = trial.Run(2, 0, {"paper"}).at(0);
+  ASSERT_EQ(r.outcome, PickOutcome::kSuccess) << r.detail;
+  ASSERT_TRUE(r.execution.has_value());
+  ASSERT_TRUE(r.grasp.has_value());
+  EXPECT_EQ(r.target_model, "u_channel");
+  EXPECT_GE(r.parts_tried, 1);
+  // The random points, the silhouette and the landing checks all cost measurements.
+  EXPECT_GT(r.points, core::BreakpointParams{}.num_random_points + 50);
+  EXPECT_GT(r.simulated_time_s, r.sensing_time_s + 1.0);
+  ASSERT_TRUE(r.execution->after_transport.has_value());
+  EXPECT_LT(r.execution->after_transport->slip_mm, 3.0);
+  // The fingertips went below the part's lower contact height, above the landing zones.
+  EXPECT_LT(r.execution->tip_z_reached, r.grip_z);
+  EXPECT_GT(r.grip_z, r.landing_max_z);
+}
+
+TEST(PickTrialTest, PickFromContinuesFromTheGivenState) {
+  PickTrial trial(LoneChannel());
+  PileResult pile = GeneratePile(trial.scene(), 2, 0);
+  ASSERT_EQ(pile.status, PileStatus::kSettled);
+  const ScenePart& part = trial.scene().parts().at(0);
+  const double x_before = pile.data->xpos[3 * part.body_id];
+  const PickTrialResult r = trial.PickFrom(pile.data.get(), 77, "paper");
+  ASSERT_EQ(r.outcome, PickOutcome::kSuccess) << r.detail;
+  // The state is the one after the pick: the part is on the table beside the bin.
+  const double x_after = pile.data->xpos[3 * part.body_id];
+  EXPECT_GT(std::abs(x_after - x_before), 0.2);
+  // Nothing left in the bin: the next pick finds no workpiece.
+  const PickTrialResult next = trial.PickFrom(pile.data.get(), 78, "paper");
+  EXPECT_EQ(next.outcome, PickOutcome::kNoWorkpiece) << next.detail;
 }
 
 TEST(PickTrialTest, UnknownCriterionIsAnError) {
