@@ -8,9 +8,12 @@ namespace binpick::core {
 
 void CellTable::Reserve(size_t keys) {
   keys_.reserve(keys);
+  key_slots_.reserve(keys);
   size_t size = 16;
   while (size < 2 * keys) size *= 2;
-  if (size > slots_.size()) Rehash(size);
+  // Grow, or shrink a table left much larger by an earlier, bigger use (lookups in a
+  // sparse table miss the cache).
+  if (size > slots_.size() || (keys_.empty() && slots_.size() > 4 * size)) Rehash(size);
 }
 
 int CellTable::Insert(uint64_t key) {
@@ -22,15 +25,21 @@ int CellTable::Insert(uint64_t key) {
   }
   slots_[i] = static_cast<int>(keys_.size());
   keys_.push_back(key);
+  key_slots_.push_back(i);
   return slots_[i];
 }
 
 void CellTable::Rehash(size_t slots) {
-  slots_.assign(slots, -1);
+  if (keys_.empty() && slots < slots_.size()) {
+    std::vector<int>(slots, -1).swap(slots_);  // release the larger table
+  } else {
+    slots_.assign(slots, -1);
+  }
   for (size_t k = 0; k < keys_.size(); ++k) {
     size_t i = Hash(keys_[k]) & (slots_.size() - 1);
     while (slots_[i] >= 0) i = (i + 1) & (slots_.size() - 1);
     slots_[i] = static_cast<int>(k);
+    key_slots_[k] = i;
   }
 }
 

@@ -26,10 +26,11 @@ class CellTable {
   }
   /// Prepares for about `keys` distinct keys (the table grows beyond that if needed).
   void Reserve(size_t keys);
-  /// Removes every key, keeping the memory.
+  /// Removes every key, keeping the memory; O(number of keys), not of the table size.
   void Clear() {
-    std::fill(slots_.begin(), slots_.end(), -1);
+    for (const size_t slot : key_slots_) slots_[slot] = -1;
     keys_.clear();
+    key_slots_.clear();
   }
   /// Index of `key`, inserted if new.
   int Insert(uint64_t key);
@@ -53,6 +54,7 @@ class CellTable {
   void Rehash(size_t slots);
   std::vector<int> slots_;
   std::vector<uint64_t> keys_;
+  std::vector<size_t> key_slots_;  ///< slot of each key
 };
 
 /// Buckets segments by the grid cells they pass through. Only non-empty cells are stored
