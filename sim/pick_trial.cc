@@ -191,6 +191,17 @@ PickTrial::Sensed PickTrial::Sense(const mjData& state, std::uint64_t sensor_see
   return out;
 }
 
+const PickTrial::Sensed& PickTrial::SensePart(
+    const mjData& state, const std::function<std::uint64_t(std::uint64_t)>& stream, int k,
+    std::vector<Sensed>* parts) const {
+  while (static_cast<int>(parts->size()) <= k) {
+    const auto j = static_cast<std::uint64_t>(parts->size());
+    parts->push_back(Sense(state, stream(kSilhouetteSensorStream + kPartStride * j),
+                           stream(kBreakpointStream + kPartStride * j), Exclusions(*parts)));
+  }
+  return (*parts)[static_cast<size_t>(k)];
+}
+
 void PickTrial::Record(const Sensed& sensed, PickTrialResult* r) const {
   r->points += sensed.points;
   r->sensing_time_s += sensed.sensor_time;
@@ -418,14 +429,9 @@ std::vector<PickTrialResult> PickTrial::Run(std::uint64_t seed, std::int64_t ind
   // 2.-3. The silhouette of the topmost part and its stable grasps, shared by every
   // criterion; the next part's (excluding those before) only when a criterion needs it.
   std::vector<Sensed> parts;
+  const auto stream = [&](std::uint64_t s) { return TrialStreamSeed(seed, index, s); };
   const auto sensed_at = [&](int k) -> const Sensed& {
-    while (static_cast<int>(parts.size()) <= k) {
-      const auto j = static_cast<std::uint64_t>(parts.size());
-      parts.push_back(Sense(
-          *pile.data, TrialStreamSeed(seed, index, kSilhouetteSensorStream + kPartStride * j),
-          TrialStreamSeed(seed, index, kBreakpointStream + kPartStride * j), Exclusions(parts)));
-    }
-    return parts[static_cast<size_t>(k)];
+    return SensePart(*pile.data, stream, k, &parts);
   };
 
   // 4. Per criterion: rank, check landing zones, execute on a copy of the settled pile.
@@ -454,14 +460,9 @@ PickTrialResult PickTrial::PickFrom(mjData* data, std::uint64_t stream_seed,
     return r;
   }
   std::vector<Sensed> parts;
+  const auto stream = [&](std::uint64_t s) { return Mix(stream_seed + s); };
   const auto sensed_at = [&](int k) -> const Sensed& {
-    while (static_cast<int>(parts.size()) <= k) {
-      const auto j = static_cast<std::uint64_t>(parts.size());
-      parts.push_back(Sense(*data, Mix(stream_seed + kSilhouetteSensorStream + kPartStride * j),
-                            Mix(stream_seed + kBreakpointStream + kPartStride * j),
-                            Exclusions(parts)));
-    }
-    return parts[static_cast<size_t>(k)];
+    return SensePart(*data, stream, k, &parts);
   };
   const auto check_seed = [&](int k) {
     return Mix(stream_seed + kCheckSensorStream + kPartStride * static_cast<std::uint64_t>(k));

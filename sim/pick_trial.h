@@ -105,6 +105,11 @@ class PickTrial {
   Sensed Sense(const mjData& state, std::uint64_t sensor_seed, std::uint64_t search_seed,
                const std::vector<core::SearchRegion::Disc>& excluded) const;
   static std::vector<core::SearchRegion::Disc> Exclusions(const std::vector<Sensed>& parts);
+  /// Part k of a pick, sensed on demand after parts 0..k-1 (which its search excludes);
+  /// `stream` maps a stream number to its seed.
+  const Sensed& SensePart(const mjData& state,
+                          const std::function<std::uint64_t(std::uint64_t)>& stream, int k,
+                          std::vector<Sensed>* parts) const;
   /// Adds one part's points and times; sets origin, target and the no_workpiece /
   /// no_grasp outcomes.
   void Record(const Sensed& sensed, PickTrialResult* result) const;
