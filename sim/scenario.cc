@@ -3,7 +3,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <sstream>
 
 #include "core/errors.h"
@@ -114,8 +113,6 @@ class Section {
   const std::string& file_;
   std::string path_;
 };
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 BinDef ParseBin(const json& j, const std::string& file) {
   BinDef bin;
