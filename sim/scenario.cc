@@ -5,6 +5,9 @@
 #include <fstream>
 #include <sstream>
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
 #include "core/errors.h"
 #include "sim/json_checks.h"
 #include "sim/workpiece.h"
@@ -67,6 +70,17 @@ class Section {
     }
     for (size_t i = 0; i < 2; ++i) {
       (*value)[i] = CheckNumber(v[i], JsonPath(PathOf(key), i), lo, hi, lo_open);
+    }
+  }
+
+  void Triple(const char* key, std::array<double, 3>* value, double lo, double hi) const {
+    if (!Has(key)) return;
+    const json& v = At(key);
+    if (!v.is_array() || v.size() != 3) {
+      ThrowJsonError(file_, PathOf(key), "expected an array of three numbers", v);
+    }
+    for (size_t i = 0; i < 3; ++i) {
+      (*value)[i] = CheckNumber(v[i], JsonPath(PathOf(key), i), lo, hi, false);
     }
   }
 
@@ -278,6 +292,67 @@ PlannerDef ParsePlanner(const json& j, const std::string& file) {
   return p;
 }
 
+DepthCameraDef ParseDepthCamera(const json& j, const std::string& file, const BinDef& bin) {
+  DepthCameraDef c;
+  c.position = {0.0, 0.0, bin.height + 0.85};
+  Section s(j, file, "depth_camera",
+            {"width", "height", "fx", "fy", "cx", "cy", "position", "look_at", "right",
+             "min_range", "max_range", "frame_time", "noise"});
+  s.Integer("width", &c.width, 1, 8192);
+  s.Integer("height", &c.height, 1, 8192);
+  // Intrinsics that are not given follow the resolution (525 pixels at 640 wide).
+  c.fx = 525.0 * c.width / 640.0;
+  s.Number("fx", &c.fx, 0.0, 1e6, true);
+  c.fy = c.fx;
+  s.Number("fy", &c.fy, 0.0, 1e6, true);
+  c.cx = 0.5 * (c.width - 1);
+  c.cy = 0.5 * (c.height - 1);
+  s.Number("cx", &c.cx, -0.5, c.width - 0.5);
+  s.Number("cy", &c.cy, -0.5, c.height - 0.5);
+  s.Triple("position", &c.position, -100.0, 100.0);
+  s.Triple("look_at", &c.look_at, -100.0, 100.0);
+  s.Triple("right", &c.right, -1e3, 1e3);
+  const Eigen::Vector3d position(c.position[0], c.position[1], c.position[2]);
+  const Eigen::Vector3d axis = Eigen::Vector3d(c.look_at[0], c.look_at[1], c.look_at[2]) - position;
+  if (axis.norm() < 1e-6) {
+    if (s.Has("look_at")) s.Fail("look_at", "expected a point away from depth_camera.position");
+    s.Fail("position", "expected a position away from depth_camera.look_at");
+  }
+  const Eigen::Vector3d right(c.right[0], c.right[1], c.right[2]);
+  if (right.norm() < 1e-9 || right.normalized().cross(axis.normalized()).norm() < 1e-3) {
+    if (s.Has("right")) s.Fail("right", "expected a direction not parallel to the optical axis");
+    ThrowJsonError(file, "depth_camera",
+                   "the default image direction \"right\" [1, 0, 0] is parallel to the "
+                   "optical axis: give \"right\"",
+                   j);
+  }
+  s.Number("min_range", &c.min_range, 0.0, 6.5, true);
+  s.Number("max_range", &c.max_range, 0.0, 6.5, true);
+  if (c.min_range >= c.max_range) {
+    s.Fail(s.Has("max_range") ? "max_range" : "min_range",
+           "expected min_range < max_range (" + std::to_string(c.min_range) + " and " +
+               std::to_string(c.max_range) + ")");
+  }
+  s.Number("frame_time", &c.frame_time, 0.0, 1000.0);
+  if (s.Has("noise")) {
+    DepthNoiseDef& n = c.noise;
+    Section t(s.At("noise"), file, s.PathOf("noise"),
+              {"gamma_shape", "gaussian_sigma", "correlated_sigma", "correlated_cell",
+               "max_incidence", "edge_threshold", "edge_dropout"});
+    t.Number("gamma_shape", &n.gamma_shape, 0.0, 1e12);
+    if (n.gamma_shape > 0.0 && n.gamma_shape < 1.0) {
+      t.Fail("gamma_shape", "expected 0 (off) or a shape >= 1");
+    }
+    t.Number("gaussian_sigma", &n.gaussian_sigma, 0.0, 0.1);
+    t.Number("correlated_sigma", &n.correlated_sigma, 0.0, 0.1);
+    t.Integer("correlated_cell", &n.correlated_cell, 1, 4096);
+    t.Number("max_incidence", &n.max_incidence, 0.0, 1.5707963267948966, true);
+    t.Number("edge_threshold", &n.edge_threshold, 0.0, 10.0, true);
+    t.Number("edge_dropout", &n.edge_dropout, 0.0, 1.0);
+  }
+  return c;
+}
+
 TrialsDef ParseTrials(const json& j, const std::string& file) {
   TrialsDef t;
   Section s(j, file, "trials", {"count", "seed", "threads"});
@@ -307,7 +382,7 @@ Scenario ParseScenario(const json& j, const std::string& file) {
   sc.file = file;
   Section s(j, file, "",
             {"description", "bin", "workpieces", "drop", "physics", "sensor", "gripper", "planner",
-             "trials"});
+             "depth_camera", "trials"});
   s.String("description", &sc.description);
   if (s.Has("bin")) sc.bin = ParseBin(s.At("bin"), file);
   sc.workpieces =
@@ -324,6 +399,8 @@ Scenario ParseScenario(const json& j, const std::string& file) {
   sc.gripper =
       ParseGripperDef(s.Has("gripper") ? s.At("gripper") : json::object(), file, "gripper");
   if (s.Has("planner")) sc.planner = ParsePlanner(s.At("planner"), file);
+  sc.depth_camera = ParseDepthCamera(
+      s.Has("depth_camera") ? s.At("depth_camera") : json::object(), file, sc.bin);
   if (s.Has("trials")) sc.trials = ParseTrials(s.At("trials"), file);
   return sc;
 }
@@ -405,6 +482,27 @@ json ScenarioToJson(const Scenario& sc) {
                     {"polyline_tolerance", b.polyline_tolerance},
                     {"max_restarts", b.max_restarts},
                     {"max_measurements", b.max_measurements}}}};
+  const DepthCameraDef& c = sc.depth_camera;
+  j["depth_camera"] = {{"width", c.width},
+                       {"height", c.height},
+                       {"fx", c.fx},
+                       {"fy", c.fy},
+                       {"cx", c.cx},
+                       {"cy", c.cy},
+                       {"position", c.position},
+                       {"look_at", c.look_at},
+                       {"right", c.right},
+                       {"min_range", c.min_range},
+                       {"max_range", c.max_range},
+                       {"frame_time", c.frame_time},
+                       {"noise",
+                        {{"gamma_shape", c.noise.gamma_shape},
+                         {"gaussian_sigma", c.noise.gaussian_sigma},
+                         {"correlated_sigma", c.noise.correlated_sigma},
+                         {"correlated_cell", c.noise.correlated_cell},
+                         {"max_incidence", c.noise.max_incidence},
+                         {"edge_threshold", c.noise.edge_threshold},
+                         {"edge_dropout", c.noise.edge_dropout}}}};
   j["trials"] = {
       {"count", sc.trials.count}, {"seed", sc.trials.seed}, {"threads", sc.trials.threads}};
   return j;

@@ -8,6 +8,8 @@
 // Every key is optional and defaults to the values below (the paper's cell); an unknown
 // key, a wrong type or an out-of-range value throws core::InputError naming the file,
 // the JSON path (e.g. `workpieces[2].density`) and the value.
+// Sections: description, bin, workpieces, drop, physics, sensor, gripper, planner,
+// depth_camera, trials.
 #pragma once
 
 #include <array>
@@ -101,6 +103,50 @@ struct PlannerDef {
   core::BreakpointParams silhouette;  ///< `planner.silhouette`: same field names.
 };
 
+/// `depth_camera.noise`: the depth camera's noise, of the kind dense grasp planners are
+/// trained and tested with (Dex-Net 2.0 / GQ-CNN: a multiplicative gamma factor and
+/// spatially correlated Gaussian noise; missing returns where real sensors lose them).
+/// Applied in this order to the ray-cast depth z of each pixel:
+///   z' = z * g + e_corr(u, v) + e_pixel(u, v)
+/// g ~ Gamma(shape, 1/shape) once per frame (mean 1, std 1/sqrt(shape)); e_corr is
+/// Gaussian noise of std correlated_sigma drawn on a grid of correlated_cell pixels and
+/// interpolated bilinearly; e_pixel is independent Gaussian noise of std gaussian_sigma.
+/// Then a pixel has no return if the surface is seen at an incidence angle (ray to
+/// surface normal) above max_incidence, or, with probability edge_dropout, if it lies on
+/// a depth edge (a 4-neighbour differs by more than edge_threshold, or has no return).
+struct DepthNoiseDef {
+  double gamma_shape = 1e6;         ///< 0 disables the factor; Dex-Net 2.0 trains with 1000.
+  double gaussian_sigma = 0.0005;   ///< m, per pixel.
+  double correlated_sigma = 0.001;  ///< m; Dex-Net's Gaussian-process sigma is 0.005.
+  int correlated_cell = 8;          ///< pixels between correlated-noise grid nodes.
+  double max_incidence = 1.3089969389957472;  ///< rad (75 degrees); pi/2 disables.
+  double edge_threshold = 0.01;     ///< m, depth jump that makes a depth edge.
+  double edge_dropout = 0.5;        ///< probability that an edge pixel has no return.
+};
+
+/// `depth_camera`: a dense depth camera over the bin (sim/depth_camera.h), OpenCV
+/// pinhole model (core/depth_image.h). Defaults: 640 x 480 pixels, fx = fy = 525 pixels
+/// (a 63 x 49 degree field), looking straight down from 0.85 m above the rim, image
+/// columns along +x (rows along -y).
+struct DepthCameraDef {
+  int width = 640;
+  int height = 480;
+  double fx = 525.0;  ///< pixels; default 525 * width / 640.
+  double fy = 525.0;  ///< pixels; default fx.
+  double cx = 319.5;  ///< principal point, pixels; default (width - 1) / 2.
+  double cy = 239.5;  ///< default (height - 1) / 2.
+  std::array<double, 3> position = {0.0, 0.0, 1.6};  ///< optical centre, world; default
+                                                     ///< (0, 0, bin.height + 0.85).
+  std::array<double, 3> look_at = {0.0, 0.0, 0.0};  ///< a point on the optical axis.
+  /// World direction of the image's +u (columns); projected orthogonal to the optical
+  /// axis. Must not be parallel to it.
+  std::array<double, 3> right = {1.0, 0.0, 0.0};
+  double min_range = 0.1;   ///< m along the optical axis; nearer: no return.
+  double max_range = 4.0;   ///< m; farther: no return. At most 6.5 (the PNG's range).
+  double frame_time = 0.3;  ///< s of sensor time per frame (a structured-light capture).
+  DepthNoiseDef noise;
+};
+
 /// `trials`: Monte-Carlo runs.
 struct TrialsDef {
   int count = 200;
@@ -118,6 +164,7 @@ struct Scenario {
   SensorDef sensor;
   GripperDef gripper;
   PlannerDef planner;
+  DepthCameraDef depth_camera;
   TrialsDef trials;
   /// Total part count.
   int PartCount() const;
