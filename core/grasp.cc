@@ -15,7 +15,9 @@
 #include "core/grasp.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 #include <utility>
@@ -51,6 +53,28 @@ std::string Number(double v) {
 // ----------------------------------------------------------------------------------------
 // Planner context: primitives, the edge grid for collision checks, tolerances.
 
+/// Cell coordinates [x0, x1] x [y0, y1] of a primitive's grown contact region (FindGrasps).
+struct CellRange {
+  int64_t x0, x1, y0, y1;
+};
+
+/// One piece in [0, 2 pi) of a primitive's orientation set, with what the pairing tests
+/// before touching the primitives: the lower corner of its cell range and whether the set
+/// wraps past 2 pi (then it has two pieces; `tagged` is ~prim for the wrapped one).
+struct OrientationPiece {
+  double lo, hi;
+  int64_t x0, y0;
+  int tagged, prim;
+  bool wraps;
+};
+
+/// Frame of an S primitive at its own orientation a: u(a), n(a), the projection [s0, s1]
+/// of its segment on u and its height h.
+struct StraightFrame {
+  Vec2 u = Vec2::Zero(), n = Vec2::Zero();
+  double s0 = 0.0, s1 = 0.0, h = 0.0;
+};
+
 /// Memory the planner reuses from one call to the next on the same thread (its vectors
 /// keep their capacity), so that repeated calls do not touch fresh pages: the primitives,
 /// the edge grid and the pairing's temporaries. Kept until the thread ends.
@@ -60,10 +84,12 @@ struct Scratch {
   std::vector<Segment2> edges;
   SegmentGrid grid;
   // FindGrasps
-  std::vector<int> prim_cells, prim_cells_start, first_start, second_start, first_cells,
-      second_cells, fill;
-  std::vector<std::pair<Interval, int>> first_all, second_all;
-  std::vector<char> wraps_first, wraps_second;
+  std::vector<StraightFrame> frames;
+  std::vector<Box2> regions;
+  std::vector<CellRange> ranges;
+  std::vector<int64_t> cell_x, cell_y;
+  std::vector<int> prim_cells, prim_cells_start, cell_start, cell_pieces, fill;
+  std::array<std::vector<OrientationPiece>, 5> pieces;
   CellTable table;
 };
 
@@ -656,23 +682,6 @@ double BoxGap(const Box2& a, const Box2& b) {
   return (a.lo - b.hi).cwiseMax(b.lo - a.hi).cwiseMax(Vec2::Zero()).norm();
 }
 
-/// An orientation interval as pieces of [0, 2 pi) tagged with the primitive: `prim` for the
-/// first piece, `~prim` for the second (when the interval wraps past 2 pi).
-void AddPieces(const Interval& in, int prim, std::vector<std::pair<Interval, int>>* out) {
-  double lo = std::fmod(in.lo, kTwoPi);
-  if (lo < 0.0) lo += kTwoPi;
-  const double hi = lo + in.Width();
-  out->push_back({{lo, std::min(hi, kTwoPi)}, prim});
-  if (hi > kTwoPi) out->push_back({{0.0, hi - kTwoPi}, ~prim});  // ~prim: the wrapped piece
-}
-
-/// Frame of an S primitive at its own orientation a: u(a), n(a), the projection [s0, s1]
-/// of its segment on u and its height h.
-struct StraightFrame {
-  Vec2 u = Vec2::Zero(), n = Vec2::Zero();
-  double s0 = 0.0, s1 = 0.0, h = 0.0;
-};
-
 StraightFrame FrameOf(const Primitive& p) {
   StraightFrame f;
   f.u = Direction(p.a);
@@ -803,11 +812,15 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
   Scratch& scratch = ThreadScratch();
   const Context ctx(silhouette, grasper, &scratch);
   const int n = static_cast<int>(ctx.set.primitives.size());
-  std::vector<StraightFrame> frames(static_cast<size_t>(n));
+  std::vector<StraightFrame>& frames = scratch.frames;
+  std::vector<Box2>& regions = scratch.regions;
+  frames.resize(static_cast<size_t>(n));
+  regions.resize(static_cast<size_t>(n));
   for (int k = 0; k < n; ++k) {
     if (ctx.set.primitives[k].type == PrimitiveType::kStraight) {
       frames[k] = FrameOf(ctx.set.primitives[k]);
     }
+    regions[k] = ctx.set.geometry[k].region;
   }
 
   // 1. Bucket the primitives by space: each in the cells of its contact region grown by
@@ -816,129 +829,146 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
   const double reach = GraspReach(grasper) * (1.0 + 1e-9) + ctx.eps;
   const double cell = reach;
   const auto coord = [cell](double v) { return static_cast<int64_t>(std::floor(v / cell)); };
-  const auto key_of = [](int64_t ix, int64_t iy) { return CellTable::Key(ix, iy); };
-  struct Range {
-    int64_t x0, x1, y0, y1;
-  };
-  std::vector<Range> ranges(static_cast<size_t>(n));
+  std::vector<CellRange>& ranges = scratch.ranges;
+  ranges.resize(static_cast<size_t>(n));
   CellTable& table = scratch.table;
   table.Clear();
   table.Reserve(static_cast<size_t>(n));
+  std::vector<int64_t>& cell_x = scratch.cell_x;
+  std::vector<int64_t>& cell_y = scratch.cell_y;
+  cell_x.clear();
+  cell_y.clear();
   // The cells of each primitive (CSR), as indices into the table.
   std::vector<int>& prim_cells = scratch.prim_cells;
   std::vector<int>& prim_cells_start = scratch.prim_cells_start;
   prim_cells.clear();
   prim_cells_start.assign(static_cast<size_t>(n) + 1, 0);
   for (int k = 0; k < n; ++k) {
-    const Box2& r = ctx.set.geometry[k].region;
-    Range& g = ranges[k];
+    const Box2& r = regions[k];
+    CellRange& g = ranges[k];
     g = {coord(r.lo.x() - 0.5 * reach), coord(r.hi.x() + 0.5 * reach),
          coord(r.lo.y() - 0.5 * reach), coord(r.hi.y() + 0.5 * reach)};
     for (int64_t ix = g.x0; ix <= g.x1; ++ix) {
-      for (int64_t iy = g.y0; iy <= g.y1; ++iy) prim_cells.push_back(table.Insert(key_of(ix, iy)));
+      for (int64_t iy = g.y0; iy <= g.y1; ++iy) {
+        const int c = table.Insert(CellTable::Key(ix, iy));
+        if (c == static_cast<int>(cell_x.size())) {  // new cell
+          cell_x.push_back(ix);
+          cell_y.push_back(iy);
+        }
+        prim_cells.push_back(c);
+      }
     }
     prim_cells_start[k + 1] = static_cast<int>(prim_cells.size());
   }
   const int cells = table.Size();
 
-  // 2. The orientation sets as pieces of [0, 2 pi), sorted once by their lower end (finger 1:
-  //    S and C; finger 2: all, shifted by pi), then distributed to the cells in that order,
-  //    so that every cell's lists are sorted.
-  std::vector<std::pair<Interval, int>>& first_all = scratch.first_all;
-  std::vector<std::pair<Interval, int>>& second_all = scratch.second_all;
-  first_all.clear();
-  second_all.clear();
+  // 2. The orientation sets as pieces of [0, 2 pi), one sorted list per role (finger 1:
+  //    S or C; finger 2: S, V or C, shifted by pi), so that only admissible type pairs
+  //    meet: (S, S), (S, V), (S, C), (C, C). Each list is sorted once by lower end, then
+  //    distributed to the cells in that order, so that every cell's lists are sorted.
+  enum Role { kFirstS, kFirstC, kSecondS, kSecondV, kSecondC, kRoles };
+  std::array<std::vector<OrientationPiece>, kRoles>& pieces = scratch.pieces;
+  for (auto& list : pieces) list.clear();
+  const auto add_pieces = [&](const Interval& in, int prim, int role) {
+    std::vector<OrientationPiece>& out = pieces[static_cast<size_t>(role)];
+    const CellRange& g = ranges[prim];
+    double lo = std::fmod(in.lo, kTwoPi);
+    if (lo < 0.0) lo += kTwoPi;
+    const double hi = lo + in.Width();
+    const bool wraps = hi > kTwoPi;
+    out.push_back({lo, std::min(hi, kTwoPi), g.x0, g.y0, prim, prim, wraps});
+    if (wraps) out.push_back({0.0, hi - kTwoPi, g.x0, g.y0, ~prim, prim, wraps});
+  };
   for (int k = 0; k < n; ++k) {
     const Interval& o = ctx.join_orientation[k];
     const Interval grown{o.lo - kPairSlack, o.hi + kPairSlack};
-    if (ctx.set.primitives[k].type != PrimitiveType::kConvex) AddPieces(grown, k, &first_all);
-    AddPieces({grown.lo - M_PI, grown.hi - M_PI}, k, &second_all);
+    const Interval turned{grown.lo - M_PI, grown.hi - M_PI};
+    switch (ctx.set.primitives[k].type) {
+      case PrimitiveType::kStraight:
+        add_pieces(grown, k, kFirstS);
+        add_pieces(turned, k, kSecondS);
+        break;
+      case PrimitiveType::kConvex:
+        add_pieces(turned, k, kSecondV);
+        break;
+      case PrimitiveType::kConcave:
+        add_pieces(grown, k, kFirstC);
+        add_pieces(turned, k, kSecondC);
+        break;
+    }
   }
-  const auto by_lo = [](const auto& a, const auto& b) {
-    return a.first.lo < b.first.lo || (a.first.lo == b.first.lo && a.second < b.second);
-  };
-  std::sort(first_all.begin(), first_all.end(), by_lo);
-  std::sort(second_all.begin(), second_all.end(), by_lo);
-  // A primitive whose set wraps has two pieces; two such sets (widths < pi each) overlap in
-  // both their upper and their lower pieces: that pair is taken from the lower ones only.
-  std::vector<char>& wraps_first = scratch.wraps_first;
-  std::vector<char>& wraps_second = scratch.wraps_second;
-  wraps_first.assign(static_cast<size_t>(n), 0);
-  wraps_second.assign(static_cast<size_t>(n), 0);
-  for (auto& piece : first_all) {
-    if (piece.second < 0) wraps_first[~piece.second] = 1;
+  for (auto& list : pieces) {
+    std::sort(list.begin(), list.end(), [](const OrientationPiece& a, const OrientationPiece& b) {
+      return a.lo < b.lo || (a.lo == b.lo && a.tagged < b.tagged);
+    });
   }
-  for (auto& piece : second_all) {
-    if (piece.second < 0) wraps_second[~piece.second] = 1;
-  }
-  const auto prim_of = [](int tagged) { return tagged < 0 ? ~tagged : tagged; };
-  // Per cell, the indices of its pieces in the sorted lists (so in sorted order).
-  const auto distribute = [&](const std::vector<std::pair<Interval, int>>& all,
-                              std::vector<int>* start, std::vector<int>* out) {
-    start->assign(static_cast<size_t>(cells) + 1, 0);
-    for (const auto& piece : all) {
-      const int k = prim_of(piece.second);
-      for (int c = prim_cells_start[k]; c < prim_cells_start[k + 1]; ++c) {
-        ++(*start)[prim_cells[c] + 1];
+  // Per (cell, role), the indices of its pieces in the sorted role list (so in sorted
+  // order): members cell_pieces[cell_start[c * kRoles + r] .. cell_start[c * kRoles + r + 1]).
+  std::vector<int>& cell_start = scratch.cell_start;
+  std::vector<int>& cell_pieces = scratch.cell_pieces;
+  cell_start.assign(static_cast<size_t>(cells) * kRoles + 1, 0);
+  for (int r = 0; r < kRoles; ++r) {
+    for (const OrientationPiece& piece : pieces[r]) {
+      for (int c = prim_cells_start[piece.prim]; c < prim_cells_start[piece.prim + 1]; ++c) {
+        ++cell_start[static_cast<size_t>(prim_cells[c]) * kRoles + r + 1];
       }
     }
-    for (int c = 0; c < cells; ++c) (*start)[c + 1] += (*start)[c];
-    out->resize(static_cast<size_t>((*start)[cells]));
-    std::vector<int>& fill = scratch.fill;
-    fill.assign(start->begin(), start->end() - 1);
-    for (int i = 0; i < static_cast<int>(all.size()); ++i) {
-      const int k = prim_of(all[i].second);
-      for (int c = prim_cells_start[k]; c < prim_cells_start[k + 1]; ++c) {
-        (*out)[fill[prim_cells[c]]++] = i;
+  }
+  for (size_t i = 0; i + 1 < cell_start.size(); ++i) cell_start[i + 1] += cell_start[i];
+  cell_pieces.resize(static_cast<size_t>(cell_start.back()));
+  std::vector<int>& fill = scratch.fill;
+  fill.assign(cell_start.begin(), cell_start.end() - 1);
+  for (int r = 0; r < kRoles; ++r) {
+    for (int i = 0; i < static_cast<int>(pieces[r].size()); ++i) {
+      const int prim = pieces[r][i].prim;
+      for (int c = prim_cells_start[prim]; c < prim_cells_start[prim + 1]; ++c) {
+        cell_pieces[fill[static_cast<size_t>(prim_cells[c]) * kRoles + r]++] = i;
       }
     }
-  };
-  std::vector<int>& first_start = scratch.first_start;
-  std::vector<int>& second_start = scratch.second_start;
-  std::vector<int>& first_cells = scratch.first_cells;
-  std::vector<int>& second_cells = scratch.second_cells;
-  distribute(first_all, &first_start, &first_cells);
-  distribute(second_all, &second_start, &second_cells);
+  }
 
   // 3. In each cell, pair each finger-1 set only with the finger-2 sets inside its angular
   //    window (interval join: every overlapping pair has one interval whose lower end lies
-  //    inside the other; found by binary search in both sorted lists), filter by the
-  //    contacts' positions (MayPair) and solve.
+  //    inside the other; found by a merge of the two sorted lists), keep the pair in the
+  //    first cell both share, filter by the contacts' positions (MayPair) and solve.
   std::vector<Grasp> grasps;
   for (int c = 0; c < cells; ++c) {
-    const auto f_begin = first_cells.begin() + first_start[c];
-    const auto f_end = first_cells.begin() + first_start[c + 1];
-    const auto s_begin = second_cells.begin() + second_start[c];
-    const auto s_end = second_cells.begin() + second_start[c + 1];
-    if (f_begin == f_end || s_begin == s_end) continue;
-    const uint64_t here = table.KeyAt(c);
-    const auto emit = [&](int tagged_p, int tagged_q) {
-      const int p = prim_of(tagged_p), q = prim_of(tagged_q);
-      const Range& a = ranges[p];
-      const Range& b = ranges[q];
-      if (key_of(std::max(a.x0, b.x0), std::max(a.y0, b.y0)) != here) return;
-      if (p == q || !Admissible(ctx, p, q)) return;
-      if (wraps_first[p] && wraps_second[q] && (tagged_p >= 0 || tagged_q >= 0)) return;
-      if (BoxGap(ctx.set.geometry[p].region, ctx.set.geometry[q].region) > reach) return;
+    const int64_t hx = cell_x[c], hy = cell_y[c];
+    const auto emit = [&](const OrientationPiece& x, const OrientationPiece& y, bool same_type) {
+      if (std::max(x.x0, y.x0) != hx || std::max(x.y0, y.y0) != hy) return;
+      const int p = x.prim, q = y.prim;
+      if (same_type && !(p < q)) return;  // (S, S) and (C, C): each physical pair once
+      if (x.wraps && y.wraps && (x.tagged >= 0 || y.tagged >= 0)) return;
+      if (BoxGap(regions[p], regions[q]) > reach) return;
       if (!MayPair(ctx, frames, p, q) || !OrientationsMeet(ctx, p, q)) return;
       Solve(ctx, p, q, &grasps);
     };
-    for (auto xi = f_begin; xi != f_end; ++xi) {  // second's lower end in [x.lo, x.hi]
-      const auto& x = first_all[*xi];
-      auto it = std::lower_bound(s_begin, s_end, x.first.lo,
-                                 [&](int y, double v) { return second_all[y].first.lo < v; });
-      for (; it != s_end && second_all[*it].first.lo <= x.first.hi; ++it) {
-        emit(x.second, second_all[*it].second);
+    const auto join = [&](int ra, int rb) {
+      const int* a = cell_pieces.data() + cell_start[static_cast<size_t>(c) * kRoles + ra];
+      const int* a_end = cell_pieces.data() + cell_start[static_cast<size_t>(c) * kRoles + ra + 1];
+      const int* b = cell_pieces.data() + cell_start[static_cast<size_t>(c) * kRoles + rb];
+      const int* b_end = cell_pieces.data() + cell_start[static_cast<size_t>(c) * kRoles + rb + 1];
+      if (a == a_end || b == b_end) return;
+      const OrientationPiece* A = pieces[ra].data();
+      const OrientationPiece* B = pieces[rb].data();
+      const bool same_type = (ra == kFirstS && rb == kSecondS) || (ra == kFirstC && rb == kSecondC);
+      const int* j = b;  // second's lower end in [x.lo, x.hi]
+      for (const int* i = a; i != a_end; ++i) {
+        const OrientationPiece& x = A[*i];
+        while (j != b_end && B[*j].lo < x.lo) ++j;
+        for (const int* k = j; k != b_end && B[*k].lo <= x.hi; ++k) emit(x, B[*k], same_type);
       }
-    }
-    for (auto yi = s_begin; yi != s_end; ++yi) {  // first's lower end in (y.lo, y.hi]
-      const auto& y = second_all[*yi];
-      auto it = std::upper_bound(f_begin, f_end, y.first.lo,
-                                 [&](double v, int x) { return v < first_all[x].first.lo; });
-      for (; it != f_end && first_all[*it].first.lo <= y.first.hi; ++it) {
-        emit(first_all[*it].second, y.second);
+      const int* i = a;  // first's lower end in (y.lo, y.hi]
+      for (const int* k = b; k != b_end; ++k) {
+        const OrientationPiece& y = B[*k];
+        while (i != a_end && A[*i].lo <= y.lo) ++i;
+        for (const int* m = i; m != a_end && A[*m].lo <= y.hi; ++m) emit(A[*m], y, same_type);
       }
-    }
+    };
+    join(kFirstS, kSecondS);
+    join(kFirstS, kSecondV);
+    join(kFirstS, kSecondC);
+    join(kFirstC, kSecondC);
   }
   return SortedGrasps(std::move(grasps));
 }
