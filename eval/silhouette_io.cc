@@ -1,5 +1,6 @@
 #include "eval/silhouette_io.h"
 
+#include <cmath>
 #include <iostream>
 #include <iterator>
 
@@ -13,6 +14,22 @@ using sim::ParseJsonOrThrow;
 using sim::RequireFiniteNumber;
 using sim::RequireObjectWithKeys;
 using sim::ThrowJsonError;
+
+namespace {
+
+// Silhouettes are part outlines in metres. The planner buckets primitives in cells of its
+// reach (about 0.12 m), so a contour spanning kilometres (a unit mix-up) would take it hours.
+constexpr double kMaxCoordinate = 10.0;  // m
+
+double Coordinate(const nlohmann::json& j, const std::string& file, const std::string& path) {
+  const double value = RequireFiniteNumber(j, file, path);
+  if (std::abs(value) > kMaxCoordinate)
+    ThrowJsonError(file, path, "expected a coordinate within +-10 m (silhouettes are in metres)",
+                   j);
+  return value;
+}
+
+}  // namespace
 
 core::Silhouette ParseSilhouetteJson(const std::string& text, const std::string& file) {
   const nlohmann::json root = ParseJsonOrThrow(text, file);
@@ -45,8 +62,8 @@ core::Silhouette ParseSilhouetteJson(const std::string& text, const std::string&
       const std::string point_path = JsonPath(points_path, p);
       if (!points[p].is_array() || points[p].size() != 2)
         ThrowJsonError(file, point_path, "expected a point [x, y]", points[p]);
-      contour.points.emplace_back(RequireFiniteNumber(points[p][0], file, JsonPath(point_path, 0)),
-                                  RequireFiniteNumber(points[p][1], file, JsonPath(point_path, 1)));
+      contour.points.emplace_back(Coordinate(points[p][0], file, JsonPath(point_path, 0)),
+                                  Coordinate(points[p][1], file, JsonPath(point_path, 1)));
     }
     silhouette.contours.push_back(std::move(contour));
   }

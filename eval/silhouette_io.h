@@ -17,7 +17,8 @@ namespace binpick::eval {
 /// The other keys written by `binpick silhouette` (`measurements`, `origin`, `status`, and
 /// with --scenario `scenario`, `seed`, `index`, `pile_status`, `points`, `returns`,
 /// `sensor_time_s`, `truth`, `score`, `score_origin_part`, `ply`) are accepted and
-/// ignored. The result is not normalised (see core::NormalizeSilhouette).
+/// ignored. Coordinates are metres, finite and within +-10 m. The result is not normalised
+/// (see core::NormalizeSilhouette).
 core::Silhouette ParseSilhouetteJson(const std::string& text, const std::string& file);
 
 /// Reads `path` ("-" or /dev/stdin for standard input) and parses it.

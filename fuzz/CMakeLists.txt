@@ -8,23 +8,51 @@ foreach(lib binpick_core binpick_sim binpick_eval)
     target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
   endif()
 endforeach()
-# Warnings are policed by the gcc builds. clang also flags a float initialising a double
-# (-Wdouble-promotion, MuJoCo's float arrays in sim/) and unused private fields, which gcc
-# accepts: here they only warn.
+# BINPICK_FUZZ_ASAN=OFF: UndefinedBehaviorSanitizer only, for long runs where ASan's cost is
+# not the code under test's (assimp's OBJ reader allocates and clears a 16 MB buffer per
+# file, which ASan maps afresh each time: ~0.2 s per input).
+option(BINPICK_FUZZ_ASAN "Fuzz builds use AddressSanitizer (else UBSan only)" ON)
+function(binpick_fuzz_drop_asan target)
+  foreach(prop COMPILE_OPTIONS LINK_OPTIONS)
+    get_target_property(opts ${target} ${prop})
+    if(opts)
+      list(TRANSFORM opts REPLACE "^-fsanitize=address,undefined$" "-fsanitize=undefined")
+      set_target_properties(${target} PROPERTIES ${prop} "${opts}")
+    endif()
+  endforeach()
+endfunction()
+if(NOT BINPICK_FUZZ_ASAN)
+  foreach(lib binpick_core binpick_sim binpick_eval)
+    if(TARGET ${lib})
+      binpick_fuzz_drop_asan(${lib})
+    endif()
+  endforeach()
+endif()
+# Warnings are errors here too, with one exception: clang flags a float initialising a
+# double (-Wdouble-promotion; sim/clearing_run.cc reads MuJoCo's float mesh vertices), which
+# gcc accepts. In sim/ that one only warns.
 if(TARGET binpick_sim)
-  target_compile_options(binpick_sim PRIVATE -Wno-error=double-promotion
-                                             -Wno-error=unused-private-field)
+  target_compile_options(binpick_sim PRIVATE -Wno-error=double-promotion)
 endif()
 set(binpick_fuzz_libs_breakpoint_fuzz binpick_core)
+set(binpick_fuzz_args_breakpoint_fuzz -max_len=300)  # 2 + 2..17 x 2..17 nodes + 7 bytes
 set(binpick_fuzz_libs_scenario_fuzz binpick_sim)
 set(binpick_fuzz_libs_mesh_fuzz binpick_sim)
+# The silhouette reader is the one file of binpick_eval it needs (with the atomic writer it
+# includes): compiled in, so that a fuzz build needs binpick_core and binpick_sim only.
+set(binpick_fuzz_libs_silhouette_fuzz binpick_sim)
+set(binpick_fuzz_sources_silhouette_fuzz ${PROJECT_SOURCE_DIR}/eval/silhouette_io.cc
+                                         ${PROJECT_SOURCE_DIR}/eval/output_file.cc)
 file(GLOB fuzz_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cc)
 foreach(src ${fuzz_sources})
   get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
+  add_executable(${name} ${src} ${binpick_fuzz_sources_${name}})
   binpick_set_warnings(${name})
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  if(NOT BINPICK_FUZZ_ASAN)
+    binpick_fuzz_drop_asan(${name})
+  endif()
   if(DEFINED binpick_fuzz_libs_${name})
     target_link_libraries(${name} PRIVATE ${binpick_fuzz_libs_${name}})
   else()
@@ -44,9 +72,10 @@ if(BINPICK_BUILD_TESTS)
     file(MAKE_DIRECTORY ${new_corpus} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${short})
     add_test(NAME fuzz.${name}
              COMMAND ${name} -max_total_time=${BINPICK_FUZZ_SECONDS} -timeout=10
-                     -rss_limit_mb=4096 -print_final_stats=1 ${new_corpus}
+                     -rss_limit_mb=4096 -print_final_stats=1 ${binpick_fuzz_args_${name}}
+                     -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/ ${new_corpus}
                      ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${short})
     set_tests_properties(fuzz.${name} PROPERTIES TIMEOUT 600
-                         ENVIRONMENT "BINPICK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+                         ENVIRONMENT "BINPICK_SOURCE_DIR=${PROJECT_SOURCE_DIR};LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;ASAN_OPTIONS=malloc_context_size=5:max_malloc_fill_size=0")
   endforeach()
 endif()

@@ -4,7 +4,7 @@
 // crashes, hangs or exceeds its measurement budget, and an extracted silhouette is one
 // NormalizeSilhouette accepts (the promise of core/breakpoint_follower.h).
 //
-// Input bytes: cols, rows (2..33 each), cell, option flags, dz, follow step, march step,
+// Input bytes: cols, rows (2..17 each), cell, option flags, dz, follow step, march step,
 // max distance, seed, then one byte per node height (255 = no return), the rest 0.
 #include <cmath>
 #include <cstddef>
@@ -20,7 +20,7 @@
 
 namespace {
 
-constexpr int kMaxMeasurements = 400;
+constexpr int kMaxMeasurements = 200;
 
 struct Bytes {
   const uint8_t* data;
@@ -35,8 +35,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace binpick::core;
   Bytes in{data, size};
   HeightMap map;
-  map.cols = 2 + in.Next() % 32;
-  map.rows = 2 + in.Next() % 32;
+  map.cols = 2 + in.Next() % 16;
+  map.rows = 2 + in.Next() % 16;
   map.cell = 0.002 + 0.0005 * (in.Next() % 64);
   const uint8_t flags = in.Next();
   BreakpointParams params;

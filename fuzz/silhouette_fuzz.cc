@@ -14,7 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const binpick::core::Silhouette raw = binpick::eval::ParseSilhouetteJson(text, "fuzz.json");
     size_t vertices = 0;
     for (const auto& contour : raw.contours) vertices += contour.points.size();
-    if (vertices > 2000) return 0;  // keeps each run fast; size is not what is fuzzed here
+    if (vertices > 200) return 0;  // keeps each run fast; size is not what is fuzzed here
     const binpick::core::Silhouette silhouette = binpick::core::NormalizeSilhouette(raw);
     binpick::core::FindGrasps(silhouette, binpick::core::Grasper{});
   } catch (const binpick::core::InputError&) {

@@ -114,9 +114,7 @@ const char* LaserStatusName(LaserStatus status) {
 
 LaserSensor::LaserSensor(const mjModel& model, const mjData& data, SensorDef def,
                          std::uint64_t seed, std::vector<int> exclude_bodies)
-    : model_(model),
-      data_(data),
-      def_(std::move(def)),
+    : def_(std::move(def)),
       seed_(seed),
       scene_(model, data, RayVisibility{def_.visible_geom_groups, std::move(exclude_bodies)}),
       spot_pattern_(SpotPattern(def_.spot_rays)) {

@@ -173,8 +173,6 @@ class LaserSensor : public core::RangeSensor {
   // Simulated image on camera `c` of the visible sub-spots; fills `reading`.
   void ImageOnCamera(int c, std::uint64_t& rng, CameraReading& reading);
 
-  const mjModel& model_;
-  const mjData& data_;
   SensorDef def_;
   std::uint64_t seed_;
   RayScene scene_;

@@ -1,7 +1,9 @@
 // Top-view outlines of posed parts: the union of the projected convex hulls of the pieces.
 // Boost.Geometry is header-only; GCC reports false maybe-uninitialized warnings from
 // inside it at -O3, so they are silenced for this file only.
+#if !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 #include <algorithm>
 #include <boost/geometry.hpp>

@@ -49,6 +49,19 @@ TEST(SilhouetteIoTest, AcceptsTheSilhouetteCommandsMetadata) {
       R"({"contours":[],"measurements":120,"origin":[0,0,0.1],"status":"ok"})", "s.json"));
 }
 
+TEST(SilhouetteIoTest, CoordinatesBeyondTenMetresAreErrors) {
+  // Found by fuzzing: a vertex at 1222 km made the planner bucket its edges into ~1e8
+  // cells (minutes for one silhouette). The reader refuses it, naming the coordinate.
+  EXPECT_EQ(ErrorOf(R"({"contours":[{"points":[[5,0],[1222222.0,1],[0.1,0.05],[0,0.05]]}]})"),
+            "shape.json: contours[0].points[1][0]: expected a coordinate within +-10 m "
+            "(silhouettes are in metres), got 1222222.0");
+  EXPECT_NE(ErrorOf(R"({"contours":[{"points":[[0,0],[1,-10.5],[1,1]]}]})")
+                .find("contours[0].points[1][1]"),
+            std::string::npos);
+  EXPECT_NO_THROW(ParseSilhouetteJson(R"({"contours":[{"points":[[-10,0],[10,0],[0,10]]}]})",
+                                      "s.json"));
+}
+
 TEST(SilhouetteIoTest, ErrorsNameFilePathAndValue) {
   EXPECT_EQ(ErrorOf(R"({"contours":[{"points":[[0,0],[1,"a"]]}]})"),
             "shape.json: contours[0].points[1][1]: expected a finite number, got \"a\"");
