@@ -159,22 +159,37 @@ Context::Context(const Silhouette& s, const Grasper& g, Scratch* scratch)
   }
 }
 
+/// A finger orientation phi with u = Direction(phi) and n = LeftNormal(phi), computed once
+/// and passed down (one sincos per orientation instead of one per helper).
+struct Frame {
+  double phi = 0.0;
+  Vec2 u = Vec2::Zero(), n = Vec2::Zero();
+};
+Frame FrameAt(double phi) { return {phi, Direction(phi), LeftNormal(phi)}; }
+
+/// Interval lists the grasp solvers reuse from one pair to the next on the same thread.
+struct WindowBuffers {
+  std::vector<Interval> forbidden, free, negated, pieces, next;
+};
+WindowBuffers& Buffers() {
+  thread_local WindowBuffers buffers;
+  return buffers;
+}
+
 // ----------------------------------------------------------------------------------------
 // Collision of a finger body (the rectangle of length L and the finger thickness behind its
 // contact line) with the part.
 
-/// The windows c in [c_lo, c_hi] (frame phi) for which the finger rectangle
-/// [c - L/2, c + L/2] x (y - thickness, y) meets no boundary segment (touching is allowed).
-/// Returned as closed, sorted, disjoint intervals.
 /// The finger rectangle over the whole window range [c_lo - L/2, c_hi + L/2] x (y -
 /// thickness, y) at orientation phi: calls forbid(f) for each boundary segment crossing it,
 /// f the open interval of windows c whose rectangle that segment enters.
 template <typename Forbid>
-void ForEachForbidden(const Context& ctx, double phi, double y, double c_lo, double c_hi,
+void ForEachForbidden(const Context& ctx, const Frame& frame, double y, double c_lo, double c_hi,
                       Forbid&& forbid) {
   const double L = ctx.grasper.finger_length, thick = ctx.grasper.finger_thickness;
   const double eps = ctx.eps;
-  const Vec2 u = Direction(phi), n = LeftNormal(phi);
+  const Vec2& u = frame.u;
+  const Vec2& n = frame.n;
   const double s_lo = c_lo - 0.5 * L, s_hi = c_hi + 0.5 * L;
   const double y_lo = y - thick + eps, y_hi = y - eps;
   Box2 box{Vec2::Constant(1e300), Vec2::Constant(-1e300)};
@@ -207,15 +222,17 @@ void ForEachForbidden(const Context& ctx, double phi, double y, double c_lo, dou
 
 /// The windows c in [c_lo, c_hi] (frame phi) for which the finger rectangle
 /// [c - L/2, c + L/2] x (y - thickness, y) meets no boundary segment (touching is allowed).
-/// Returned as closed, sorted, disjoint intervals.
-std::vector<Interval> FreeWindows(const Context& ctx, double phi, double y, double c_lo,
-                                  double c_hi) {
-  std::vector<Interval> forbidden;
-  ForEachForbidden(ctx, phi, y, c_lo, c_hi, [&](const Interval& f) { forbidden.push_back(f); });
+/// Written to `free` as closed, sorted, disjoint intervals.
+void FreeWindows(const Context& ctx, const Frame& frame, double y, double c_lo, double c_hi,
+                 std::vector<Interval>* free_out) {
+  std::vector<Interval>& forbidden = Buffers().forbidden;
+  forbidden.clear();
+  ForEachForbidden(ctx, frame, y, c_lo, c_hi, [&](const Interval& f) { forbidden.push_back(f); });
   // Allowed = [c_lo, c_hi] minus the union of the open forbidden intervals.
   std::sort(forbidden.begin(), forbidden.end(),
             [](const Interval& a, const Interval& b) { return a.lo < b.lo; });
-  std::vector<Interval> free;
+  std::vector<Interval>& free = *free_out;
+  free.clear();
   double cursor = c_lo;
   for (const Interval& f : forbidden) {
     if (cursor > c_hi) break;
@@ -224,33 +241,32 @@ std::vector<Interval> FreeWindows(const Context& ctx, double phi, double y, doub
     cursor = f.hi;
   }
   if (cursor <= c_hi) free.push_back({cursor, c_hi});
-  return free;
 }
 
 /// !FreeWindows(ctx, phi, y, c, c).empty(), without building the list: the window c is
 /// free unless an open forbidden interval contains it.
-bool FingerFree(const Context& ctx, double phi, double y, double c) {
+bool FingerFree(const Context& ctx, const Frame& frame, double y, double c) {
   bool free = true;
-  ForEachForbidden(ctx, phi, y, c, c, [&](const Interval&) { free = false; });
+  ForEachForbidden(ctx, frame, y, c, c, [&](const Interval&) { free = false; });
   return free;
 }
 
-std::vector<Interval> IntersectPieces(const std::vector<Interval>& a,
-                                      const std::vector<Interval>& b) {
-  std::vector<Interval> out;
+/// The pairwise intersections of two interval lists, into `out` (cleared first).
+void IntersectPieces(const std::vector<Interval>& a, const std::vector<Interval>& b,
+                     std::vector<Interval>* out) {
+  out->clear();
   for (const auto& x : a) {
     for (const auto& y : b) {
       const Interval z{std::max(x.lo, y.lo), std::min(x.hi, y.hi)};
-      if (!z.Empty()) out.push_back(z);
+      if (!z.Empty()) out->push_back(z);
     }
   }
-  return out;
 }
 
-std::vector<Interval> Negated(const std::vector<Interval>& pieces) {
-  std::vector<Interval> out;
-  for (auto it = pieces.rbegin(); it != pieces.rend(); ++it) out.push_back({-it->hi, -it->lo});
-  return out;
+/// {-x : x in pieces}, sorted again, into `out` (cleared first).
+void Negated(const std::vector<Interval>& pieces, std::vector<Interval>* out) {
+  out->clear();
+  for (auto it = pieces.rbegin(); it != pieces.rend(); ++it) out->push_back({-it->hi, -it->lo});
 }
 
 // ----------------------------------------------------------------------------------------
@@ -264,11 +280,11 @@ struct FingerContact {
 };
 
 /// Contact of the jaw at (phi, c) on an S or V primitive.
-FingerContact ContactAt(const Context& ctx, int k, double phi, double c) {
+FingerContact ContactAt(const Context& ctx, int k, const Frame& frame, double c) {
   const Primitive& p = ctx.set.primitives[k];
   FingerContact out;
   if (p.type == PrimitiveType::kStraight) {
-    const StraightContact s = StraightAt(p.segment, phi, c, ctx.grasper.finger_length);
+    const StraightContact s = StraightAt(p.segment, frame.u, frame.n, c, ctx.grasper.finger_length);
     out.valid = s.valid;
     out.height = s.height;
     out.contact = s.contact;
@@ -276,9 +292,9 @@ FingerContact ContactAt(const Context& ctx, int k, double phi, double c) {
     out.s_hi = s.s_hi;
   } else if (p.type == PrimitiveType::kConvex) {
     const Vec2 v = 0.5 * (p.segment.a + p.segment.b);
-    const double s = v.dot(Direction(phi));
+    const double s = v.dot(frame.u);
     out.valid = std::abs(s - c) <= 0.5 * ctx.grasper.finger_length;
-    out.height = v.dot(LeftNormal(phi));
+    out.height = v.dot(frame.n);
     out.contact = {v, v};
     out.s_lo = out.s_hi = s;
   }
@@ -289,10 +305,10 @@ FingerContact ContactAt(const Context& ctx, int k, double phi, double c) {
 /// S: the window overlaps the edge's projection [s0, s1] with positive length; V: the
 /// vertex strictly inside the window. Open ranges, returned shrunk by eps. A slot bridge
 /// (S chord): the window contains both corners, |delta - d| <= (L - l) / 2.
-Interval ValleyRange(const Context& ctx, int k, double phi) {
+Interval ValleyRange(const Context& ctx, int k, const Frame& frame) {
   const Primitive& p = ctx.set.primitives[k];
   const double L = ctx.grasper.finger_length;
-  const Vec2 u = Direction(phi);
+  const Vec2& u = frame.u;
   const double s0 = std::min(p.segment.a.dot(u), p.segment.b.dot(u));
   const double s1 = std::max(p.segment.a.dot(u), p.segment.b.dot(u));
   if (p.type == PrimitiveType::kConvex) {
@@ -317,8 +333,9 @@ bool Flush(const Context& ctx, int k, double phi) {
 
 /// Gradient point (d/dtheta, d/ddelta) of a contact point at world `x` on a line of
 /// direction `b` (b = zero: a vertex), in the frame theta of finger 1.
-Vec2 Gradient(const Vec2& x, const Vec2& b, double theta) {
-  const Vec2 u = Direction(theta), n = LeftNormal(theta);
+Vec2 Gradient(const Vec2& x, const Vec2& b, const Frame& frame) {
+  const Vec2& u = frame.u;
+  const Vec2& n = frame.n;
   const double s = x.dot(u), y = x.dot(n);
   double k = 0.0;
   if (b.squaredNorm() > 0.0) k = b.dot(n) / b.dot(u);
@@ -336,9 +353,9 @@ bool ProperlyCross(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q
 
 /// Capture half-width of a C finger at its bridge: how far the jaw may be shifted laterally
 /// with its window still inside the notch mouth (start of leg 1 to end of leg 2).
-double CaptureHalfWidth(const Context& ctx, int k, double phi, const Bridge& bridge) {
+double CaptureHalfWidth(const Context& ctx, int k, const Frame& frame, const Bridge& bridge) {
   const PrimitiveGeometry& g = ctx.set.geometry[k];
-  const Vec2 u = Direction(phi);
+  const Vec2& u = frame.u;
   const double L = ctx.grasper.finger_length;
   const double lo = g.leg1.a.dot(u) + 0.5 * L, hi = g.leg2.b.dot(u) - 0.5 * L;
   return std::max(0.0, std::min(bridge.center - lo, hi - bridge.center));
@@ -369,8 +386,9 @@ bool ApertureAdmissible(const Context& ctx, double w) {
   return w > 0.0 && w <= ctx.grasper.max_opening;
 }
 
-bool Finish(const Context& ctx, GraspType type, int p, int q, const Pose& pose, double t1,
-            double t2, const Segment2& c1, const Segment2& c2, std::vector<Grasp>* out) {
+/// `frame` is the frame of pose.theta.
+bool Finish(const Context& ctx, GraspType type, int p, int q, const Pose& pose, const Frame& frame,
+            double t1, double t2, const Segment2& c1, const Segment2& c2, std::vector<Grasp>* out) {
   const double w = t2 - t1;
   if (!(w > 0.0) || w > ctx.grasper.max_opening) return false;
   Grasp g;
@@ -381,7 +399,7 @@ bool Finish(const Context& ctx, GraspType type, int p, int q, const Pose& pose, 
   g.delta = pose.delta;
   g.delta_range = pose.delta_range;
   g.aperture = w;
-  g.center = pose.delta * Direction(pose.theta) + 0.5 * (t1 + t2) * LeftNormal(pose.theta);
+  g.center = pose.delta * frame.u + 0.5 * (t1 + t2) * frame.n;
   g.contacts = {c1, c2};
   out->push_back(g);
   return true;
@@ -390,11 +408,11 @@ bool Finish(const Context& ctx, GraspType type, int p, int q, const Pose& pose, 
 /// Trapezoid (S, S) and triangle (S, V): flat valleys in delta at orientation theta.
 void SolveValley(const Context& ctx, GraspType type, int p, int q, double theta, double theta_half,
                  std::vector<Grasp>* out) {
-  const double phi2 = theta + M_PI;
-  const Interval r1 = ValleyRange(ctx, p, theta);
-  const Interval r2c = ValleyRange(ctx, q, phi2);
+  const Frame fr1 = FrameAt(theta), fr2 = FrameAt(theta + M_PI);
+  const Interval r1 = ValleyRange(ctx, p, fr1);
+  const Interval r2c = ValleyRange(ctx, q, fr2);
   Interval range{std::max(r1.lo, -r2c.hi), std::min(r1.hi, -r2c.lo)};
-  const Vec2 u = Direction(theta);
+  const Vec2& u = fr1.u;
   const Primitive& P = ctx.set.primitives[p];
   const Primitive& Q = ctx.set.primitives[q];
   const double L = ctx.grasper.finger_length;
@@ -420,18 +438,24 @@ void SolveValley(const Context& ctx, GraspType type, int p, int q, double theta,
 
   // Trim by the collision of both finger bodies (flush fingers: the valley is flat, so
   // the aperture can be checked first).
-  const FingerContact f1 = ContactAt(ctx, p, theta, range.Mid());
-  const FingerContact f2 = ContactAt(ctx, q, phi2, -range.Mid());
+  const FingerContact f1 = ContactAt(ctx, p, fr1, range.Mid());
+  const FingerContact f2 = ContactAt(ctx, q, fr2, -range.Mid());
   if (!f1.valid || !f2.valid) return;
-  const bool flat = Flush(ctx, p, theta) && Flush(ctx, q, phi2);
-  if (flat && !ApertureAdmissible(ctx, -f2.height - f1.height)) return;
-  std::vector<Interval> pieces{range};
-  if (Flush(ctx, p, theta)) {
-    pieces = IntersectPieces(pieces, FreeWindows(ctx, theta, f1.height, range.lo, range.hi));
+  const bool flush1 = Flush(ctx, p, fr1.phi), flush2 = Flush(ctx, q, fr2.phi);
+  if (flush1 && flush2 && !ApertureAdmissible(ctx, -f2.height - f1.height)) return;
+  WindowBuffers& buffers = Buffers();
+  std::vector<Interval>& pieces = buffers.pieces;
+  pieces.assign(1, range);
+  if (flush1) {
+    FreeWindows(ctx, fr1, f1.height, range.lo, range.hi, &buffers.free);
+    IntersectPieces(pieces, buffers.free, &buffers.next);
+    pieces.swap(buffers.next);
   }
-  if (Flush(ctx, q, phi2)) {
-    pieces =
-        IntersectPieces(pieces, Negated(FreeWindows(ctx, phi2, f2.height, -range.hi, -range.lo)));
+  if (flush2) {
+    FreeWindows(ctx, fr2, f2.height, -range.hi, -range.lo, &buffers.free);
+    Negated(buffers.free, &buffers.negated);
+    IntersectPieces(pieces, buffers.negated, &buffers.next);
+    pieces.swap(buffers.next);
   }
   pieces.erase(
       std::remove_if(pieces.begin(), pieces.end(),
@@ -446,12 +470,12 @@ void SolveValley(const Context& ctx, GraspType type, int p, int q, double theta,
   pose.theta_half = theta_half;
   pose.delta = best.Mid();
   pose.delta_range = best;
-  const FingerContact g1 = ContactAt(ctx, p, theta, pose.delta);
-  const FingerContact g2 = ContactAt(ctx, q, phi2, -pose.delta);
+  const FingerContact g1 = ContactAt(ctx, p, fr1, pose.delta);
+  const FingerContact g2 = ContactAt(ctx, q, fr2, -pose.delta);
   if (!g1.valid || !g2.valid) return;
-  if (!FingerFree(ctx, theta, g1.height, pose.delta)) return;
-  if (!FingerFree(ctx, phi2, g2.height, -pose.delta)) return;
-  Finish(ctx, type, p, q, pose, g1.height, -g2.height, g1.contact, g2.contact, out);
+  if (!FingerFree(ctx, fr1, g1.height, pose.delta)) return;
+  if (!FingerFree(ctx, fr2, g2.height, -pose.delta)) return;
+  Finish(ctx, type, p, q, pose, fr1, g1.height, -g2.height, g1.contact, g2.contact, out);
 }
 
 void SolveTrapezoid(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
@@ -488,30 +512,34 @@ void SolveTunnel(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
   const Bridge b = BridgeFor(ctx, q, theta, true);
   if (!b.valid) return;
   const double delta = -b.center;
-  const Interval r1 = ValleyRange(ctx, p, theta);
+  const Frame fr1 = FrameAt(theta);
+  const Interval r1 = ValleyRange(ctx, p, fr1);
   if (!r1.Contains(delta)) return;
-  const FingerContact f1 = ContactAt(ctx, p, theta, delta);
+  const FingerContact f1 = ContactAt(ctx, p, fr1, delta);
   if (!f1.valid || !(f1.s_hi - f1.s_lo > ctx.eps)) return;
   // Equilibrium: the bridge's gradient segment crosses the S contact's.
   const PrimitiveGeometry& g = ctx.set.geometry[q];
-  const Vec2 ga = Gradient(b.end1, g.leg1.b - g.leg1.a, theta);
-  const Vec2 gb = Gradient(b.end2, g.leg2.b - g.leg2.a, theta);
+  const Vec2 ga = Gradient(b.end1, g.leg1.b - g.leg1.a, fr1);
+  const Vec2 gb = Gradient(b.end2, g.leg2.b - g.leg2.a, fr1);
   if (!ProperlyCross({-f1.s_hi, 0.0}, {-f1.s_lo, 0.0}, ga, gb)) return;
   if (!ApertureAdmissible(ctx, -b.height - f1.height)) return;
-  if (!FingerFree(ctx, theta, f1.height, delta)) return;
-  if (!FingerFree(ctx, phi2, b.height, b.center)) return;
+  if (!FingerFree(ctx, fr1, f1.height, delta)) return;
+  const Frame fr2 = FrameAt(phi2);
+  if (!FingerFree(ctx, fr2, b.height, b.center)) return;
   Pose pose;
   pose.theta = theta;
   pose.theta_half = SymmetricReach(theta, std::atan(ctx.grasper.friction),
                                    [&](double t) { return BridgeFor(ctx, q, t, true).valid; });
-  double r = std::min({CaptureHalfWidth(ctx, q, phi2, b), delta - r1.lo, r1.hi - delta});
-  for (const Interval& piece : FreeWindows(ctx, theta, f1.height, delta - r, delta + r)) {
+  double r = std::min({CaptureHalfWidth(ctx, q, fr2, b), delta - r1.lo, r1.hi - delta});
+  std::vector<Interval>& free = Buffers().free;
+  FreeWindows(ctx, fr1, f1.height, delta - r, delta + r, &free);
+  for (const Interval& piece : free) {
     if (piece.Contains(delta)) r = std::min(delta - piece.lo, piece.hi - delta);
   }
   pose.delta = delta;
   pose.delta_range = {delta - r, delta + r};
-  Finish(ctx, GraspType::kTunnel, p, q, pose, f1.height, -b.height, f1.contact, {b.end1, b.end2},
-         out);
+  Finish(ctx, GraspType::kTunnel, p, q, pose, fr1, f1.height, -b.height, f1.contact,
+         {b.end1, b.end2}, out);
 }
 
 void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
@@ -536,9 +564,9 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
     const Vec2 c = 0.5 * (r1.lo + r1.hi) - 0.5 * (r2.lo + r2.hi);
     const double reach = 0.5 * ((r1.hi - r1.lo).norm() + (r2.hi - r2.lo).norm()) +
                          c.norm() * 0.5 * common.Width() + ctx.eps;
-    const double mid = common.Mid();
-    if (std::abs(c.dot(Direction(mid))) > reach) return;
-    if (std::abs(c.dot(LeftNormal(mid))) > reach + ctx.grasper.max_opening) return;
+    const Frame mid = FrameAt(common.Mid());
+    if (std::abs(c.dot(mid.u)) > reach) return;
+    if (std::abs(c.dot(mid.n)) > reach + ctx.grasper.max_opening) return;
   }
   // f(theta) = delta of finger 1's bridge - delta of finger 2's; roots by sampling and
   // bisection over the open common interval.
@@ -551,8 +579,15 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
   // Samples whose neighbouring brackets both miss `feasible` are not evaluated (a root
   // there gives no butterfly); a bracket with a sign change is solved by the Illinois
   // variant of regula falsi (superlinear, bracketing) down to a few ulps.
+  static const std::array<double, planner::kButterflySamples + 1> factors = [] {
+    std::array<double, planner::kButterflySamples + 1> table{};
+    for (int k = 0; k <= planner::kButterflySamples; ++k) {
+      table[k] = 1.0 - std::cos(M_PI * k / planner::kButterflySamples);
+    }
+    return table;
+  }();
   const auto sample = [&](int i) {
-    return planner::ChebyshevSample(common.lo, common.hi, i, planner::kButterflySamples);
+    return planner::ChebyshevSample(common.lo, common.hi, factors[i]);
   };
   const auto bracket_feasible = [&](double a, double c) {
     return c >= feasible.lo && a <= feasible.hi;
@@ -604,14 +639,14 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
       if (b1.valid && b2.valid) {
         const PrimitiveGeometry& g1 = ctx.set.geometry[p];
         const PrimitiveGeometry& g2 = ctx.set.geometry[q];
-        const Vec2 p1 = Gradient(b1.end1, g1.leg1.b - g1.leg1.a, theta);
-        const Vec2 p2 = Gradient(b1.end2, g1.leg2.b - g1.leg2.a, theta);
-        const Vec2 q1 = Gradient(b2.end1, g2.leg1.b - g2.leg1.a, theta);
-        const Vec2 q2 = Gradient(b2.end2, g2.leg2.b - g2.leg2.a, theta);
+        const Frame fr1 = FrameAt(theta), fr2 = FrameAt(theta + M_PI);
+        const Vec2 p1 = Gradient(b1.end1, g1.leg1.b - g1.leg1.a, fr1);
+        const Vec2 p2 = Gradient(b1.end2, g1.leg2.b - g1.leg2.a, fr1);
+        const Vec2 q1 = Gradient(b2.end1, g2.leg1.b - g2.leg1.a, fr1);
+        const Vec2 q2 = Gradient(b2.end2, g2.leg2.b - g2.leg2.a, fr1);
         const double delta = b1.center;
         if (ProperlyCross(p1, p2, q1, q2) && ApertureAdmissible(ctx, -b2.height - b1.height) &&
-            FingerFree(ctx, theta, b1.height, delta) &&
-            FingerFree(ctx, theta + M_PI, b2.height, b2.center)) {
+            FingerFree(ctx, fr1, b1.height, delta) && FingerFree(ctx, fr2, b2.height, b2.center)) {
           Pose pose;
           pose.theta = theta;
           pose.theta_half = SymmetricReach(theta, std::min(theta - common.lo, common.hi - theta),
@@ -619,12 +654,12 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
                                              return BridgeFor(ctx, p, angle, false).valid &&
                                                     BridgeFor(ctx, q, angle, true).valid;
                                            });
-          const double r = std::min(CaptureHalfWidth(ctx, p, theta, b1),
-                                    CaptureHalfWidth(ctx, q, theta + M_PI, b2));
+          const double r =
+              std::min(CaptureHalfWidth(ctx, p, fr1, b1), CaptureHalfWidth(ctx, q, fr2, b2));
           pose.delta = delta;
           pose.delta_range = {delta - r, delta + r};
-          Finish(ctx, GraspType::kButterfly, p, q, pose, b1.height, -b2.height, {b1.end1, b1.end2},
-                 {b2.end1, b2.end2}, out);
+          Finish(ctx, GraspType::kButterfly, p, q, pose, fr1, b1.height, -b2.height,
+                 {b1.end1, b1.end2}, {b2.end1, b2.end2}, out);
         }
       }
     }

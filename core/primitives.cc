@@ -63,8 +63,12 @@ Interval IntersectCircular(const Interval& a, const Interval& b) {
 }
 
 StraightContact StraightAt(const Segment2& seg, double phi, double c, double finger_length) {
+  return StraightAt(seg, Direction(phi), LeftNormal(phi), c, finger_length);
+}
+
+StraightContact StraightAt(const Segment2& seg, const Vec2& u, const Vec2& n, double c,
+                           double finger_length) {
   StraightContact out;
-  const Vec2 u = Direction(phi), n = LeftNormal(phi);
   const double s0 = seg.a.dot(u), s1 = seg.b.dot(u);
   const double lo = c - 0.5 * finger_length, hi = c + 0.5 * finger_length;
   if (std::max(s0, s1) < lo || std::min(s0, s1) > hi) return out;

@@ -8,6 +8,8 @@
 // c = delta; finger 2 is the jaw at phi = theta + pi, c = -delta, height -t2.
 #pragma once
 
+#include <array>
+#include <cassert>
 #include <cmath>
 #include <vector>
 
@@ -15,6 +17,30 @@
 #include "core/segment_grid.h"
 
 namespace binpick::core::planner {
+
+/// Largest number of edges a slot bridge (S chord) spans, and of edges between the two
+/// legs of a C primitive plus one. Longer slots and notches are not bridged.
+constexpr int kMaxBridgeSpan = 8;
+constexpr int kMaxNotchSpan = 4;
+
+/// The vertices strictly between the two legs of a C primitive (at most kMaxNotchSpan - 2),
+/// stored inline: a PrimitiveGeometry owns no heap memory.
+class NotchChain {
+ public:
+  void push_back(const Vec2& v) {
+    assert(size_ < static_cast<int>(points_.size()));
+    points_[static_cast<size_t>(size_++)] = v;
+  }
+  const Vec2* begin() const { return points_.data(); }
+  const Vec2* end() const { return points_.data() + size_; }
+  int size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+
+ private:
+  static_assert(kMaxNotchSpan - 2 == 2, "initialise every point below");
+  std::array<Vec2, kMaxNotchSpan - 2> points_{Vec2::Zero(), Vec2::Zero()};
+  int size_ = 0;
+};
 
 /// Planner data of one primitive, parallel to the Primitive list.
 struct PrimitiveGeometry {
@@ -26,7 +52,7 @@ struct PrimitiveGeometry {
   // C only: the two legs, each from its start to its end in contour order, and the
   // vertices strictly between the bridge ends (the chain that must stay above the jaw).
   Segment2 leg1, leg2;
-  std::vector<Vec2> chain;
+  NotchChain chain;
   // C only, derived from the legs by BuildPrimitives: unit directions and lengths (BridgeAt
   // recomputes them when len1 == 0), and the orientations outside which the bridge's two
   // ends cannot both fall within the legs: a closed superset (grown for rounding) of
@@ -46,15 +72,14 @@ PrimitiveSet BuildPrimitives(const Silhouette& silhouette, const Grasper& graspe
 /// The same into `out`, whose vectors are cleared and refilled (their memory is reused).
 void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, PrimitiveSet* out);
 
-/// Largest number of edges a slot bridge (S chord) spans, and of edges between the two
-/// legs of a C primitive plus one. Longer slots and notches are not bridged.
-constexpr int kMaxBridgeSpan = 8;
-constexpr int kMaxNotchSpan = 4;
-
 /// Orientation samples of an open interval (lo, hi), k = 1 .. count - 1, denser towards
 /// the ends (where a bridge turns parallel to a leg and its position changes fastest).
 inline double ChebyshevSample(double lo, double hi, int k, int count) {
   return lo + (hi - lo) * 0.5 * (1.0 - std::cos(M_PI * k / count));
+}
+/// The same sample from its precomputed factor 1 - cos(pi k / count) (bit-identical).
+inline double ChebyshevSample(double lo, double hi, double factor) {
+  return lo + (hi - lo) * 0.5 * factor;
 }
 constexpr int kNotchSamples = 12;      ///< existence test of a wide notch's bridge
 constexpr int kButterflySamples = 16;  ///< root bracketing of a butterfly
@@ -103,6 +128,9 @@ struct StraightContact {
   double s_lo = 0.0, s_hi = 0.0;  ///< lateral extent of the contact, frame phi.
 };
 StraightContact StraightAt(const Segment2& seg, double phi, double c, double finger_length);
+/// The same with u = Direction(phi) and n = LeftNormal(phi) given (bit-identical).
+StraightContact StraightAt(const Segment2& seg, const Vec2& u, const Vec2& n, double c,
+                           double finger_length);
 
 /// Intersection of circular intervals a and b (widths < 2 pi each, sum < 2 pi): the result
 /// is expressed near a; Empty() when they do not meet.
