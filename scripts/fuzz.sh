@@ -4,8 +4,9 @@
 # `nice -n 19`, for SECONDS seconds (default 30) or, with BINPICK_FUZZ_RUNS=N, for N
 # executions. A run starts from the committed corpus fuzz/corpus/<name>/ and works in
 # $build/fuzz-work/<name>/; at the end only the inputs that add coverage are merged back
-# into fuzz/corpus/<name>/ (libFuzzer -merge=1), so the corpus stays small. Prints the
-# executions, executions per second and new inputs of each run; stops at the first finding
+# into fuzz/corpus/<name>/ (libFuzzer -merge=1 -use_counters=0: new edges, not new hit
+# counts), so the corpus stays small. Prints the executions, executions per second and new
+# inputs of each run; stops at the first finding
 # (crash, hang, sanitizer report; the input is left as $build/fuzz-work/<kind>-<sha1>).
 #   scripts/fuzz.sh [SECONDS] [TARGET...]      e.g. scripts/fuzz.sh 600 mesh_fuzz
 set -euo pipefail
@@ -47,6 +48,6 @@ for t in "${targets[@]}"; do
     exit 1
   fi
   before=$(find "$corpus" -type f | wc -l)
-  nice -n 19 "$build/fuzz/$t" -merge=1 "${extra[@]}" "$corpus" "$work" >"$build/$t.merge.log" 2>&1
+  nice -n 19 "$build/fuzz/$t" -merge=1 -use_counters=0 "${extra[@]}" "$corpus" "$work" >"$build/$t.merge.log" 2>&1
   echo "corpus fuzz/corpus/$name: $before -> $(find "$corpus" -type f | wc -l) inputs"
 done
