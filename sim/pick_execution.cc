@@ -188,11 +188,14 @@ class PickRunner {
     }
   }
 
-  // True when finger i presses on a non-gripper body (any body if `body` < 0).
+  // True when finger i (any of its pad tiles) presses on a non-gripper body (any body if
+  // `body` < 0).
   bool FingerTouches(int finger, int body = -1) const {
     double force = 0.0;
     ForEachGripperContact([&](int geom, int other, int, double fn) {
-      if (geom == ids_.finger_geom[finger] && (body < 0 || other == body)) force += fn;
+      if (m_.geom_bodyid[geom] == ids_.finger_body[finger] && (body < 0 || other == body)) {
+        force += fn;
+      }
     });
     return force > kTouchForce;
   }
@@ -280,6 +283,10 @@ class PickRunner {
 
 }  // namespace
 
+double GripCheckTolerance(double aperture) {
+  return std::max(kGripCheckMinTolerance, kGripCheckRelativeTolerance * aperture);
+}
+
 double DescentTipHeight(const GripperDef& def, double part_top_z, double landing_max_z) {
   return std::max(part_top_z - def.insertion_depth, landing_max_z + def.landing_clearance);
 }
@@ -322,6 +329,18 @@ std::array<LandingZone, 2> FingerLandingZones(const GripperDef& def,
     zones[i].center_W = center_W + n * (side * 0.5 * (inner + outer));
   }
   return zones;
+}
+
+const char* PickCheckpointName(PickCheckpoint checkpoint) {
+  switch (checkpoint) {
+    case PickCheckpoint::kClosed:
+      return "closed";
+    case PickCheckpoint::kLifted:
+      return "lifted";
+    case PickCheckpoint::kPlaced:
+      return "placed";
+  }
+  return "unknown";
 }
 
 PickResult ExecutePick(const mjModel& model, mjData* data, const GripperIds& ids,
@@ -454,6 +473,30 @@ PickResult ExecutePick(const mjModel& model, mjData* data, const GripperIds& ids
   result.target_gripped = run.FingerTouches(0, target) && run.FingerTouches(1, target);
   result.closing_push_mm = (run.BodyPosition(target) - p_target_open).norm() * 1e3;
   result.closing_push_deg = RotationDegrees(q_target_open, run.BodyOrientation(target));
+  const auto observe = [&](PickCheckpoint checkpoint) {
+    if (request.on_checkpoint) request.on_checkpoint(checkpoint, *data);
+  };
+  observe(PickCheckpoint::kClosed);
+
+  // Grip check (when asked for): fingers that closed far inside the planned aperture are
+  // not on the planned contacts (the part is narrower at the fingertips than its outline:
+  // they slid over a sloping face, or past a thin edge). Release, back off above the
+  // part, and report it, so that the caller can try another grasp.
+  if (request.grip_check_tolerance >= 0.0 &&
+      result.grip_opening < request.aperture - request.grip_check_tolerance) {
+    result.grip_check_failed = true;
+    run.SetClosing(open_closing, def.closing_speed);
+    while (!run.ClosingReached()) {
+      if (!run.Step()) return failed();
+    }
+    const Eigen::Vector3d clear(above.x(), above.y(), std::max(run.cmd_pos().z(), z_guard));
+    if (run.MoveHand(clear, yaw, def.lift_speed) == MoveEnd::kFailed) return failed();
+    return finish(PickOutcome::kMissed,
+                  "grip check: the fingers closed to " + std::to_string(result.grip_opening) +
+                      " m on a grasp planned at " + std::to_string(request.aperture) +
+                      " m; released",
+                  &run, t0);
+  }
 
   // Reference poses after closing, for slip and for "moved with the hand".
   const auto pose_in_hand = [&](int b) {
@@ -500,6 +543,7 @@ PickResult ExecutePick(const mjModel& model, mjData* data, const GripperIds& ids
   if (run.Idle(def.hold_time) == MoveEnd::kFailed) return failed();
   if (run.Shake(def.shake) == MoveEnd::kFailed) return failed();
   result.lifted_bodies = carried();
+  observe(PickCheckpoint::kLifted);
   if (result.lifted_bodies.empty()) {
     return result.target_gripped
                ? finish(PickOutcome::kDroppedLift, "the gripped part was not lifted", &run, t0)
@@ -570,6 +614,7 @@ PickResult ExecutePick(const mjModel& model, mjData* data, const GripperIds& ids
     return failed();
   }
   result.table_bodies = table_parts();
+  observe(PickCheckpoint::kPlaced);
 
   // Classify.
   bool other_out = false;

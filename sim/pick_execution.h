@@ -8,7 +8,9 @@
 //     the gripper. A contact with a part other than the target aborts the pick
 //     (approach_collision); a contact with the target or the bin ends the descent there;
 //  3. close: the finger set points close at closing_speed until both fingers touch, then
-//     the force rises to the grip force (actuator limit) and the grip settles;
+//     the force rises to the grip force (actuator limit) and the grip settles; with a
+//     grip check (PickRequest::grip_check_tolerance), fingers that closed far inside the
+//     planned aperture release and the hand backs off (outcome missed);
 //  4. lift to lift_height above the rim, hold, optional shake;
 //  5. transport over the table, place: lowered until a carried part touches the table
 //     (guarded), the fingers open, the hand retreats; settle.
@@ -24,6 +26,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +41,14 @@ namespace binpick::sim {
 /// cell does (a small pin squirting out of a grip spins at a few tens of rad/s), far below
 /// what a diverging solver produces.
 inline constexpr double kMaxPhysicalSpeed = 200.0;
+
+/// Moments of a pick at which an observer sees the state: the grip has settled (before
+/// the lift), the hand has lifted, held and shaken, the pick has ended (parts placed, hand
+/// retreated, table settled). A pick that ends early reaches only the earlier ones.
+enum class PickCheckpoint { kClosed, kLifted, kPlaced };
+
+/// "closed", "lifted", "placed".
+const char* PickCheckpointName(PickCheckpoint checkpoint);
 
 /// A planned top-down grasp and the cell around it, in the world frame W.
 struct PickRequest {
@@ -60,7 +71,23 @@ struct PickRequest {
   /// Height of the bin's rim (top of the walls) and of its inner floor, world z.
   double rim_z = 0.75;
   double floor_z = 0.0;
+  /// Grip check after closing (m; negative: none): if the fingers close to less than
+  /// `aperture - grip_check_tolerance`, they are not on the planned contacts; the pick
+  /// then releases, backs off above the part and ends as missed with
+  /// PickResult::grip_check_failed set (see GripCheckTolerance).
+  double grip_check_tolerance = -1.0;
+  /// Called, if set, at each checkpoint the pick reaches (snapshots, debugging); it must
+  /// not change the state.
+  std::function<void(PickCheckpoint, const mjData&)> on_checkpoint;
 };
+
+/// The grip check's tolerance for a planned aperture: max(kGripCheckMinTolerance,
+/// kGripCheckRelativeTolerance * aperture). A clean grip closes to within a few mm of the
+/// planned aperture (the silhouette's error plus the pads' compliance); fingers that
+/// slide past the planned contacts close 20 mm or more further.
+inline constexpr double kGripCheckMinTolerance = 0.008;
+inline constexpr double kGripCheckRelativeTolerance = 0.15;
+double GripCheckTolerance(double aperture);
 
 /// Fingertip height for a grasp: the part's top minus the insertion depth, but no lower
 /// than the highest point measured in the fingers' landing zones plus the landing
@@ -117,6 +144,7 @@ struct PickResult {
   int descent_contact_body = -1;
   double tip_z_reached = 0.0;       ///< fingertip height at the end of the descent.
   bool target_gripped = false;      ///< both fingers touched the target after closing.
+  bool grip_check_failed = false;   ///< the grip check released the part (outcome missed).
   double grip_opening = 0.0;        ///< finger opening after closing, m.
   std::vector<int> lifted_bodies;   ///< parts carried after lift + hold + shake.
   std::vector<int> carried_bodies;  ///< parts carried at the end of the transport.
