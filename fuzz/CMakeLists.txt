@@ -10,7 +10,9 @@ foreach(lib binpick_core binpick_sim binpick_eval)
 endforeach()
 # BINPICK_FUZZ_ASAN=OFF: UndefinedBehaviorSanitizer only, for long runs where ASan's cost is
 # not the code under test's (assimp's OBJ reader allocates and clears a 16 MB buffer per
-# file, which ASan maps afresh each time: ~0.2 s per input).
+# file, which ASan maps afresh each time: ~0.2 s per input). To still catch what ASan would
+# in binpick's code, such builds check bounds in the standard library (_GLIBCXX_ASSERTIONS)
+# and keep assert() and Eigen's index checks on (NDEBUG undefined).
 option(BINPICK_FUZZ_ASAN "Fuzz builds use AddressSanitizer (else UBSan only)" ON)
 function(binpick_fuzz_drop_asan target)
   foreach(prop COMPILE_OPTIONS LINK_OPTIONS)
@@ -20,6 +22,7 @@ function(binpick_fuzz_drop_asan target)
       set_target_properties(${target} PROPERTIES ${prop} "${opts}")
     endif()
   endforeach()
+  target_compile_options(${target} PRIVATE -UNDEBUG -D_GLIBCXX_ASSERTIONS)
 endfunction()
 if(NOT BINPICK_FUZZ_ASAN)
   foreach(lib binpick_core binpick_sim binpick_eval)
@@ -38,11 +41,12 @@ set(binpick_fuzz_libs_breakpoint_fuzz binpick_core)
 set(binpick_fuzz_args_breakpoint_fuzz -max_len=300)  # 2 + 2..17 x 2..17 nodes + 7 bytes
 set(binpick_fuzz_libs_scenario_fuzz binpick_sim)
 set(binpick_fuzz_libs_mesh_fuzz binpick_sim)
-# The silhouette reader is the one file of binpick_eval it needs (with the atomic writer it
-# includes): compiled in, so that a fuzz build needs binpick_core and binpick_sim only.
-set(binpick_fuzz_libs_silhouette_fuzz binpick_sim)
+# The silhouette reader is the one file of binpick_eval it needs; it is compiled in with
+# the atomic writer and the JSON checks it uses, so that the target needs binpick_core only.
+set(binpick_fuzz_libs_silhouette_fuzz binpick_core nlohmann_json::nlohmann_json)
 set(binpick_fuzz_sources_silhouette_fuzz ${PROJECT_SOURCE_DIR}/eval/silhouette_io.cc
-                                         ${PROJECT_SOURCE_DIR}/eval/output_file.cc)
+                                         ${PROJECT_SOURCE_DIR}/eval/output_file.cc
+                                         ${PROJECT_SOURCE_DIR}/sim/json_checks.cc)
 file(GLOB fuzz_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cc)
 foreach(src ${fuzz_sources})
   get_filename_component(name ${src} NAME_WE)
