@@ -58,14 +58,27 @@ struct CellRange {
   int64_t x0, x1, y0, y1;
 };
 
-/// One piece in [0, 2 pi) of a primitive's orientation set, with what the pairing tests
-/// before touching the primitives: the lower corner of its cell range and whether the set
-/// wraps past 2 pi (then it has two pieces; `tagged` is ~prim for the wrapped one).
+/// One piece in [0, 2 pi) of a primitive's orientation set; `tagged` is ~prim for the second
+/// piece of a set that wraps past 2 pi, prim otherwise.
 struct OrientationPiece {
   double lo, hi;
-  int64_t x0, y0;
   int tagged, prim;
-  bool wraps;
+};
+
+/// A piece as listed in one cell, with what the pairing tests before touching the
+/// primitives (CellEntryFlags): a pair is handled in the cell at the lower corner of the
+/// intersection of its two cell ranges, i.e. where for x and for y one of the two lists
+/// starts its range there.
+struct CellEntry {
+  double lo, hi;
+  int prim;
+  unsigned flags;
+};
+enum CellEntryFlags : unsigned {
+  kFirstColumn = 1,  ///< the cell is in the first column of the primitive's range
+  kFirstRow = 2,     ///< ... in its first row
+  kWraps = 4,        ///< the primitive's set wraps past 2 pi (two pieces)
+  kWrappedPiece = 8  ///< this is the second piece [0, hi - 2 pi] of a wrapping set
 };
 
 /// Frame of an S primitive at its own orientation a: u(a), n(a), the projection [s0, s1]
@@ -88,9 +101,12 @@ struct Scratch {
   std::vector<Box2> regions;
   std::vector<CellRange> ranges;
   std::vector<int64_t> cell_x, cell_y;
-  std::vector<int> prim_cells, prim_cells_start, cell_start, cell_pieces, fill;
+  std::vector<int> prim_cells, prim_cells_start, cell_start, fill;
+  std::vector<CellEntry> cell_entries;
   std::array<std::vector<OrientationPiece>, 5> pieces;
+  std::vector<char> wraps;
   CellTable table;
+  std::vector<Grasp> grasps;  ///< found, before sorting
 };
 
 Scratch& ThreadScratch() {
@@ -704,12 +720,13 @@ bool OrientationsMeet(const Context& ctx, int p, int q) {
               .Empty();
 }
 
-std::vector<Grasp> SortedGrasps(std::vector<Grasp> grasps) {
-  std::sort(grasps.begin(), grasps.end(), [](const Grasp& a, const Grasp& b) {
+/// The grasps collected in `found` (a reused buffer), sorted, in a vector of their size.
+std::vector<Grasp> SortedGrasps(std::vector<Grasp>* found) {
+  std::sort(found->begin(), found->end(), [](const Grasp& a, const Grasp& b) {
     if (a.primitives != b.primitives) return a.primitives < b.primitives;
     return a.theta < b.theta;
   });
-  return grasps;
+  return std::vector<Grasp>(found->begin(), found->end());
 }
 
 /// Euclidean distance between two boxes (0 when they overlap).
@@ -832,14 +849,15 @@ std::vector<Grasp> FindGraspsAllPairs(const Silhouette& silhouette, const Graspe
   ValidateGrasper(grasper);
   const Context ctx(silhouette, grasper, &ThreadScratch());
   const int n = static_cast<int>(ctx.set.primitives.size());
-  std::vector<Grasp> grasps;
+  std::vector<Grasp>& grasps = ThreadScratch().grasps;
+  grasps.clear();
   for (int p = 0; p < n; ++p) {
     for (int q = 0; q < n; ++q) {
       if (p == q || !Admissible(ctx, p, q) || !OrientationsMeet(ctx, p, q)) continue;
       Solve(ctx, p, q, &grasps);
     }
   }
-  return SortedGrasps(std::move(grasps));
+  return SortedGrasps(&grasps);
 }
 
 std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasper) {
@@ -904,15 +922,20 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
   enum Role { kFirstS, kFirstC, kSecondS, kSecondV, kSecondC, kRoles };
   std::array<std::vector<OrientationPiece>, kRoles>& pieces = scratch.pieces;
   for (auto& list : pieces) list.clear();
+  // Per primitive and finger: whether its set wraps (then its pieces pair only through the
+  // wrapped ones when the other set wraps too: two wrapping sets meet at 0 anyway).
+  std::vector<char>& wraps = scratch.wraps;
+  wraps.assign(2 * static_cast<size_t>(n), 0);
   const auto add_pieces = [&](const Interval& in, int prim, int role) {
     std::vector<OrientationPiece>& out = pieces[static_cast<size_t>(role)];
-    const CellRange& g = ranges[prim];
     double lo = std::fmod(in.lo, kTwoPi);
     if (lo < 0.0) lo += kTwoPi;
     const double hi = lo + in.Width();
-    const bool wraps = hi > kTwoPi;
-    out.push_back({lo, std::min(hi, kTwoPi), g.x0, g.y0, prim, prim, wraps});
-    if (wraps) out.push_back({0.0, hi - kTwoPi, g.x0, g.y0, ~prim, prim, wraps});
+    out.push_back({lo, std::min(hi, kTwoPi), prim, prim});
+    if (hi > kTwoPi) {
+      out.push_back({0.0, hi - kTwoPi, ~prim, prim});
+      wraps[2 * static_cast<size_t>(prim) + (role >= kSecondS ? 1 : 0)] = 1;
+    }
   };
   for (int k = 0; k < n; ++k) {
     const Interval& o = ctx.join_orientation[k];
@@ -937,10 +960,10 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
       return a.lo < b.lo || (a.lo == b.lo && a.tagged < b.tagged);
     });
   }
-  // Per (cell, role), the indices of its pieces in the sorted role list (so in sorted
-  // order): members cell_pieces[cell_start[c * kRoles + r] .. cell_start[c * kRoles + r + 1]).
+  // Per (cell, role), its pieces in sorted order, contiguous: cell_entries[cell_start[c *
+  // kRoles + r] .. cell_start[c * kRoles + r + 1]).
   std::vector<int>& cell_start = scratch.cell_start;
-  std::vector<int>& cell_pieces = scratch.cell_pieces;
+  std::vector<CellEntry>& entries = scratch.cell_entries;
   cell_start.assign(static_cast<size_t>(cells) * kRoles + 1, 0);
   for (int r = 0; r < kRoles; ++r) {
     for (const OrientationPiece& piece : pieces[r]) {
@@ -950,14 +973,21 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
     }
   }
   for (size_t i = 0; i + 1 < cell_start.size(); ++i) cell_start[i + 1] += cell_start[i];
-  cell_pieces.resize(static_cast<size_t>(cell_start.back()));
+  entries.resize(static_cast<size_t>(cell_start.back()));
   std::vector<int>& fill = scratch.fill;
   fill.assign(cell_start.begin(), cell_start.end() - 1);
   for (int r = 0; r < kRoles; ++r) {
-    for (int i = 0; i < static_cast<int>(pieces[r].size()); ++i) {
-      const int prim = pieces[r][i].prim;
+    for (const OrientationPiece& piece : pieces[r]) {
+      const int prim = piece.prim;
+      const CellRange& g = ranges[prim];
+      unsigned flags = piece.tagged < 0 ? kWrappedPiece : 0u;
+      if (wraps[2 * static_cast<size_t>(prim) + (r >= kSecondS ? 1 : 0)]) flags |= kWraps;
       for (int c = prim_cells_start[prim]; c < prim_cells_start[prim + 1]; ++c) {
-        cell_pieces[fill[static_cast<size_t>(prim_cells[c]) * kRoles + r]++] = i;
+        const int cell_index = prim_cells[c];
+        const unsigned here = (cell_x[cell_index] == g.x0 ? kFirstColumn : 0u) |
+                              (cell_y[cell_index] == g.y0 ? kFirstRow : 0u);
+        entries[fill[static_cast<size_t>(cell_index) * kRoles + r]++] = {piece.lo, piece.hi, prim,
+                                                                         flags | here};
       }
     }
   }
@@ -966,38 +996,37 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
   //    window (interval join: every overlapping pair has one interval whose lower end lies
   //    inside the other; found by a merge of the two sorted lists), keep the pair in the
   //    first cell both share, filter by the contacts' positions (MayPair) and solve.
-  std::vector<Grasp> grasps;
+  std::vector<Grasp>& grasps = ThreadScratch().grasps;
+  grasps.clear();
+  constexpr unsigned kCorner = kFirstColumn | kFirstRow;
+  const auto emit = [&](const CellEntry& x, const CellEntry& y, bool same_type) {
+    if (((x.flags | y.flags) & kCorner) != kCorner) return;  // handled in another cell
+    const int p = x.prim, q = y.prim;
+    if (same_type && !(p < q)) return;  // (S, S) and (C, C): each physical pair once
+    if ((x.flags & y.flags & kWraps) && !(x.flags & y.flags & kWrappedPiece)) return;
+    if (BoxGap(regions[p], regions[q]) > reach) return;
+    if (!MayPair(ctx, frames, p, q) || !OrientationsMeet(ctx, p, q)) return;
+    Solve(ctx, p, q, &grasps);
+  };
   for (int c = 0; c < cells; ++c) {
-    const int64_t hx = cell_x[c], hy = cell_y[c];
-    const auto emit = [&](const OrientationPiece& x, const OrientationPiece& y, bool same_type) {
-      if (std::max(x.x0, y.x0) != hx || std::max(x.y0, y.y0) != hy) return;
-      const int p = x.prim, q = y.prim;
-      if (same_type && !(p < q)) return;  // (S, S) and (C, C): each physical pair once
-      if (x.wraps && y.wraps && (x.tagged >= 0 || y.tagged >= 0)) return;
-      if (BoxGap(regions[p], regions[q]) > reach) return;
-      if (!MayPair(ctx, frames, p, q) || !OrientationsMeet(ctx, p, q)) return;
-      Solve(ctx, p, q, &grasps);
-    };
     const auto join = [&](int ra, int rb) {
-      const int* a = cell_pieces.data() + cell_start[static_cast<size_t>(c) * kRoles + ra];
-      const int* a_end = cell_pieces.data() + cell_start[static_cast<size_t>(c) * kRoles + ra + 1];
-      const int* b = cell_pieces.data() + cell_start[static_cast<size_t>(c) * kRoles + rb];
-      const int* b_end = cell_pieces.data() + cell_start[static_cast<size_t>(c) * kRoles + rb + 1];
+      const CellEntry* a = entries.data() + cell_start[static_cast<size_t>(c) * kRoles + ra];
+      const CellEntry* a_end =
+          entries.data() + cell_start[static_cast<size_t>(c) * kRoles + ra + 1];
+      const CellEntry* b = entries.data() + cell_start[static_cast<size_t>(c) * kRoles + rb];
+      const CellEntry* b_end =
+          entries.data() + cell_start[static_cast<size_t>(c) * kRoles + rb + 1];
       if (a == a_end || b == b_end) return;
-      const OrientationPiece* A = pieces[ra].data();
-      const OrientationPiece* B = pieces[rb].data();
       const bool same_type = (ra == kFirstS && rb == kSecondS) || (ra == kFirstC && rb == kSecondC);
-      const int* j = b;  // second's lower end in [x.lo, x.hi]
-      for (const int* i = a; i != a_end; ++i) {
-        const OrientationPiece& x = A[*i];
-        while (j != b_end && B[*j].lo < x.lo) ++j;
-        for (const int* k = j; k != b_end && B[*k].lo <= x.hi; ++k) emit(x, B[*k], same_type);
+      const CellEntry* j = b;  // second's lower end in [x.lo, x.hi]
+      for (const CellEntry* x = a; x != a_end; ++x) {
+        while (j != b_end && j->lo < x->lo) ++j;
+        for (const CellEntry* y = j; y != b_end && y->lo <= x->hi; ++y) emit(*x, *y, same_type);
       }
-      const int* i = a;  // first's lower end in (y.lo, y.hi]
-      for (const int* k = b; k != b_end; ++k) {
-        const OrientationPiece& y = B[*k];
-        while (i != a_end && A[*i].lo <= y.lo) ++i;
-        for (const int* m = i; m != a_end && A[*m].lo <= y.hi; ++m) emit(A[*m], y, same_type);
+      const CellEntry* i = a;  // first's lower end in (y.lo, y.hi]
+      for (const CellEntry* y = b; y != b_end; ++y) {
+        while (i != a_end && i->lo <= y->lo) ++i;
+        for (const CellEntry* x = i; x != a_end && x->lo <= y->hi; ++x) emit(*x, *y, same_type);
       }
     };
     join(kFirstS, kSecondS);
@@ -1005,7 +1034,7 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
     join(kFirstS, kSecondC);
     join(kFirstC, kSecondC);
   }
-  return SortedGrasps(std::move(grasps));
+  return SortedGrasps(&grasps);
 }
 
 }  // namespace binpick::core

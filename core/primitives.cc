@@ -1,6 +1,7 @@
 #include "core/primitives.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace binpick::core {
@@ -334,9 +335,16 @@ void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, Primi
               if (!possible) continue;
               // Keep a wide notch only if the bridge exists somewhere (sampled; samples
               // where the ends cannot fall within the legs are invalid without a test).
+              static const std::array<double, kNotchSamples + 1> factors = [] {
+                std::array<double, kNotchSamples + 1> table{};
+                for (int k = 0; k <= kNotchSamples; ++k) {
+                  table[k] = 1.0 - std::cos(M_PI * k / kNotchSamples);
+                }
+                return table;
+              }();
               bool exists = false;
               for (int k = 1; k < kNotchSamples && !exists; ++k) {
-                const double phi = ChebyshevSample(lo, hi, k, kNotchSamples);
+                const double phi = ChebyshevSample(lo, hi, factors[k]);
                 if (phi < within.lo || phi > within.hi) continue;
                 exists = BridgeAt(g, phi, L).valid;
               }
