@@ -33,6 +33,10 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
 endif()
 add_subdirectory(eval)
 
+# Shapes shared by the tests and the benchmarks.
+if(BINPICK_BUILD_TESTS OR BINPICK_BUILD_BENCH)
+  add_subdirectory(tests/support)
+endif()
 if(BINPICK_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

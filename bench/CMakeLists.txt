@@ -11,3 +11,7 @@ endforeach()
 if(TARGET trials_bench)
   target_link_options(trials_bench PRIVATE -Wl,--wrap=mj_step -Wl,--wrap=mj_forward)
 endif()
+# The planner benchmark's outlines come from the shapes shared with the tests.
+if(TARGET planner_bench)
+  target_link_libraries(planner_bench PRIVATE binpick_test_shapes)
+endif()

@@ -23,70 +23,29 @@
 
 #include "core/grasp.h"
 #include "core/silhouette.h"
+#include "tests/support/jagged_outlines.h"
 
 namespace {
 
-using binpick::core::Contour;
 using binpick::core::FindGrasps;
 using binpick::core::FindGraspsAllPairs;
 using binpick::core::Grasper;
 using binpick::core::NormalizeSilhouette;
 using binpick::core::Silhouette;
-using binpick::core::Vec2;
 
-uint64_t SplitMix(uint64_t* s) {
-  uint64_t z = (*s += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-double Unit(uint64_t* s) { return static_cast<double>(SplitMix(s) >> 11) * 0x1.0p-53; }
-
-/// A ring whose outer contour is a random star polygon: vertex i at angle 2 pi (i + 0.5 u) / m,
-/// radius R + 0.005 v (u, v uniform in [0, 1); vertex spacing ~1 cm), and a regular hole
-/// 4 cm inside, so that grasps across the wall exist at every size. n = m + n / 5 vertices.
+/// A ring whose outer contour is a random star polygon (vertex spacing ~1 cm, 5 mm of radial
+/// noise, radius at least 8 cm) and a regular hole 4 cm inside, so that grasps across the
+/// wall exist at every size: n - n / 5 outer and n / 5 (at least 8) hole vertices.
 Silhouette Star(int n, uint64_t seed) {
-  const int holes = std::max(8, n / 5), m = n - holes;
-  const double spacing = 0.01;
-  const double radius = std::max(0.08, m * spacing / (2.0 * M_PI));
-  Contour outer, hole;
-  for (int i = 0; i < m; ++i) {
-    const double a = 2.0 * M_PI * (i + 0.5 * Unit(&seed)) / m;
-    const double r = radius + 0.005 * Unit(&seed);
-    outer.points.push_back({r * std::cos(a), r * std::sin(a)});
-  }
-  for (int i = 0; i < holes; ++i) {
-    const double a = 2.0 * M_PI * i / holes;
-    hole.points.push_back({(radius - 0.04) * std::cos(a), (radius - 0.04) * std::sin(a)});
-  }
-  Silhouette s;
-  s.contours.push_back(outer);
-  s.contours.push_back(hole);
-  return NormalizeSilhouette(s);
+  const int holes = std::max(8, n / 5);
+  return binpick::test_support::StarRing(n - holes, holes, seed, 0.08);
 }
 
-/// A gear rim: n / 5 trapezoidal teeth of pitch ~4 cm, 1 cm deep (4 vertices each), on a rim
-/// 4 cm wide with a regular bore of n / 5 vertices: n vertices.
+/// A gear rim: n / 5 trapezoidal teeth of pitch ~4 cm, 1 cm deep (4 vertices each, root
+/// radius at least 6 cm), on a rim 4 cm wide with a regular bore of n / 5 vertices.
 Silhouette Gear(int n) {
   const int teeth = std::max(3, n / 5);
-  const double root = std::max(0.06, teeth * 0.04 / (2.0 * M_PI));
-  Contour c, hole;
-  for (int k = 0; k < teeth; ++k) {
-    const double w = 2.0 * M_PI / teeth, a = k * w;
-    for (const auto& [frac, r] : {std::pair{0.0, root}, std::pair{0.15, root + 0.01},
-                                  std::pair{0.45, root + 0.01}, std::pair{0.6, root}}) {
-      c.points.push_back({r * std::cos(a + frac * w), r * std::sin(a + frac * w)});
-    }
-  }
-  const int m = std::max(8, n - 4 * teeth);
-  for (int i = 0; i < m; ++i) {
-    const double a = 2.0 * M_PI * i / m;
-    hole.points.push_back({(root - 0.04) * std::cos(a), (root - 0.04) * std::sin(a)});
-  }
-  Silhouette s;
-  s.contours.push_back(c);
-  s.contours.push_back(hole);
-  return NormalizeSilhouette(s);
+  return binpick::test_support::GearRim(teeth, std::max(8, n - 4 * teeth), 0.06);
 }
 
 size_t Vertices(const Silhouette& s) {

@@ -13,6 +13,7 @@
 
 #include "core/errors.h"
 #include "core/silhouette.h"
+#include "tests/support/jagged_outlines.h"
 
 namespace binpick::core {
 namespace {
@@ -374,50 +375,16 @@ TEST(GraspTest, SortedPairingEqualsAllPairsOnRandomPolygons) {
   EXPECT_GT(with_tunnel_or_butterfly, 10);
 }
 
-// Larger jagged outlines like those of the planner benchmark (bench/planner_bench.cc): the
+// Larger jagged outlines, the planner benchmark's own (tests/support/jagged_outlines.h): the
 // spatial buckets, the orientation join (ends-within-legs sets for C) and the position
 // filters of FindGrasps must keep every grasp FindGraspsAllPairs finds.
-Silhouette StarRing(int outer_vertices, int hole_vertices, uint64_t seed) {
-  uint64_t state = seed;
-  const double radius = outer_vertices * 0.01 / (2.0 * M_PI);
-  Contour outer, hole;
-  for (int i = 0; i < outer_vertices; ++i) {
-    const double a = 2.0 * M_PI * (i + 0.5 * Unit(&state)) / outer_vertices;
-    const double r = radius + 0.005 * Unit(&state);
-    outer.points.push_back({r * std::cos(a), r * std::sin(a)});
-  }
-  for (int i = 0; i < hole_vertices; ++i) {
-    const double a = 2.0 * M_PI * i / hole_vertices;
-    hole.points.push_back({(radius - 0.04) * std::cos(a), (radius - 0.04) * std::sin(a)});
-  }
-  Silhouette s;
-  s.contours = {outer, hole};
-  return NormalizeSilhouette(s);
-}
-
-Silhouette GearRim(int teeth) {
-  const double root = teeth * 0.04 / (2.0 * M_PI);
-  Contour c, hole;
-  for (int k = 0; k < teeth; ++k) {
-    const double w = 2.0 * M_PI / teeth, a = k * w;
-    for (const auto& [frac, r] : {std::pair{0.0, root}, std::pair{0.15, root + 0.01},
-                                  std::pair{0.45, root + 0.01}, std::pair{0.6, root}}) {
-      c.points.push_back({r * std::cos(a + frac * w), r * std::sin(a + frac * w)});
-    }
-  }
-  for (int i = 0; i < teeth; ++i) {
-    const double a = 2.0 * M_PI * i / teeth;
-    hole.points.push_back({(root - 0.04) * std::cos(a), (root - 0.04) * std::sin(a)});
-  }
-  Silhouette s;
-  s.contours = {c, hole};
-  return NormalizeSilhouette(s);
-}
+using test_support::GearRim;
+using test_support::StarRing;
 
 TEST(GraspTest, SortedPairingEqualsAllPairsOnLargeJaggedOutlines) {
   const std::vector<std::pair<std::string, Silhouette>> shapes = {
       {"star ring", StarRing(400, 100, 7)},
-      {"gear rim", GearRim(80)},
+      {"gear rim", GearRim(80, 80)},
       {"random star", RandomStar(11, 300, 0.1, 0.5, false)},
       {"random star with hole", RandomStar(12, 200, 0.08, 0.3, true)}};
   int total = 0, tunnels = 0, butterflies = 0;
