@@ -18,8 +18,11 @@
 namespace binpick::sim {
 
 /// Contact physics of the finger pads (MuJoCo geom attributes of the pad boxes). The
-/// solver-wide settings (cone, impratio, noslip, timestep) belong to the scenario's
-/// `physics` section.
+/// pads have MuJoCo priority 1, so a pad-part contact takes the pad's friction, condim,
+/// solref and solimp (the pad is the compliant side of the contact); without it MuJoCo
+/// would average the pad's solref with the part's default 0.02 s and triple the pad's
+/// time constant. The solver-wide settings (cone, impratio, noslip, timestep) belong to
+/// the scenario's `physics` section.
 struct PadPhysicsDef {
   /// Contact dimensionality: 3 (sliding only), 4 (+ torsional, needed so that off-centre
   /// grasps do not twist the part freely), 6 (+ rolling).

@@ -53,7 +53,8 @@ GripperMjcf BuildGripperMjcf(const GripperDef& def) {
        << Vec({PalmHalfExtents(def).x(), PalmHalfExtents(def).y(), kPalmHalfHeight}) << "\" pos=\""
        << Vec({0.0, 0.0, depth + kPalmHalfHeight}) << "\" mass=\"" << Num(def.hand_mass)
        << "\" rgba=\"0.3 0.3 0.35 1\"/>\n";
-  // Fingers: slide joints with q = half-opening (ref = fully open), pads as boxes.
+  // Fingers: slide joints with q = half-opening (ref = fully open), pads as boxes. The
+  // pads' priority makes a pad-part contact use the pad's parameters (gripper_def.h).
   for (int i = 0; i < 2; ++i) {
     const double side = i == 0 ? -1.0 : 1.0;  // finger 1 on the -y side.
     const std::string name = "gripper_finger" + std::to_string(i + 1);
@@ -63,9 +64,9 @@ GripperMjcf BuildGripperMjcf(const GripperDef& def) {
          << Vec({0.0, half_open}) << "\" damping=\"" << Num(def.finger_damping) << "\" armature=\""
          << Num(def.finger_armature) << "\"/>\n"
          << "    <geom name=\"" << name << "_pad\" type=\"box\" group=\"" << kGripperGeomGroup
-         << "\" size=\"" << Vec({0.5 * def.finger_length, 0.5 * t, 0.5 * depth}) << "\" pos=\""
-         << Vec({0.0, side * 0.5 * t, 0.5 * depth}) << "\" mass=\"" << Num(def.finger_mass)
-         << "\" condim=\"" << pad.condim << "\" friction=\""
+         << "\" priority=\"1\" size=\"" << Vec({0.5 * def.finger_length, 0.5 * t, 0.5 * depth})
+         << "\" pos=\"" << Vec({0.0, side * 0.5 * t, 0.5 * depth}) << "\" mass=\""
+         << Num(def.finger_mass) << "\" condim=\"" << pad.condim << "\" friction=\""
          << Vec({def.pad_friction, pad.torsional_friction, pad.rolling_friction}) << "\" solref=\""
          << Vec({pad.solref_timeconst, pad.solref_dampratio}) << "\" solimp=\""
          << Vec({pad.solimp_dmin, pad.solimp_dmax, pad.solimp_width}) << "\" margin=\""

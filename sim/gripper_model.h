@@ -20,7 +20,7 @@
 // Names: bodies "gripper_mocap", "gripper_hand", "gripper_finger1", "gripper_finger2";
 // joints "gripper_hand_free", "gripper_finger1_slide", "gripper_finger2_slide"; geoms
 // "gripper_palm", "gripper_finger1_pad", "gripper_finger2_pad" (group kGripperGeomGroup,
-// invisible to the sensor's default groups); actuators "gripper_finger1_act",
+// invisible to the sensor's default groups; MuJoCo priority 1); actuators "gripper_finger1_act",
 // "gripper_finger2_act"; equality "gripper_weld"; the table geom "table_top" (a static
 // world geom, group kTableGeomGroup).
 #pragma once

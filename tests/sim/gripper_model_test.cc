@@ -13,12 +13,13 @@ namespace {
 using testing::LoadScene;
 using testing::SceneXml;
 
-// Sum of the normal forces between geom `a` and geom `b`.
-double ContactForce(const mjModel& m, mjData* d, int a, int b) {
+// Sum of the normal forces between any geom of body `body` and geom `b`.
+double ContactForce(const mjModel& m, mjData* d, int body, int b) {
   double total = 0.0;
   for (int i = 0; i < d->ncon; ++i) {
     const mjContact& c = d->contact[i];
-    if ((c.geom1 == a && c.geom2 == b) || (c.geom1 == b && c.geom2 == a)) {
+    if ((m.geom_bodyid[c.geom1] == body && c.geom2 == b) ||
+        (c.geom1 == b && m.geom_bodyid[c.geom2] == body)) {
       mjtNum f[6];
       mj_contactForce(&m, d, i, f);
       total += f[0];
@@ -68,6 +69,34 @@ TEST(GripperModelTest, CompilesWithEveryElementFromTheDefinition) {
   EXPECT_DOUBLE_EQ(m.geom_size[3 * ids.table_geom], 0.5 * def.table_size.x());
 }
 
+TEST(GripperModelTest, PadContactsTakeThePadsParameters) {
+  // A pad against a geom with MuJoCo's default solref (0.02 s): the contact must use the
+  // pad's 0.004 s (priority), not the average of the two.
+  GripperDef def;
+  def.park_position = Eigen::Vector3d(0.0, 0.0, 0.5);
+  const std::string block =
+      "<geom name=\"block\" type=\"box\" size=\"0.03 0.02 0.05\" pos=\"0 0 0.53\" "
+      "friction=\"0.3 0.001 0.0001\"/>\n";
+  testing::LoadedScene scene = LoadScene(SceneXml(block, def));
+  const mjModel& m = *scene.model;
+  mjData* d = scene.data.get();
+  const GripperIds ids = FindGripperIds(m);
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(m.geom_priority[ids.finger_geom[i]], 1);
+  Close(m, d, ids, 1.0);
+  int pad_contacts = 0;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    const bool pad = c.geom1 == ids.finger_geom[0] || c.geom1 == ids.finger_geom[1] ||
+                     c.geom2 == ids.finger_geom[0] || c.geom2 == ids.finger_geom[1];
+    if (!pad) continue;
+    ++pad_contacts;
+    EXPECT_DOUBLE_EQ(c.solref[0], def.pad.solref_timeconst);
+    EXPECT_DOUBLE_EQ(c.friction[0], def.pad_friction);
+    EXPECT_DOUBLE_EQ(c.solimp[0], def.pad.solimp_dmin);
+  }
+  EXPECT_GT(pad_contacts, 0);
+}
+
 TEST(GripperModelTest, FingerFacesAreAtTheSlideValues) {
   GripperDef def;
   testing::LoadedScene scene = LoadScene(SceneXml("", def));
@@ -103,7 +132,7 @@ TEST(GripperModelTest, ClosedFingersPressAtTheGripForce) {
   EXPECT_EQ(testing::WarningCount(*d), 0);
   for (int i = 0; i < 2; ++i) {
     EXPECT_NEAR(d->actuator_force[ids.actuator[i]], -def.grip_force, 1e-9);
-    EXPECT_NEAR(ContactForce(m, d, ids.finger_geom[i], block_geom), def.grip_force,
+    EXPECT_NEAR(ContactForce(m, d, ids.finger_body[i], block_geom), def.grip_force,
                 0.05 * def.grip_force);
   }
   const double opening = d->qpos[ids.finger_qpos[0]] + d->qpos[ids.finger_qpos[1]];
