@@ -50,11 +50,13 @@ stage "ASan + UBSan build and tests"
 
 if [ "${BINPICK_CI_SKIP_FUZZ:-0}" != 1 ]; then
   # Only the fuzz targets and the two libraries they link (binpick_core, binpick_sim) are
-  # built; tests stay configured so that the fuzz.* ctest entries exist.
+  # built, at -O1 with line tables only (file:line in reports, a fraction of the compile
+  # time of -O2 -g); tests stay configured so that the fuzz.* ctest entries exist.
   fuzz_build="$root/build-fuzz-ci"
   cmake -S "$root" -B "$fuzz_build" -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
     -DBINPICK_FUZZ=ON -DBINPICK_BUILD_TESTS=ON -DBINPICK_BUILD_BENCH=OFF \
-    -DBINPICK_FUZZ_SECONDS="${BINPICK_FUZZ_SECONDS:-15}" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+    -DBINPICK_FUZZ_SECONDS="${BINPICK_FUZZ_SECONDS:-15}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" >/dev/null
   fuzz_targets=()
   for f in "$root"/fuzz/*_fuzz.cc; do fuzz_targets+=("$(basename "$f" .cc)"); done
   cmake --build "$fuzz_build" -j "$jobs" --target "${fuzz_targets[@]}"
