@@ -9,14 +9,17 @@
 // After the Google Benchmark runs, a summary prints, per shape and n, the median process
 // CPU time of FindGrasps, time / (n log2 n) and that ratio normalised by the mean over the
 // sizes, the spread against the +-30% target, the time at 1,000 vertices against the 1 ms
-// target, and the speed-up over all pairs (all pairs up to 1e3 vertices only: 1e4 takes
-// minutes).
+// target, the spreads of time / n and grasps / n (is the work, or the output, linear?) and
+// the speed-up over all pairs (all pairs up to 1e3 vertices only: 1e4 takes minutes). The
+// machine's load average is printed with it. The outlines are tests/support/
+// jagged_outlines.h's, shared with tests/core/grasp_test.cc.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <string>
 #include <vector>
@@ -107,9 +110,14 @@ double CpuMedian(int runs, F&& f) {
 
 void Summary() {
   constexpr int kSizes[] = {100, 1000, 10000, 100000};
-  std::printf("\nplanner summary (median process CPU time of FindGrasps, one thread)\n");
-  std::printf("%-5s %8s %8s %12s %14s %11s %12s %9s\n", "shape", "n", "grasps", "FindGrasps",
-              "per n log2 n", "normalised", "all pairs", "speed-up");
+  double load[3] = {0.0, 0.0, 0.0};
+  if (getloadavg(load, 3) < 0) load[0] = load[1] = load[2] = -1.0;
+  std::printf(
+      "\nplanner summary (median process CPU time of FindGrasps, one thread; load average "
+      "%.2f %.2f %.2f)\n",
+      load[0], load[1], load[2]);
+  std::printf("%-5s %8s %8s %12s %14s %11s %11s %12s %9s\n", "shape", "n", "grasps", "FindGrasps",
+              "per n log2 n", "normalised", "per vertex", "all pairs", "speed-up");
   for (const bool gear : {false, true}) {
     std::vector<double> ratios, times, counts, sizes, slows;
     for (const int n : kSizes) {
@@ -133,9 +141,9 @@ void Summary() {
         std::snprintf(slow_text, sizeof slow_text, "%.3f ms", slows[i] * 1e3);
         std::snprintf(speed_text, sizeof speed_text, "%.1fx", slows[i] / times[i]);
       }
-      std::printf("%-5s %8.0f %8.0f %9.3f ms %11.2f ns %11.3f %12s %9s\n", gear ? "gear" : "star",
-                  sizes[i], counts[i], times[i] * 1e3, ratios[i] * 1e9, ratios[i] / mean, slow_text,
-                  speed_text);
+      std::printf("%-5s %8.0f %8.0f %9.3f ms %11.2f ns %11.3f %8.0f ns %12s %9s\n",
+                  gear ? "gear" : "star", sizes[i], counts[i], times[i] * 1e3, ratios[i] * 1e9,
+                  ratios[i] / mean, times[i] / sizes[i] * 1e9, slow_text, speed_text);
     }
     const double lo = *std::min_element(ratios.begin(), ratios.end());
     const double hi = *std::max_element(ratios.begin(), ratios.end());
@@ -145,6 +153,24 @@ void Summary() {
         "(target +-30%%: %s)\n",
         gear ? "gear" : "star", lo * 1e9, hi * 1e9, half_spread,
         half_spread <= 30.0 ? "met" : "MISSED");
+    // The same spread for time / n and grasps / n: a planner whose work per vertex is flat
+    // is linear on these outlines, and time / (n log2 n) then falls by log2(1e5) / log2(1e2)
+    // = 2.5 over the range (+-43%) however fast it is.
+    std::vector<double> per_vertex, grasps_per_vertex;
+    for (size_t i = 0; i < times.size(); ++i) {
+      per_vertex.push_back(times[i] / sizes[i]);
+      grasps_per_vertex.push_back(counts[i] / sizes[i]);
+    }
+    const auto spread = [](const std::vector<double>& v) {
+      const double a = *std::min_element(v.begin(), v.end());
+      const double b = *std::max_element(v.begin(), v.end());
+      return 100.0 * (b - a) / (b + a);
+    };
+    std::printf("%-5s time/n: +-%.0f%% about the middle; grasps/n from %.3f to %.3f (+-%.0f%%)\n",
+                gear ? "gear" : "star", spread(per_vertex),
+                *std::min_element(grasps_per_vertex.begin(), grasps_per_vertex.end()),
+                *std::max_element(grasps_per_vertex.begin(), grasps_per_vertex.end()),
+                spread(grasps_per_vertex));
     std::printf("%-5s 1,000 vertices: %.3f ms (target < 1 ms: %s)\n", gear ? "gear" : "star",
                 times[1] * 1e3, times[1] < 1e-3 ? "met" : "MISSED");
   }

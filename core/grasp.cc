@@ -877,11 +877,36 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
   }
 
   // 1. Bucket the primitives by space: each in the cells of its contact region grown by
-  //    half the reach, so two primitives of one grasp share at least one cell. A pair is
-  //    handled only in the first cell its two cell ranges share (no duplicates to sort out).
+  //    half the reach, so two primitives of one grasp share at least one cell (for any cell
+  //    size). A pair is handled only in the first cell its two cell ranges share (no
+  //    duplicates to sort out). Cells of side `reach`, counted from the lower corner of all
+  //    regions (the cell coordinates stay below 2^31 whatever the coordinates), and doubled
+  //    while the primitives would fill more than 16 cells each on average: a very long edge
+  //    or a tiny grasper cannot make the bucketing outgrow the input.
   const double reach = GraspReach(grasper) * (1.0 + 1e-9) + ctx.eps;
-  const double cell = reach;
-  const auto coord = [cell](double v) { return static_cast<int64_t>(std::floor(v / cell)); };
+  Box2 all{Vec2::Zero(), Vec2::Zero()};
+  for (int k = 0; k < n; ++k) {
+    all.lo = k == 0 ? regions[k].lo : all.lo.cwiseMin(regions[k].lo);
+    all.hi = k == 0 ? regions[k].hi : all.hi.cwiseMax(regions[k].hi);
+  }
+  const Vec2 origin = all.lo - Vec2::Constant(reach);
+  const double extent = (all.hi - all.lo).maxCoeff() + 2.0 * reach;
+  double cell = std::max(reach, extent * 0x1.0p-30);
+  const auto coord = [&cell](double v) { return static_cast<int64_t>(std::floor(v / cell)); };
+  const auto range_of = [&](const Box2& r) {
+    return CellRange{
+        coord(r.lo.x() - origin.x() - 0.5 * reach), coord(r.hi.x() - origin.x() + 0.5 * reach),
+        coord(r.lo.y() - origin.y() - 0.5 * reach), coord(r.hi.y() - origin.y() + 0.5 * reach)};
+  };
+  for (;;) {
+    double total = 0.0;  // cells over all primitives
+    for (int k = 0; k < n; ++k) {
+      const CellRange g = range_of(regions[k]);
+      total += static_cast<double>(g.x1 - g.x0 + 1) * static_cast<double>(g.y1 - g.y0 + 1);
+    }
+    if (total <= 16.0 * n + 1024.0 || cell >= extent) break;
+    cell *= 2.0;
+  }
   std::vector<CellRange>& ranges = scratch.ranges;
   ranges.resize(static_cast<size_t>(n));
   CellTable& table = scratch.table;
@@ -897,10 +922,8 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
   prim_cells.clear();
   prim_cells_start.assign(static_cast<size_t>(n) + 1, 0);
   for (int k = 0; k < n; ++k) {
-    const Box2& r = regions[k];
     CellRange& g = ranges[k];
-    g = {coord(r.lo.x() - 0.5 * reach), coord(r.hi.x() + 0.5 * reach),
-         coord(r.lo.y() - 0.5 * reach), coord(r.hi.y() + 0.5 * reach)};
+    g = range_of(regions[k]);
     for (int64_t ix = g.x0; ix <= g.x1; ++ix) {
       for (int64_t iy = g.y0; iy <= g.y1; ++iy) {
         const int c = table.Insert(CellTable::Key(ix, iy));

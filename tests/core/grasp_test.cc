@@ -409,6 +409,28 @@ TEST(GraspTest, SortedPairingEqualsAllPairsOnLargeJaggedOutlines) {
   EXPECT_GT(butterflies, 20);
 }
 
+TEST(GraspTest, BucketingStaysBoundedForFarVerticesAndTinyGraspers) {
+  // A 1222 km edge (a fuzzer finding: cells of the grasp reach would be ~1e7 for this one
+  // primitive), coordinates near 1e17 m (cell coordinates must not overflow), and a
+  // 1e-7 m grasper on a 10 cm rectangle: each returns promptly, with the grasps of the
+  // all-pairs reference.
+  const std::vector<Silhouette> shapes = {
+      Polygon({{5, 0}, {1222222.0, 1}, {0.1, 0.05}, {0, 0.05}}),
+      Polygon({{-1e17, -1e17}, {1e17, -1e17}, {1e17, 1e17}, {-1e17, 1e17}}),
+      Polygon({{0, 0}, {0.1, 0}, {0.1, 0.05}, {0, 0.05}})};
+  Grasper tiny = Default(1e-7);
+  tiny.finger_thickness = 1e-7;
+  tiny.max_opening = 0.06;
+  for (const Grasper& g : {Default(), tiny}) {
+    for (const auto& s : shapes) {
+      const auto fast = FindGrasps(s, g);
+      EXPECT_TRUE(SameGrasps(fast, FindGraspsAllPairs(s, g))) << Describe(fast);
+    }
+  }
+  // The rectangle: one trapezoid, across its 5 cm width (its 10 cm length exceeds the opening).
+  EXPECT_EQ(Count(FindGrasps(shapes[2], tiny), GraspType::kTrapezoid), 1);
+}
+
 TEST(GraspTest, FrictionWidensTheOrientationToleranceByTheCone) {
   // Rectangle: with mu the trapezoids' theta range becomes [theta - atan mu, theta + atan mu]
   // (parallel edges), mu = 0 gives exactly the frictionless result.
