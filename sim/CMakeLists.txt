@@ -15,3 +15,7 @@ target_link_libraries(binpick_sim PUBLIC binpick_core nlohmann_json::nlohmann_js
 # Last-resort location of models/ and scenarios/ (see FindDataDir in sim/workpiece.h).
 target_compile_definitions(binpick_sim PRIVATE BINPICK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 binpick_set_warnings(binpick_sim)
+# Off-screen rendering (sim/gl_context.cc, sim/renderer.cc): OSMesa, found like MuJoCo.
+# libEGL must not be linked into the same program: MuJoCo's GL loader would pick it.
+find_library(OSMESA_LIBRARY OSMesa REQUIRED)
+target_link_libraries(binpick_sim PRIVATE ${OSMESA_LIBRARY})
