@@ -82,26 +82,32 @@ void ApplyDepthNoise(const DepthNoiseDef& noise, std::uint64_t seed, core::Depth
     for (int u = 0; u < w; ++u) {
       const double z = ideal.At(u, v);
       if (z <= 0.0) continue;
-      bool edge = false;
-      const int du[4] = {1, -1, 0, 0}, dv[4] = {0, 0, 1, -1};
-      for (int k = 0; k < 4; ++k) {
-        const int a = u + du[k], b = v + dv[k];
-        if (!ideal.Inside(a, b)) continue;
-        const double zn = ideal.At(a, b);
-        if (zn <= 0.0 || std::abs(zn - z) > noise.edge_threshold) edge = true;
-      }
-      // Tangents from the neighbours on the same surface (one-sided where needed).
+      // Per image axis: the steps to both neighbours. Steps beyond edge_threshold are a
+      // depth edge, unless both go the same way and are alike (within 3x): a steep
+      // surface, whose tangent is the central difference.
       const Eigen::Vector3d p = ideal.PointC(u, v, z);
+      bool edge = false;
       const auto tangent = [&](int da, int db) -> Eigen::Vector3d {
-        Eigen::Vector3d t = Eigen::Vector3d::Zero();
-        for (const int s : {1, -1}) {
-          const int a = u + s * da, b = v + s * db;
-          if (!ideal.Inside(a, b)) continue;
-          const double zn = ideal.At(a, b);
-          if (zn <= 0.0 || std::abs(zn - z) > noise.edge_threshold) continue;
-          t += s * (ideal.PointC(a, b, zn) - p);
+        const int a0 = u - da, b0 = v - db, a1 = u + da, b1 = v + db;
+        const bool has0 = ideal.Inside(a0, b0), has1 = ideal.Inside(a1, b1);
+        const double z0 = has0 ? ideal.At(a0, b0) : 0.0, z1 = has1 ? ideal.At(a1, b1) : 0.0;
+        if ((has0 && z0 <= 0.0) || (has1 && z1 <= 0.0)) edge = true;  // next to a hole
+        const bool ok0 = has0 && z0 > 0.0, ok1 = has1 && z1 > 0.0;
+        const double s0 = z - z0, s1 = z1 - z;
+        const double t = noise.edge_threshold;
+        if (ok0 && ok1 && (std::abs(s0) > t || std::abs(s1) > t)) {
+          const double lo = std::min(std::abs(s0), std::abs(s1)),
+                       hi = std::max(std::abs(s0), std::abs(s1));
+          if (s0 * s1 > 0.0 && hi <= 3.0 * lo)
+            return ideal.PointC(a1, b1, z1) - ideal.PointC(a0, b0, z0);
+          edge = true;
+        } else if ((ok0 && std::abs(s0) > t) || (ok1 && std::abs(s1) > t)) {
+          edge = true;
         }
-        return t;
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        if (ok0 && std::abs(s0) <= t) sum += p - ideal.PointC(a0, b0, z0);
+        if (ok1 && std::abs(s1) <= t) sum += ideal.PointC(a1, b1, z1) - p;
+        return sum;
       };
       const Eigen::Vector3d tu = tangent(1, 0), tv = tangent(0, 1);
       const Eigen::Vector3d n = tu.cross(tv);

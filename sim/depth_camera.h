@@ -26,6 +26,10 @@
 
 namespace binpick::sim {
 
+/// Stream of a trial's depth frame of its settled pile: TrialStreamSeed(seed, index,
+/// kDepthCameraStream) (sim/silhouette_trial.h); `binpick capture` uses it.
+inline constexpr std::uint64_t kDepthCameraStream = 3;
+
 /// One captured frame and what it cost.
 struct DepthFrame {
   core::DepthImage image;     ///< with noise (what the camera returns).

@@ -294,14 +294,14 @@ PlannerDef ParsePlanner(const json& j, const std::string& file) {
 
 DepthCameraDef ParseDepthCamera(const json& j, const std::string& file, const BinDef& bin) {
   DepthCameraDef c;
-  c.position = {0.0, 0.0, bin.height + 0.85};
+  c.position = {0.0, 0.0, bin.height + 1.25};
   Section s(j, file, "depth_camera",
             {"width", "height", "fx", "fy", "cx", "cy", "position", "look_at", "right",
              "min_range", "max_range", "frame_time", "noise"});
   s.Integer("width", &c.width, 1, 8192);
   s.Integer("height", &c.height, 1, 8192);
-  // Intrinsics that are not given follow the resolution (525 pixels at 640 wide).
-  c.fx = 525.0 * c.width / 640.0;
+  // Intrinsics that are not given follow the resolution (1000 pixels at 640 wide).
+  c.fx = 1000.0 * c.width / 640.0;
   s.Number("fx", &c.fx, 0.0, 1e6, true);
   c.fy = c.fx;
   s.Number("fy", &c.fy, 0.0, 1e6, true);

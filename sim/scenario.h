@@ -125,18 +125,19 @@ struct DepthNoiseDef {
 };
 
 /// `depth_camera`: a dense depth camera over the bin (sim/depth_camera.h), OpenCV
-/// pinhole model (core/depth_image.h). Defaults: 640 x 480 pixels, fx = fy = 525 pixels
-/// (a 63 x 49 degree field), looking straight down from 0.85 m above the rim, image
-/// columns along +x (rows along -y).
+/// pinhole model (core/depth_image.h). Defaults: 640 x 480 pixels, fx = fy = 1000 pixels
+/// (a 35.5 x 27 degree field, like an industrial structured-light camera), looking
+/// straight down from 1.25 m above the rim (the paper's bin: 2 m above the floor, which
+/// fills 375 x 375 pixels at 2 mm a pixel), image columns along +x (rows along -y).
 struct DepthCameraDef {
   int width = 640;
   int height = 480;
-  double fx = 525.0;  ///< pixels; default 525 * width / 640.
-  double fy = 525.0;  ///< pixels; default fx.
+  double fx = 1000.0;  ///< pixels; default 1000 * width / 640.
+  double fy = 1000.0;  ///< pixels; default fx.
   double cx = 319.5;  ///< principal point, pixels; default (width - 1) / 2.
   double cy = 239.5;  ///< default (height - 1) / 2.
-  std::array<double, 3> position = {0.0, 0.0, 1.6};  ///< optical centre, world; default
-                                                     ///< (0, 0, bin.height + 0.85).
+  std::array<double, 3> position = {0.0, 0.0, 2.0};  ///< optical centre, world; default
+                                                     ///< (0, 0, bin.height + 1.25).
   std::array<double, 3> look_at = {0.0, 0.0, 0.0};  ///< a point on the optical axis.
   /// World direction of the image's +u (columns); projected orthogonal to the optical
   /// axis. Must not be parallel to it.

@@ -25,6 +25,8 @@ const char* kScene = R"(
 
 DepthCameraDef NoiseFree() {
   DepthCameraDef def;
+  def.fx = def.fy = 525.0;
+  def.position = {0.0, 0.0, 1.6};
   def.noise.gamma_shape = 0.0;
   def.noise.gaussian_sigma = 0.0;
   def.noise.correlated_sigma = 0.0;
@@ -34,7 +36,8 @@ DepthCameraDef NoiseFree() {
 }
 
 TEST(DepthCameraTest, DefaultPoseLooksStraightDown) {
-  const Eigen::Isometry3d X_WC = DepthCameraPose(DepthCameraDef());
+  const Eigen::Isometry3d X_WC =
+      DepthCameraPose(ParseScenario(nlohmann::json::object(), "s.json").depth_camera);
   EXPECT_TRUE(X_WC.linear().col(2).isApprox(Eigen::Vector3d(0, 0, -1)));
   EXPECT_TRUE(X_WC.linear().col(0).isApprox(Eigen::Vector3d(1, 0, 0)));
   EXPECT_TRUE(X_WC.linear().col(1).isApprox(Eigen::Vector3d(0, -1, 0)));
@@ -154,13 +157,14 @@ TEST(DepthCameraTest, ScenarioSectionDefaultsAndErrors) {
   const Scenario d = ParseScenario(json::object(), "s.json");
   EXPECT_EQ(d.depth_camera.width, 640);
   EXPECT_EQ(d.depth_camera.height, 480);
-  EXPECT_DOUBLE_EQ(d.depth_camera.position[2], 0.75 + 0.85);
+  EXPECT_DOUBLE_EQ(d.depth_camera.position[2], 0.75 + 1.25);
+  EXPECT_DOUBLE_EQ(d.depth_camera.fx, 1000.0);
   const Scenario small = ParseScenario(
       json::parse(R"({"depth_camera": {"width": 320, "height": 240}, "bin": {"height": 0.3}})"),
       "s.json");
-  EXPECT_DOUBLE_EQ(small.depth_camera.fx, 262.5);
+  EXPECT_DOUBLE_EQ(small.depth_camera.fx, 500.0);
   EXPECT_DOUBLE_EQ(small.depth_camera.cx, 159.5);
-  EXPECT_DOUBLE_EQ(small.depth_camera.position[2], 1.15);
+  EXPECT_DOUBLE_EQ(small.depth_camera.position[2], 1.55);
   EXPECT_EQ(ScenarioToJson(ParseScenario(ScenarioToJson(small), "again.json")),
             ScenarioToJson(small));
   const auto error = [](const std::string& text) {
@@ -176,7 +180,7 @@ TEST(DepthCameraTest, ScenarioSectionDefaultsAndErrors) {
             std::string::npos);
   EXPECT_NE(error(R"({"depth_camera": {"right": [0, 0, 1]}})").find("depth_camera.right"),
             std::string::npos);
-  EXPECT_NE(error(R"({"depth_camera": {"look_at": [0, 0, 1.6]}})").find("depth_camera.look_at"),
+  EXPECT_NE(error(R"({"depth_camera": {"look_at": [0, 0, 2.0]}})").find("depth_camera.look_at"),
             std::string::npos);
   EXPECT_NE(error(R"({"depth_camera": {"min_range": 5, "max_range": 4}})").find("max_range"),
             std::string::npos);
