@@ -5,7 +5,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev nlohmann-json3-dev libcli11-dev libfmt-dev libboost-dev
   libmujoco-dev libmujoco-samples libosmesa6-dev libassimp-dev
-  libstb-dev libtbb-dev
+  libstb-dev libtbb-dev libpng-dev python3
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
 )

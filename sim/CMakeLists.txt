@@ -5,13 +5,14 @@ find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
 find_library(MUJOCO_LIBRARY mujoco REQUIRED)
 find_package(assimp REQUIRED)
 find_package(Boost REQUIRED)  # header-only Boost.Geometry for top-view outlines
+find_package(PNG REQUIRED)  # 16-bit depth images (sim/capture_io.cc)
 file(GLOB sim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(binpick_sim STATIC ${sim_sources})
 add_library(binpick::sim ALIAS binpick_sim)
 target_include_directories(binpick_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(binpick_sim SYSTEM PUBLIC ${MUJOCO_INCLUDE_DIR})
 target_link_libraries(binpick_sim PUBLIC binpick_core nlohmann_json::nlohmann_json ${MUJOCO_LIBRARY}
-                      PRIVATE assimp::assimp Boost::headers)
+                      PRIVATE assimp::assimp Boost::headers PNG::PNG)
 # Last-resort location of models/ and scenarios/ (see FindDataDir in sim/workpiece.h).
 target_compile_definitions(binpick_sim PRIVATE BINPICK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 binpick_set_warnings(binpick_sim)
