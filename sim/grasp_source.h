@@ -40,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "core/dense_antipodal.h"
 #include "core/depth_image.h"
 #include "sim/gripper_def.h"
 #include "sim/pick_execution.h"
@@ -82,10 +83,17 @@ class GraspSource {
   /// The name it was made from ("dense-antipodal", "exec:...").
   virtual const std::string& name() const = 0;
   /// Senses `state` (of scene.model(), after mj_forward; the gripper is not seen) and
-  /// plans. Every random stream derives from `seed`. Never throws for a planner failure
-  /// (that is SourcePlan::error).
+  /// plans. The depth frame's noise comes from `seed` itself (so TrialStreamSeed(S, I,
+  /// kDepthCameraStream) gives the frame `binpick capture --seed S --index I` writes),
+  /// the sampler's choices from a stream derived from it. Never throws for a planner
+  /// failure (that is SourcePlan::error).
   virtual SourcePlan Plan(const Scene& scene, const mjData& state, std::uint64_t seed) = 0;
 };
+
+/// The dense-antipodal sampler's parameters for a scenario: its gripper (sizes, opening,
+/// insertion depth, palm), friction min(0.5, pad_friction) (Dex-Net's 0.5), grasp centres
+/// inside the bin's inner walls; the rest core::DenseAntipodalParams' defaults.
+core::DenseAntipodalParams DenseAntipodalParamsFor(const Scenario& scenario);
 
 /// True for "dense-antipodal" and "exec:" followed by a command.
 bool IsGraspSourceName(const std::string& name);
@@ -109,9 +117,12 @@ double PartTopFromDepth(const core::DepthImage& depth, const PlannedGrasp& grasp
 std::optional<PickRequest> ToPickRequest(const PlannedGrasp& grasp, const GripperDef& gripper,
                                          double part_top_z, std::string* why_not = nullptr);
 
-/// The scene part a top-down grasp at position_W aims at: the first part geom a vertical
-/// ray down through its xy meets, from high above the bin; -1 if none (index into
-/// scene.parts()). Ground truth, for the trial's intended part.
-int TargetPartAt(const Scene& scene, const mjData& state, const Eigen::Vector3d& position_W);
+/// The scene part a top-down grasp aims at (ground truth, for the trial's intended part):
+/// vertical rays from high above the bin through 11 points of the closing line between
+/// the two contacts (centre +- opening / 2); the part most of them meet first (ties: the
+/// higher hit), or -1 if they meet none (index into scene.parts()). Rays at the contacts
+/// as well as the centre, so that a ring grasped from outside (a nut) is found although
+/// its centre is a hole.
+int TargetPartAt(const Scene& scene, const mjData& state, const PlannedGrasp& grasp);
 
 }  // namespace binpick::sim
