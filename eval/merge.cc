@@ -28,20 +28,7 @@ Input ReadInput(const std::string& dir) {
   std::error_code ec;
   core::ThrowUnless(fs::exists(run_path, ec), "merge: '" + dir + "' holds no run.json");
   input.info = ParseRunInfo(ReadFileOrThrow(run_path), run_path);
-  const std::string text = ReadFileOrThrow(trials_path);
-  core::ThrowUnless(text.empty() || text.back() == '\n',
-                    "merge: '" + trials_path +
-                        "' ends with a cut-off line; finish that shard with --resume first");
-  size_t start = 0;
-  std::int64_t line_number = 0;
-  while (start < text.size()) {
-    const size_t end = text.find('\n', start);
-    ++line_number;
-    const std::string line = text.substr(start, end - start);
-    start = end + 1;
-    if (line.empty()) continue;
-    input.records.push_back(ParseTrialRecordLine(line, trials_path, line_number));
-  }
+  input.records = ParseTrialRecords(ReadFileOrThrow(trials_path), trials_path);
   const std::string summary_path = dir + "/summary.json";
   if (fs::exists(summary_path, ec)) {
     const nlohmann::json summary =

@@ -4,7 +4,9 @@
 #include <boost/math/distributions/beta.hpp>
 #include <boost/math/distributions/binomial.hpp>
 #include <boost/math/distributions/normal.hpp>
+#include <boost/math/statistics/bivariate_statistics.hpp>
 #include <cmath>
+#include <numeric>
 #include <string>
 
 #include "core/errors.h"
@@ -139,6 +141,42 @@ std::optional<double> Quantile(std::vector<double> values, double q) {
   if (below + 1 >= values.size()) return values.back();
   const double fraction = h - static_cast<double>(below);
   return values[below] + fraction * (values[below + 1] - values[below]);
+}
+
+namespace {
+
+// Ranks 1..n, ties given the average of the ranks they span.
+std::vector<double> AverageRanks(const std::vector<double>& v) {
+  std::vector<size_t> order(v.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&v](size_t a, size_t b) { return v[a] < v[b]; });
+  std::vector<double> ranks(v.size());
+  for (size_t i = 0; i < order.size();) {
+    size_t j = i;
+    while (j + 1 < order.size() && v[order[j + 1]] == v[order[i]]) ++j;
+    const double rank = 0.5 * static_cast<double>(i + j) + 1.0;
+    for (size_t k = i; k <= j; ++k) ranks[order[k]] = rank;
+    i = j + 1;
+  }
+  return ranks;
+}
+
+}  // namespace
+
+std::optional<double> SpearmanRho(const std::vector<double>& x, const std::vector<double>& y) {
+  core::ThrowUnless(x.size() == y.size(), "rank correlation of samples of different sizes (" +
+                                              std::to_string(x.size()) + " and " +
+                                              std::to_string(y.size()) + ")");
+  for (size_t i = 0; i < x.size(); ++i) {
+    core::ThrowUnless(std::isfinite(x[i]) && std::isfinite(y[i]),
+                      "rank correlation of a sample with a non-finite value");
+  }
+  if (x.size() < 2) return std::nullopt;
+  const auto constant = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [&v](double e) { return e == v.front(); });
+  };
+  if (constant(x) || constant(y)) return std::nullopt;
+  return boost::math::statistics::correlation_coefficient(AverageRanks(x), AverageRanks(y));
 }
 
 }  // namespace binpick::eval

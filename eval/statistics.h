@@ -79,4 +79,10 @@ PairedDifference NewcombePairedDifference(const PairedCounts& counts, double con
 /// Returns nullopt for an empty sample. Throws core::InputError unless 0 <= q <= 1.
 std::optional<double> Quantile(std::vector<double> values, double q);
 
+/// Spearman's rank correlation rho of paired samples: Pearson's correlation of the ranks,
+/// ties given their average rank (so a 0/1 variable such as success works). nullopt when
+/// there are fewer than two pairs or either sample is constant (rho is undefined).
+/// Throws core::InputError when the sizes differ or a value is not finite.
+std::optional<double> SpearmanRho(const std::vector<double>& x, const std::vector<double>& y);
+
 }  // namespace binpick::eval

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "core/errors.h"
+#include "sim/pick_outcome.h"
 
 namespace binpick::eval {
 namespace {
@@ -75,10 +76,12 @@ void StripInPlace(nlohmann::json& j) {
 }  // namespace
 
 const std::vector<std::string>& KnownOutcomes() {
-  static const std::vector<std::string> outcomes = {
-      "success",     "no_workpiece",    "no_grasp",          "approach_collision",
-      "missed",      "dropped_lift",    "dropped_transport", "wrong_part",
-      "double_pick", "physics_failure", kErrorOutcome};
+  static const std::vector<std::string> outcomes = [] {
+    std::vector<std::string> names;
+    for (sim::PickOutcome o : sim::kAllPickOutcomes) names.emplace_back(sim::PickOutcomeName(o));
+    names.emplace_back(kErrorOutcome);
+    return names;
+  }();
   return outcomes;
 }
 
@@ -104,6 +107,22 @@ std::string TrialRecordToJsonLine(const TrialRecord& r) {
   j["error"] = r.error.empty() ? OrderedJson(nullptr) : OrderedJson(r.error);
   if (!r.details.is_null()) j["details"] = OrderedJson::parse(r.details.dump());
   return j.dump();
+}
+
+std::vector<TrialRecord> ParseTrialRecords(const std::string& text, const std::string& file) {
+  core::ThrowUnless(text.empty() || text.back() == '\n',
+                    "'" + file + "' ends with a cut-off line; finish that run with --resume first");
+  std::vector<TrialRecord> records;
+  size_t start = 0;
+  std::int64_t line_number = 0;
+  while (start < text.size()) {
+    const size_t end = text.find('\n', start);
+    ++line_number;
+    const std::string line = text.substr(start, end - start);
+    start = end + 1;
+    if (!line.empty()) records.push_back(ParseTrialRecordLine(line, file, line_number));
+  }
+  return records;
 }
 
 TrialRecord ParseTrialRecordLine(const std::string& line, const std::string& file,

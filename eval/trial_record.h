@@ -63,6 +63,11 @@ std::string TrialRecordToJsonLine(const TrialRecord& record);
 TrialRecord ParseTrialRecordLine(const std::string& line, const std::string& file,
                                  std::int64_t line_number);
 
+/// Parses every line of a trials.jsonl text (empty lines skipped) with
+/// ParseTrialRecordLine; `file` names it in errors. The text must end with a newline
+/// (a cut-off last line is core::InputError: finish the run with --resume first).
+std::vector<TrialRecord> ParseTrialRecords(const std::string& text, const std::string& file);
+
 /// Keys holding wall-clock (computer-dependent) values, in records and in summaries:
 /// "wall_time_s", "planning_time_s", "wall_time_per_trial_s", "planning_time_per_trial_s"
 /// and "timing".

@@ -20,6 +20,9 @@
 //   double_pick         the intended part and at least one other ended on the table.
 //   physics_failure     the simulation became unstable (NaN, huge velocities or
 //                       accelerations, any MuJoCo warning). Never a success, never a crash.
+// Decided by an external or built-in planner before execution:
+//   planner_error       the planner timed out, crashed or replied with something that is
+//                       not a valid grasp list (the detail says which).
 #pragma once
 
 #include <array>
@@ -39,17 +42,18 @@ enum class PickOutcome {
   kWrongPart,
   kDoublePick,
   kPhysicsFailure,
+  kPlannerError,
 };
 
 /// Every outcome, in the order above (for tallies and reports).
-inline constexpr std::array<PickOutcome, 10> kAllPickOutcomes = {
+inline constexpr std::array<PickOutcome, 11> kAllPickOutcomes = {
     PickOutcome::kSuccess,           PickOutcome::kNoWorkpiece, PickOutcome::kNoGrasp,
     PickOutcome::kApproachCollision, PickOutcome::kMissed,      PickOutcome::kDroppedLift,
     PickOutcome::kDroppedTransport,  PickOutcome::kWrongPart,   PickOutcome::kDoublePick,
-    PickOutcome::kPhysicsFailure};
+    PickOutcome::kPhysicsFailure,    PickOutcome::kPlannerError};
 
 /// "success", "no_workpiece", "no_grasp", "approach_collision", "missed", "dropped_lift",
-/// "dropped_transport", "wrong_part", "double_pick", "physics_failure".
+/// "dropped_transport", "wrong_part", "double_pick", "physics_failure", "planner_error".
 inline const char* PickOutcomeName(PickOutcome outcome) {
   switch (outcome) {
     case PickOutcome::kSuccess:
@@ -72,6 +76,8 @@ inline const char* PickOutcomeName(PickOutcome outcome) {
       return "double_pick";
     case PickOutcome::kPhysicsFailure:
       return "physics_failure";
+    case PickOutcome::kPlannerError:
+      return "planner_error";
   }
   return "unknown";
 }

@@ -34,9 +34,15 @@ std::uint64_t Mix(std::uint64_t z) {
 // Trial streams: TrialStreamSeed and the stream numbers of sim/silhouette_trial.h.
 // Streams of the k-th part tried in a pick: the ones above + k * kPartStride.
 constexpr std::uint64_t kPartStride = 1000;
+// --evaluate-all: candidate g's landing checks read this stream + g (one per grasp, so a
+// candidate's outcome does not depend on which criteria chose it).
+constexpr std::uint64_t kCandidateCheckStream = std::uint64_t{1} << 32;
 // A part already tried is excluded from the next search within its break points' disc
 // grown by this much (so the next origin is not a point on its rim).
 constexpr double kExclusionMargin = 0.01;
+// Stream salts of the parts sensed again after a grasp released by the grip check.
+constexpr std::uint64_t kResenseSensorSalt = 0x5EC0AD5E11A5ULL;
+constexpr std::uint64_t kResenseSearchSalt = 0x5EC0AD5EA2C4ULL;
 
 // A grasp whose pads would overlap the part's side by less than this (something high
 // lies in a landing zone, or the part is thin and lies on something) is skipped: at least
@@ -146,29 +152,18 @@ PickTrial::PickTrial(const Scenario& scenario)
       ids_(FindGripperIds(scene_.model())),
       work_(scene_.MakeData()) {}
 
-// What the sensor and the planner found: shared by every criterion of a trial.
-struct PickTrial::Sensed {
-  core::BreakpointResult silhouette;
-  core::Silhouette normalized;
-  std::vector<core::Grasp> grasps;
-  std::string plan_error;  ///< why there are no grasps, if the silhouette was unusable.
-  double plan_time = 0.0;
-  std::int64_t points = 0;
-  double sensor_time = 0.0;
-  int target = -1;  ///< the part under the origin.
-};
-
-std::vector<core::SearchRegion::Disc> PickTrial::Exclusions(const std::vector<Sensed>& parts) {
+std::vector<core::SearchRegion::Disc> PickTrial::Exclusions(const std::vector<SensedPart>& parts) {
   std::vector<core::SearchRegion::Disc> discs;
-  for (const Sensed& p : parts) discs.push_back(core::DiscAround(p.silhouette, kExclusionMargin));
+  for (const SensedPart& p : parts)
+    discs.push_back(core::DiscAround(p.silhouette, kExclusionMargin));
   return discs;
 }
 
-PickTrial::Sensed PickTrial::Sense(const mjData& state, std::uint64_t sensor_seed,
-                                   std::uint64_t search_seed,
-                                   const std::vector<core::SearchRegion::Disc>& excluded) const {
+SensedPart PickTrial::Sense(const mjData& state, std::uint64_t sensor_seed,
+                            std::uint64_t search_seed,
+                            const std::vector<core::SearchRegion::Disc>& excluded) const {
   const Scenario& scenario = scene_.scenario();
-  Sensed out;
+  SensedPart out;
   LaserSensor sensor(scene_.model(), state, scenario.sensor, sensor_seed, GripperBodies(ids_));
   core::SearchRegion region = BinSearchRegion(scenario.bin);
   region.excluded = excluded;
@@ -191,18 +186,19 @@ PickTrial::Sensed PickTrial::Sense(const mjData& state, std::uint64_t sensor_see
   return out;
 }
 
-const PickTrial::Sensed& PickTrial::SensePart(
-    const mjData& state, const std::function<std::uint64_t(std::uint64_t)>& stream, int k,
-    std::vector<Sensed>* parts) const {
+const SensedPart& PickTrial::SensePart(const mjData& state,
+                                       const std::function<std::uint64_t(std::uint64_t)>& stream,
+                                       int k, std::vector<SensedPart>* parts) const {
   while (static_cast<int>(parts->size()) <= k) {
     const auto j = static_cast<std::uint64_t>(parts->size());
     parts->push_back(Sense(state, stream(kSilhouetteSensorStream + kPartStride * j),
                            stream(kBreakpointStream + kPartStride * j), Exclusions(*parts)));
+    if (observer_ != nullptr) observer_->OnPart(static_cast<int>(j), parts->back());
   }
   return (*parts)[static_cast<size_t>(k)];
 }
 
-void PickTrial::Record(const Sensed& sensed, PickTrialResult* r) const {
+void PickTrial::Record(const SensedPart& sensed, PickTrialResult* r) const {
   r->points += sensed.points;
   r->sensing_time_s += sensed.sensor_time;
   r->simulated_time_s += sensed.sensor_time;
@@ -233,27 +229,160 @@ void PickTrial::Record(const Sensed& sensed, PickTrialResult* r) const {
   }
 }
 
-bool PickTrial::PickOnParts(const std::function<const Sensed&(int)>& sensed_at,
+bool PickTrial::PickOnParts(const std::function<const SensedPart&(int)>& sensed_at,
                             const core::Criterion& criterion,
                             const std::function<std::uint64_t(int)>& check_seed,
                             const std::function<void()>& prepare, mjData* data,
                             PickTrialResult* r) {
+  // After a grasp released by the grip check, `data` is no longer the state the parts
+  // were sensed in: the next parts are sensed again from `data` (what a cell would do),
+  // excluding every part tried so far, and the state is not prepared again.
+  std::vector<SensedPart> resensed;
+  resensed.reserve(kMaxPartsTried);
+  std::vector<core::SearchRegion::Disc> tried;
+  bool released = false;
+  PickOutcome released_outcome = PickOutcome::kMissed;
+  std::string released_detail;
+  const auto finish = [&]() {
+    if (released) {
+      r->outcome = released_outcome;
+      r->detail = released_detail;
+    }
+    return released;
+  };
   for (int k = 0; k < kMaxPartsTried; ++k) {
-    const Sensed& sensed = sensed_at(k);
+    const SensedPart* part = nullptr;
+    if (!released) {
+      part = &sensed_at(k);
+    } else {
+      const std::uint64_t seed = check_seed(k);
+      resensed.push_back(
+          Sense(*data, Mix(seed ^ kResenseSensorSalt), Mix(seed ^ kResenseSearchSalt), tried));
+      part = &resensed.back();
+    }
+    const SensedPart& sensed = *part;
+    tried.push_back(core::DiscAround(sensed.silhouette, kExclusionMargin));
     Record(sensed, r);
-    if (sensed.silhouette.status == core::BreakpointStatus::kNoWorkpiece) return false;
+    if (sensed.silhouette.status == core::BreakpointStatus::kNoWorkpiece) return finish();
     if (sensed.grasps.empty()) continue;
-    prepare();
-    RankCheckExecute(sensed, criterion, check_seed(k), data, r);
-    if (r->execution) return true;
+    if (!released) prepare();
+    std::optional<PickResult> previous = std::move(r->execution);
+    r->execution.reset();
+    // Every part but the last one tried gets the grip check: a grasp released by it
+    // leaves parts to try.
+    RankCheckExecute(sensed, k, criterion, check_seed(k), data, r, k + 1 < kMaxPartsTried);
+    if (!r->execution) {
+      r->execution = std::move(previous);
+      continue;
+    }
+    if (!r->execution->grip_check_failed) return true;
+    released = true;
+    released_outcome = r->outcome;
+    released_detail = r->detail;
   }
-  return false;
+  return finish();
 }
 
-void PickTrial::RankCheckExecute(const Sensed& sensed, const core::Criterion& criterion,
-                                 std::uint64_t check_seed, mjData* data, PickTrialResult* r) {
+std::string PickTrial::RuledOutByGeometry(const core::Grasp& grasp) const {
   const Scenario& scenario = scene_.scenario();
   const GripperDef& gripper = scenario.gripper;
+  if (!PalmInsideBin(scenario, grasp)) return "wall";  // the hand would hit the bin wall.
+  if (std::min(grasp.aperture + 2.0 * gripper.approach_margin, gripper.max_opening) -
+          grasp.aperture <
+      2.0 * kMinSideClearance) {
+    return "wide";  // too close to the maximum opening to come down beside the part.
+  }
+  return "";
+}
+
+std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& sensed,
+                                                            const core::Grasp& grasp,
+                                                            LaserSensor* checks) const {
+  const GripperDef& gripper = scene_.scenario().gripper;
+  const auto height = [checks](const core::Vec2& xy, double* max_z) {
+    if (const auto p = checks->Measure(xy)) *max_z = std::max(*max_z, p->z());
+  };
+  // The part's heights: at the centre and just inside each contact (along it, where
+  // that is on the part). A tilted part is lower at one contact: the fingertips must
+  // get below the lower one, so the descent is set from the lower contact's median
+  // reading (a median, so that a stray reading of what lies below does not count).
+  double top = -std::numeric_limits<double>::infinity();
+  double grip = std::numeric_limits<double>::infinity();
+  height(grasp.center, &top);
+  for (const core::Segment2& contact : grasp.contacts) {
+    std::vector<double> readings;
+    for (const double t : kContactSamples) {
+      const core::Vec2 at = contact.a + t * (contact.b - contact.a);
+      const core::Vec2 to_center = grasp.center - at;
+      const double length = to_center.norm();
+      const core::Vec2 inset =
+          length > kTopInset ? core::Vec2(at + to_center * (kTopInset / length)) : at;
+      // A finger bridging a notch touches at its ends: its middle is over the notch.
+      if (!InsideOutline(sensed.normalized, inset)) continue;
+      double z = -std::numeric_limits<double>::infinity();
+      height(inset, &z);
+      if (std::isfinite(z)) readings.push_back(z);
+    }
+    if (readings.empty()) continue;
+    std::sort(readings.begin(), readings.end());
+    top = std::max(top, readings.back());
+    grip = std::min(grip, readings[readings.size() / 2]);
+  }
+  if (!std::isfinite(top)) top = sensed.silhouette.origin_W.z();
+  if (!std::isfinite(grip)) grip = top;
+  // The landing zones, where they are off the part itself (its own top is not in the
+  // fingers' way: the planner put them outside its outline).
+  double landing = -std::numeric_limits<double>::infinity();
+  for (const LandingZone& zone :
+       FingerLandingZones(gripper, grasp.center, grasp.theta, grasp.aperture)) {
+    for (const Eigen::Vector2d& xy : zone.SamplePoints()) {
+      if (!OnOutline(sensed.normalized, xy, kOutlineTolerance)) height(xy, &landing);
+    }
+  }
+  if (!std::isfinite(landing)) landing = 0.0;  // no return at all: assume the floor.
+  const double tip = DescentTipHeight(gripper, grip, landing);
+  if (grip - tip < std::min(kMinInsertionFraction * gripper.insertion_depth, kMinGripHeight)) {
+    return std::nullopt;
+  }
+  return Admission{top, grip, landing};
+}
+
+void PickTrial::Execute(const SensedPart& sensed, const core::Grasp& grasp,
+                        const Admission& admission, mjData* data, PickTrialResult* r,
+                        bool grip_check) {
+  const Scenario& scenario = scene_.scenario();
+  const GripperDef& gripper = scenario.gripper;
+  r->grasp = grasp;
+  r->part_top_z = admission.part_top_z;
+  r->grip_z = admission.grip_z;
+  r->landing_max_z = admission.landing_max_z;
+  PickRequest request;
+  request.center_W = grasp.center;
+  request.theta = grasp.theta;
+  request.aperture = grasp.aperture;
+  request.part_top_z = admission.part_top_z;
+  request.tip_z = DescentTipHeight(gripper, admission.grip_z, admission.landing_max_z);
+  request.target_body = scene_.parts()[static_cast<size_t>(sensed.target)].body_id;
+  for (const ScenePart& p : scene_.parts()) request.part_bodies.push_back(p.body_id);
+  request.rim_z = scenario.bin.height;
+  request.floor_z = 0.0;
+  request.grip_check_tolerance = grip_check ? GripCheckTolerance(grasp.aperture) : -1.0;
+  if (observer_ != nullptr) {
+    const std::string criterion = r->criterion;
+    request.on_checkpoint = [this, criterion](PickCheckpoint checkpoint, const mjData& d) {
+      observer_->OnCheckpoint(criterion, checkpoint, d);
+    };
+  }
+  r->execution = ExecutePick(*pick_model_, data, ids_, gripper, request);
+  r->outcome = r->execution->outcome;
+  r->detail = r->execution->detail;
+  r->simulated_time_s += r->execution->sim_time;
+}
+
+void PickTrial::RankCheckExecute(const SensedPart& sensed, int k, const core::Criterion& criterion,
+                                 std::uint64_t check_seed, mjData* data, PickTrialResult* r,
+                                 bool grip_check) {
+  const Scenario& scenario = scene_.scenario();
   if (sensed.target < 0) {
     // The origin is on no part (the floor seen through a gap, say): nothing to aim at.
     r->outcome = PickOutcome::kNoWorkpiece;
@@ -262,77 +391,30 @@ void PickTrial::RankCheckExecute(const Sensed& sensed, const core::Criterion& cr
   }
   const auto rank_start = Clock::now();
   std::vector<core::Grasp> order = sensed.grasps;
-  core::RankGrasps(criterion, core::RankingContext(sensed.normalized, ToGrasper(gripper)), &order);
+  core::RankGrasps(criterion, core::RankingContext(sensed.normalized, ToGrasper(scenario.gripper)),
+                   &order);
   r->planning_time_s += Seconds(rank_start);
+  if (observer_ != nullptr) observer_->OnRanked(r->criterion, k, order);
 
   LaserSensor checks(scene_.model(), *data, scenario.sensor, check_seed, GripperBodies(ids_));
-  const auto height = [&checks](const core::Vec2& xy, double* max_z) {
-    if (const auto p = checks.Measure(xy)) *max_z = std::max(*max_z, p->z());
-  };
   const core::Grasp* chosen = nullptr;
+  std::optional<Admission> admission;
   int skipped_wall = 0, skipped_wide = 0, skipped_landing = 0;
   // Known geometry rules grasps out for free; only the measured checks count as tries.
   int tries = 0;
   for (size_t g = 0; g < order.size() && tries < kMaxGraspsTried && chosen == nullptr; ++g) {
-    const core::Grasp& grasp = order[g];
-    if (!PalmInsideBin(scenario, grasp)) {
-      ++skipped_wall;  // the hand would come down on the bin wall: known geometry.
-      continue;
-    }
-    if (std::min(grasp.aperture + 2.0 * gripper.approach_margin, gripper.max_opening) -
-            grasp.aperture <
-        2.0 * kMinSideClearance) {
-      ++skipped_wide;  // too close to the maximum opening to come down beside the part.
+    const std::string ruled_out = RuledOutByGeometry(order[g]);
+    if (!ruled_out.empty()) {
+      ++(ruled_out == "wall" ? skipped_wall : skipped_wide);
       continue;
     }
     ++tries;
-    // The part's heights: at the centre and just inside each contact (along it, where
-    // that is on the part). A tilted part is lower at one contact: the fingertips must
-    // get below the lower one, so the descent is set from the lower contact's median
-    // reading (a median, so that a stray reading of what lies below does not count).
-    double top = -std::numeric_limits<double>::infinity();
-    double grip = std::numeric_limits<double>::infinity();
-    height(grasp.center, &top);
-    for (const core::Segment2& contact : grasp.contacts) {
-      std::vector<double> readings;
-      for (const double t : kContactSamples) {
-        const core::Vec2 at = contact.a + t * (contact.b - contact.a);
-        const core::Vec2 to_center = grasp.center - at;
-        const double length = to_center.norm();
-        const core::Vec2 inset =
-            length > kTopInset ? core::Vec2(at + to_center * (kTopInset / length)) : at;
-        // A finger bridging a notch touches at its ends: its middle is over the notch.
-        if (!InsideOutline(sensed.normalized, inset)) continue;
-        double z = -std::numeric_limits<double>::infinity();
-        height(inset, &z);
-        if (std::isfinite(z)) readings.push_back(z);
-      }
-      if (readings.empty()) continue;
-      std::sort(readings.begin(), readings.end());
-      top = std::max(top, readings.back());
-      grip = std::min(grip, readings[readings.size() / 2]);
-    }
-    if (!std::isfinite(top)) top = sensed.silhouette.origin_W.z();
-    if (!std::isfinite(grip)) grip = top;
-    // The landing zones, where they are off the part itself (its own top is not in the
-    // fingers' way: the planner put them outside its outline).
-    double landing = -std::numeric_limits<double>::infinity();
-    for (const LandingZone& zone :
-         FingerLandingZones(gripper, grasp.center, grasp.theta, grasp.aperture)) {
-      for (const Eigen::Vector2d& xy : zone.SamplePoints()) {
-        if (!OnOutline(sensed.normalized, xy, kOutlineTolerance)) height(xy, &landing);
-      }
-    }
-    if (!std::isfinite(landing)) landing = 0.0;  // no return at all: assume the floor.
-    const double tip = DescentTipHeight(gripper, grip, landing);
-    if (grip - tip < std::min(kMinInsertionFraction * gripper.insertion_depth, kMinGripHeight)) {
+    admission = CheckLanding(sensed, order[g], &checks);
+    if (admission) {
+      chosen = &order[g];
+    } else {
       ++skipped_landing;
-      continue;
     }
-    chosen = &grasp;
-    r->part_top_z = top;
-    r->grip_z = grip;
-    r->landing_max_z = landing;
   }
   r->points += checks.stats().points;
   r->sensing_time_s += checks.stats().sensor_time;
@@ -346,22 +428,7 @@ void PickTrial::RankCheckExecute(const Sensed& sensed, const core::Criterion& cr
                 std::to_string(skipped_wide) + " too wide to open around";
     return;
   }
-  r->grasp = *chosen;
-
-  PickRequest request;
-  request.center_W = chosen->center;
-  request.theta = chosen->theta;
-  request.aperture = chosen->aperture;
-  request.part_top_z = r->part_top_z;
-  request.tip_z = DescentTipHeight(gripper, r->grip_z, r->landing_max_z);
-  request.target_body = scene_.parts()[static_cast<size_t>(sensed.target)].body_id;
-  for (const ScenePart& p : scene_.parts()) request.part_bodies.push_back(p.body_id);
-  request.rim_z = scenario.bin.height;
-  request.floor_z = 0.0;
-  r->execution = ExecutePick(*pick_model_, data, ids_, gripper, request);
-  r->outcome = r->execution->outcome;
-  r->detail = r->execution->detail;
-  r->simulated_time_s += r->execution->sim_time;
+  Execute(sensed, *chosen, *admission, data, r, grip_check);
 }
 
 std::string PickTrial::Resettle(mjData* pile) {
@@ -426,11 +493,13 @@ std::vector<PickTrialResult> PickTrial::Run(std::uint64_t seed, std::int64_t ind
     return set_wall_times();
   }
 
+  if (observer_ != nullptr) observer_->OnPile(*pile.data);
+
   // 2.-3. The silhouette of the topmost part and its stable grasps, shared by every
   // criterion; the next part's (excluding those before) only when a criterion needs it.
-  std::vector<Sensed> parts;
+  std::vector<SensedPart> parts;
   const auto stream = [&](std::uint64_t s) { return TrialStreamSeed(seed, index, s); };
-  const auto sensed_at = [&](int k) -> const Sensed& {
+  const auto sensed_at = [&](int k) -> const SensedPart& {
     return SensePart(*pile.data, stream, k, &parts);
   };
 
@@ -446,6 +515,103 @@ std::vector<PickTrialResult> PickTrial::Run(std::uint64_t seed, std::int64_t ind
   return set_wall_times();
 }
 
+CandidateEvaluation PickTrial::EvaluateAll(std::uint64_t seed, std::int64_t index,
+                                           const std::vector<std::string>& criteria, int k) {
+  if (k < 1)
+    throw core::InputError("--evaluate-all: K must be at least 1, got " + std::to_string(k));
+  const auto trial_start = Clock::now();
+  std::vector<const core::Criterion*> ranked;
+  for (const std::string& name : criteria) ranked.push_back(&core::FindCriterion(name));
+  CandidateEvaluation out;
+  PickTrialResult& common = out.common;
+  const auto finish = [&]() {
+    common.wall_time_s = Seconds(trial_start);
+    return out;
+  };
+
+  PileResult pile = SettledPile(seed, index);
+  common.pile_status = PileStatusName(pile.status);
+  if (pile.status == PileStatus::kExploded) {
+    common.outcome = PickOutcome::kPhysicsFailure;
+    common.detail = "pile: " + pile.detail;
+    return finish();
+  }
+  if (observer_ != nullptr) observer_->OnPile(*pile.data);
+
+  // The parts as Run tries them: the first with a stable grasp and a target carries the
+  // candidates.
+  std::vector<SensedPart> parts;
+  const auto stream = [&](std::uint64_t s) { return TrialStreamSeed(seed, index, s); };
+  const SensedPart* chosen = nullptr;
+  for (int p = 0; p < kMaxPartsTried && chosen == nullptr; ++p) {
+    const SensedPart& sensed = SensePart(*pile.data, stream, p, &parts);
+    Record(sensed, &common);
+    if (sensed.silhouette.status == core::BreakpointStatus::kNoWorkpiece) return finish();
+    if (sensed.grasps.empty()) continue;
+    if (sensed.target < 0) {
+      common.outcome = PickOutcome::kNoWorkpiece;
+      common.detail = "the silhouette's origin lies on no part";
+      continue;
+    }
+    chosen = &sensed;
+    out.part = p;
+  }
+  if (chosen == nullptr) return finish();
+  out.silhouette = chosen->normalized;
+  out.grasps = chosen->grasps;
+
+  // Every criterion's scores, and its k best grasps not ruled out by known geometry.
+  const auto rank_start = Clock::now();
+  const core::RankingContext context(chosen->normalized, ToGrasper(scene_.scenario().gripper));
+  std::vector<bool> wanted(out.grasps.size(), false);
+  for (const core::Grasp& g : out.grasps) out.feasible.push_back(RuledOutByGeometry(g).empty());
+  for (size_t c = 0; c < ranked.size(); ++c) {
+    std::vector<double> scores;
+    for (const core::Grasp& g : out.grasps) scores.push_back(ranked[c]->score(g, context));
+    std::vector<size_t> order(out.grasps.size());
+    for (size_t g = 0; g < order.size(); ++g) order[g] = g;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return scores[a] > scores[b]; });
+    int taken = 0;
+    for (size_t g : order) {
+      if (taken == k) break;
+      if (!out.feasible[g]) continue;
+      wanted[g] = true;
+      ++taken;
+    }
+    out.scores.push_back(std::move(scores));
+  }
+  common.planning_time_s += Seconds(rank_start);
+
+  // Each candidate from the same settled pile.
+  for (size_t g = 0; g < out.grasps.size(); ++g) {
+    if (!wanted[g]) continue;
+    CandidateOutcome candidate;
+    candidate.grasp = static_cast<int>(g);
+    PickTrialResult& r = candidate.result;
+    r = common;
+    r.grasp = out.grasps[g];
+    mj_copyData(work_.get(), pick_model_.get(), pile.data.get());
+    LaserSensor checks(scene_.model(), *work_, scene_.scenario().sensor,
+                       stream(kCandidateCheckStream + g), GripperBodies(ids_));
+    const std::optional<Admission> admission = CheckLanding(*chosen, out.grasps[g], &checks);
+    r.points += checks.stats().points;
+    r.sensing_time_s += checks.stats().sensor_time;
+    r.simulated_time_s += checks.stats().sensor_time;
+    const auto start = Clock::now();
+    if (admission) {
+      candidate.admissible = true;
+      Execute(*chosen, out.grasps[g], *admission, work_.get(), &r);
+    } else {
+      r.outcome = PickOutcome::kNoGrasp;
+      r.detail = "the landing zones are occupied";
+    }
+    r.wall_time_s = Seconds(start);
+    out.candidates.push_back(std::move(candidate));
+  }
+  return finish();
+}
+
 PickTrialResult PickTrial::PickFrom(mjData* data, std::uint64_t stream_seed,
                                     const std::string& criterion) {
   const auto start = Clock::now();
@@ -459,9 +625,10 @@ PickTrialResult PickTrial::PickFrom(mjData* data, std::uint64_t stream_seed,
     r.wall_time_s = Seconds(start);
     return r;
   }
-  std::vector<Sensed> parts;
+  if (observer_ != nullptr) observer_->OnPile(*data);
+  std::vector<SensedPart> parts;
   const auto stream = [&](std::uint64_t s) { return Mix(stream_seed + s); };
-  const auto sensed_at = [&](int k) -> const Sensed& {
+  const auto sensed_at = [&](int k) -> const SensedPart& {
     return SensePart(*data, stream, k, &parts);
   };
   const auto check_seed = [&](int k) {

@@ -21,6 +21,7 @@
 #include "core/grasp.h"
 #include "core/ranking.h"
 #include "sim/gripper_model.h"
+#include "sim/laser_sensor.h"
 #include "sim/mujoco_handles.h"
 #include "sim/pick_execution.h"
 #include "sim/pick_outcome.h"
@@ -31,8 +32,9 @@
 namespace binpick::sim {
 
 /// Parts tried per pick: when the topmost part has no stable grasp whose landing zones
-/// are free, the search runs again with it excluded, as a real cell would.
-inline constexpr int kMaxPartsTried = 3;
+/// are free, or the grip check released its grasp, the search runs again with it
+/// excluded, as a real cell would.
+inline constexpr int kMaxPartsTried = 5;
 
 /// Grasps whose landing zones are measured per part, best first, before moving on to the
 /// next part (grasps ruled out by known geometry, e.g. the bin wall, do not count).
@@ -69,6 +71,61 @@ struct PickTrialResult {
   double wall_time_s = 0.0;             ///< wall-clock time of the whole trial / criteria.
 };
 
+/// What the sensor and the planner found on one part: shared by every criterion of a
+/// trial.
+struct SensedPart {
+  core::BreakpointResult silhouette;  ///< with every measurement in `silhouette.trace`.
+  core::Silhouette normalized;        ///< what the planner worked on.
+  std::vector<core::Grasp> grasps;    ///< every stable grasp, the planner's order.
+  std::string plan_error;             ///< why there are no grasps, if the silhouette was unusable.
+  double plan_time = 0.0;             ///< wall-clock seconds of planning.
+  std::int64_t points = 0;
+  double sensor_time = 0.0;
+  int target = -1;  ///< the scene part under the origin, -1 if none.
+};
+
+/// Watches a trial as it happens (snapshots, debugging). Every call is optional; none may
+/// change the state it is shown.
+class PickTrialObserver {
+ public:
+  virtual ~PickTrialObserver() = default;
+  /// The settled pile, as it is sensed.
+  virtual void OnPile(const mjData& /*pile*/) {}
+  /// Part k (0: the topmost) has been sensed and planned on.
+  virtual void OnPart(int /*k*/, const SensedPart& /*part*/) {}
+  /// `criterion` ranked part k's grasps: best first, scores filled.
+  virtual void OnRanked(const std::string& /*criterion*/, int /*k*/,
+                        const std::vector<core::Grasp>& /*ranked*/) {}
+  /// `criterion`'s pick reached a checkpoint (sim/pick_execution.h).
+  virtual void OnCheckpoint(const std::string& /*criterion*/, PickCheckpoint /*checkpoint*/,
+                            const mjData& /*data*/) {}
+};
+
+/// --evaluate-all: every candidate grasp of one settled pile executed from the same saved
+/// state, so each has its own physical outcome.
+struct CandidateOutcome {
+  int grasp = -1;           ///< index into CandidateEvaluation::grasps.
+  bool admissible = false;  ///< passed the bin-wall and landing-zone checks.
+  PickTrialResult result;   ///< its pick (criterion empty); no_grasp when inadmissible.
+};
+
+struct CandidateEvaluation {
+  /// The pile's status, and the outcome when no candidate could be formed (pile blew up,
+  /// no workpiece, no grasp on any part tried).
+  PickTrialResult common;
+  int part = -1;  ///< which part tried (0: the topmost) the candidates are on; -1: none.
+  core::Silhouette silhouette;      ///< that part's normalised silhouette.
+  std::vector<core::Grasp> grasps;  ///< all its stable grasps, the planner's order.
+  /// Per grasp: not ruled out by known geometry (bin wall, maximum opening); only these
+  /// are candidates.
+  std::vector<bool> feasible;
+  /// For each criterion (the run's order), every grasp's score (index as `grasps`).
+  std::vector<std::vector<double>> scores;
+  /// The candidates executed: the union of every criterion's `k` best grasps that are
+  /// not ruled out by known geometry, in increasing grasp index.
+  std::vector<CandidateOutcome> candidates;
+};
+
 /// Runs trials on one thread: owns the compiled scene (with the gripper and the table)
 /// and a working mjData.
 class PickTrial {
@@ -81,6 +138,14 @@ class PickTrial {
   /// Throws core::InputError for an unknown criterion name.
   std::vector<PickTrialResult> Run(std::uint64_t seed, std::int64_t index,
                                    const std::vector<std::string>& criteria);
+
+  /// Trial `index` with --evaluate-all `k`: the pile and the parts as Run senses them;
+  /// on the first part with a stable grasp, each criterion's k best grasps (those the bin
+  /// wall or the opening do not rule out), deduplicated, each checked and executed from
+  /// the settled pile. Candidate checks use their own noise stream per grasp, so a
+  /// candidate's outcome does not depend on which criteria asked for it.
+  CandidateEvaluation EvaluateAll(std::uint64_t seed, std::int64_t index,
+                                  const std::vector<std::string>& criteria, int k);
 
   /// One pick with `criterion` from the settled state `data` (a pile, or what an earlier
   /// pick left: the hand anywhere, parts already placed removed by the caller), in place:
@@ -95,32 +160,56 @@ class PickTrial {
   /// phase is status kExploded with the reason in detail.
   PileResult SettledPile(std::uint64_t seed, std::int64_t index);
 
+  /// Watches the following trials (nullptr: none). Not owned.
+  void set_observer(PickTrialObserver* observer) { observer_ = observer; }
+
   const Scene& scene() const { return scene_; }
 
  private:
+  /// How a grasp passed its checks: the heights the descent is set from.
+  struct Admission {
+    double part_top_z = 0.0;
+    double grip_z = 0.0;
+    double landing_max_z = 0.0;
+  };
+  /// Why a grasp is not tried: "" if it may be; else the free geometric reason.
+  std::string RuledOutByGeometry(const core::Grasp& grasp) const;
+  /// Measures the part's heights at the grasp and its landing zones with `checks`;
+  /// nullopt if the pads would not get far enough down the part's side.
+  std::optional<Admission> CheckLanding(const SensedPart& sensed, const core::Grasp& grasp,
+                                        LaserSensor* checks) const;
+  /// Executes `grasp` on `data` and records it in `result`.
+  /// With `grip_check`, the pick releases a grasp whose fingers close far inside the
+  /// planned aperture (PickRequest::grip_check_tolerance).
+  void Execute(const SensedPart& sensed, const core::Grasp& grasp, const Admission& admission,
+               mjData* data, PickTrialResult* result, bool grip_check = false);
+
   /// Runs the settled pile kResettleTime under the pick physics (in place); the reason
   /// if it blew up, else "".
   std::string Resettle(mjData* pile);
-  struct Sensed;
-  Sensed Sense(const mjData& state, std::uint64_t sensor_seed, std::uint64_t search_seed,
-               const std::vector<core::SearchRegion::Disc>& excluded) const;
-  static std::vector<core::SearchRegion::Disc> Exclusions(const std::vector<Sensed>& parts);
+  SensedPart Sense(const mjData& state, std::uint64_t sensor_seed, std::uint64_t search_seed,
+                   const std::vector<core::SearchRegion::Disc>& excluded) const;
+  static std::vector<core::SearchRegion::Disc> Exclusions(const std::vector<SensedPart>& parts);
   /// Part k of a pick, sensed on demand after parts 0..k-1 (which its search excludes);
   /// `stream` maps a stream number to its seed.
-  const Sensed& SensePart(const mjData& state,
-                          const std::function<std::uint64_t(std::uint64_t)>& stream, int k,
-                          std::vector<Sensed>* parts) const;
+  const SensedPart& SensePart(const mjData& state,
+                              const std::function<std::uint64_t(std::uint64_t)>& stream, int k,
+                              std::vector<SensedPart>* parts) const;
   /// Adds one part's points and times; sets origin, target and the no_workpiece /
   /// no_grasp outcomes.
-  void Record(const Sensed& sensed, PickTrialResult* result) const;
+  void Record(const SensedPart& sensed, PickTrialResult* result) const;
   /// Tries the parts sensed_at(0), sensed_at(1), ... (at most kMaxPartsTried) until a
-  /// grasp is executed on `data` (after prepare()); true if one was.
-  bool PickOnParts(const std::function<const Sensed&(int)>& sensed_at,
+  /// grasp is executed on `data` (after prepare()); true if one was. Every part but the
+  /// last gets the grip check; after a grasp it released, the next parts are sensed
+  /// again from `data` (the state the attempt left), excluding the parts tried, and if
+  /// no later grasp is executed the released attempt's outcome (missed) stands.
+  bool PickOnParts(const std::function<const SensedPart&(int)>& sensed_at,
                    const core::Criterion& criterion,
                    const std::function<std::uint64_t(int)>& check_seed,
                    const std::function<void()>& prepare, mjData* data, PickTrialResult* result);
-  void RankCheckExecute(const Sensed& sensed, const core::Criterion& criterion,
-                        std::uint64_t check_seed, mjData* data, PickTrialResult* result);
+  void RankCheckExecute(const SensedPart& sensed, int k, const core::Criterion& criterion,
+                        std::uint64_t check_seed, mjData* data, PickTrialResult* result,
+                        bool grip_check = false);
 
   Scene scene_;
   /// The scene's model with the solver settings of physics.pick (same sizes, so the
@@ -128,6 +217,7 @@ class PickTrial {
   ModelPtr pick_model_;
   GripperIds ids_;
   DataPtr work_;
+  PickTrialObserver* observer_ = nullptr;
 };
 
 /// The record `binpick pick` prints: outcome, slip, points, times, the grasp, details.

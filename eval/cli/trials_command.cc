@@ -15,6 +15,8 @@
 
 #include "core/errors.h"
 #include "eval/cli/command_registry.h"
+#include "eval/evaluate_all.h"
+#include "eval/offline_ranking.h"
 #include "eval/output_file.h"
 #include "eval/pick_trial_worker.h"
 #include "eval/summary.h"
@@ -35,7 +37,8 @@ struct TrialsArgs {
   std::string shard = "0/1";
   bool resume = false;
   std::vector<std::string> sets;
-  int clear = 0;  // --clear[=K]: K, the failures in a row that end a clearing run; 0: off
+  int clear = 0;         // --clear[=K]: K, the failures in a row that end a clearing run; 0: off
+  int evaluate_all = 0;  // --evaluate-all K: candidates per criterion; 0: off
 };
 
 // After the table: each criterion's clearing figures (--clear).
@@ -111,8 +114,17 @@ void RunTrialsCommand(const TrialsArgs& args) {
   // A clearing run is a different experiment: run.json records it with the overrides, so
   // --resume and merge refuse to mix it with plain trials or another K.
   if (args.clear > 0) options.overrides.push_back("--clear=" + std::to_string(args.clear));
-  const TrialWorkerFactory factory =
-      args.clear > 0 ? ClearingWorkers(file, args.clear) : PickTrialWorkers(file);
+  core::ThrowUnless(args.evaluate_all >= 0,
+                    "--evaluate-all: K must be >= 1, got " + std::to_string(args.evaluate_all));
+  core::ThrowUnless(args.evaluate_all == 0 || args.clear == 0,
+                    "--evaluate-all and --clear are different experiments: give one");
+  if (args.evaluate_all > 0) {
+    options.overrides.push_back("--evaluate-all=" + std::to_string(args.evaluate_all));
+  }
+  const TrialWorkerFactory factory = args.clear > 0 ? ClearingWorkers(file, args.clear)
+                                     : args.evaluate_all > 0
+                                         ? EvaluateAllWorkers(file, args.evaluate_all)
+                                         : PickTrialWorkers(file);
   options.mujoco_version = MujocoVersion();
 
   // Ctrl-C / SIGTERM: finish the running trials, write valid files, exit 130 / 143.
@@ -125,6 +137,14 @@ void RunTrialsCommand(const TrialsArgs& args) {
     if (!points[k].folder.empty()) std::printf("\n%s\n", points[k].folder.c_str());
     std::fputs(FormatSummaryTable(results[k].summary).c_str(), stdout);
     PrintClearing(results[k].summary);
+    if (args.evaluate_all > 0 && signals.signal() == 0) {
+      // Every criterion scored on the candidates, as `binpick rank` would.
+      const std::string dir =
+          points[k].folder.empty() ? args.out : args.out + "/" + points[k].folder;
+      const nlohmann::ordered_json ranking = RankRunFolder(dir, options.criteria);
+      WriteFileAtomically(dir + "/rank.json", ranking.dump(2) + "\n");
+      std::fputs(FormatRankTable(ranking).c_str(), stdout);
+    }
   }
   std::printf("results in %s/\n", args.out.c_str());
   if (signals.signal() != 0) {
@@ -161,6 +181,9 @@ void SetupTrials(CLI::App& app) {
                "Clear each pile: pick until the bin is empty or K picks in a row fail "
                "(--clear=K; default K " +
                    std::to_string(sim::kDefaultClearFailures) + ")");
+  app.add_option("--evaluate-all", args->evaluate_all,
+                 "Execute each criterion's K best grasps (deduplicated) from the same settled "
+                 "pile; score criteria offline (rank.json, binpick rank)");
   app.callback([args] { RunTrialsCommand(*args); });
 }
 

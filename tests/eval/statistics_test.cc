@@ -177,5 +177,25 @@ TEST(StatisticsTest, QuantileTypeSeven) {
   EXPECT_THROW(Quantile({1.0, std::nan("")}, 0.5), core::InputError);
 }
 
+TEST(StatisticsTest, SpearmanMatchesPublishedValues) {
+  // The worked example of Spearman's rho in the Wikipedia article (IQ against hours of
+  // television per week, no ties): rho = -29/165.
+  const std::vector<double> iq = {106, 100, 86, 101, 99, 103, 97, 113, 112, 110};
+  const std::vector<double> tv = {7, 27, 2, 50, 28, 29, 20, 12, 6, 17};
+  EXPECT_NEAR(*SpearmanRho(iq, tv), -29.0 / 165.0, 1e-12);
+  // Ties take average ranks: [R] cor(c(1,2,2,3), c(1,3,2,4), method = "spearman") =
+  // 0.9486833 (= 4.5 / sqrt(22.5)).
+  EXPECT_NEAR(*SpearmanRho({1, 2, 2, 3}, {1, 3, 2, 4}), 4.5 / std::sqrt(22.5), 1e-12);
+  // Score against 0/1 success, perfectly ordered: the ties in success cap rho at
+  // 4 / sqrt(5 * 4) = 2 / sqrt(5) ([R] cor(4:1, c(1,1,0,0), method = "spearman")).
+  EXPECT_NEAR(*SpearmanRho({0.9, 0.8, 0.2, 0.1}, {1, 1, 0, 0}), 2.0 / std::sqrt(5.0), 1e-12);
+  EXPECT_NEAR(*SpearmanRho({0.9, 0.8, 0.2, 0.1}, {0, 0, 1, 1}), -2.0 / std::sqrt(5.0), 1e-12);
+  // Undefined: too short, or a constant sample.
+  EXPECT_FALSE(SpearmanRho({1.0}, {2.0}).has_value());
+  EXPECT_FALSE(SpearmanRho({1, 2, 3}, {1, 1, 1}).has_value());
+  EXPECT_THROW(SpearmanRho({1, 2}, {1}), core::InputError);
+  EXPECT_THROW(SpearmanRho({1, std::nan("")}, {1, 2}), core::InputError);
+}
+
 }  // namespace
 }  // namespace binpick::eval

@@ -111,11 +111,12 @@ TEST(TrialRecordTest, ScenarioHashIgnoresKeyOrderAndFormatting) {
   EXPECT_NE(ScenarioHash(a), ScenarioHash(c));
 }
 
-TEST(TrialRecordTest, KnownOutcomesAreTheIssueSixListThenError) {
+TEST(TrialRecordTest, KnownOutcomesAreThePickOutcomesThenError) {
   const auto& names = KnownOutcomes();
-  ASSERT_EQ(names.size(), 11u);
+  ASSERT_EQ(names.size(), 12u);
   EXPECT_EQ(names.front(), "success");
   EXPECT_EQ(names[9], "physics_failure");
+  EXPECT_EQ(names[10], "planner_error");
   EXPECT_EQ(names.back(), kErrorOutcome);
   // The same names, in the same order, as the pick's own outcome enum.
   for (size_t k = 0; k < sim::kAllPickOutcomes.size(); ++k) {

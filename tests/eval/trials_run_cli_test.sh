@@ -104,4 +104,58 @@ assert abs(s["picks_per_hour"] - 3600 * c["picked"] / c["simulated_time_s"]) < 1
 assert s["ends"][c["end"]] == 1, s
 assert json.load(open(d + "/run.json"))["overrides"] == ["--clear=2"]
 PY
+# --evaluate-all 2: every criterion's 2 best grasps executed from the same pile; the
+# records are each criterion's first choice; rank.json and `binpick rank` score criteria
+# offline (a criterion the run did not use too); the same files on 1 and 2 threads.
+ea() {  # out_dir threads
+  "$binpick" trials --scenario "$scenario" --trials 2 --seed 11 --threads "$2" --evaluate-all 2 \
+    --criteria paper,tolerance --out "$1"
+}
+ea "$tmp/ea1" 1 >"$tmp/ea.out" 2>"$tmp/err" || fail "--evaluate-all: $(cat "$tmp/err")"
+ea "$tmp/ea2" 2 >/dev/null 2>"$tmp/err" || fail "--evaluate-all, 2 threads: $(cat "$tmp/err")"
+grep -q "with candidates, K = 2" "$tmp/ea.out" || fail "no ranking table: $(cat "$tmp/ea.out")"
+"$binpick" rank "$tmp/ea1" --criteria paper,tolerance,inertia --json "$tmp/rank.json" \
+  >"$tmp/rank.out" 2>"$tmp/err" || fail "rank: $(cat "$tmp/err")"
+grep -q "^inertia " "$tmp/rank.out" || fail "rank printed no inertia row: $(cat "$tmp/rank.out")"
+"$binpick" rank "$tmp/ref" >/dev/null 2>"$tmp/err" && fail "rank accepted a plain run"
+grep -qF "has no candidate evaluation" "$tmp/err" || fail "rank on a plain run: $(cat "$tmp/err")"
+python3 - "$tmp/ea1" "$tmp/ea2" "$tmp/rank.json" <<'PY' || fail "--evaluate-all files wrong"
+import json, sys
+WALL = {"wall_time_s", "planning_time_s", "wall_time_per_trial_s", "planning_time_per_trial_s", "timing"}
+def strip(j):
+    if isinstance(j, dict):
+        return {k: strip(v) for k, v in j.items() if k not in WALL}
+    if isinstance(j, list):
+        return [strip(v) for v in j]
+    return j
+d1, d2, rank_file = sys.argv[1:]
+l1 = [strip(json.loads(l)) for l in open(d1 + "/trials.jsonl")]
+l2 = [strip(json.loads(l)) for l in open(d2 + "/trials.jsonl")]
+assert l1 == l2, "--evaluate-all differs between 1 and 2 threads"
+assert [(l["index"], l["criterion"]) for l in l1] == [(0, "paper"), (0, "tolerance"), (1, "paper"), (1, "tolerance")]
+summary = json.load(open(d1 + "/summary.json"))["criteria"]
+online = json.load(open(d1 + "/rank.json"))
+offline = json.load(open(rank_file))
+assert strip(online["criteria"]["paper"]) == strip(offline["criteria"]["paper"]), "rank differs from rank.json"
+for name in ("paper", "tolerance"):
+    first = online["criteria"][name]["first_choice"]
+    # The run's own criteria: every first choice is known and is the record.
+    assert first["unknown"] == 0 and first["evaluated"] == 2, first
+    assert first["successes"] == summary[name]["successes"], (first, summary[name])
+for i in (0, 1):
+    rec = {l["criterion"]: l for l in l1 if l["index"] == i}
+    ev = rec["paper"]["details"]["evaluate_all"]
+    cands = {c["grasp"]: c for c in ev["candidates"]}
+    assert ev["k"] == 2 and len(cands) <= 4, ev
+    for name, r in rec.items():
+        f = r["details"]["evaluate_all"]["first_choice"]
+        if f is None:
+            assert r["outcome"] in ("no_grasp", "no_workpiece", "physics_failure"), r
+        else:
+            assert cands[f]["admissible"] and cands[f]["outcome"] == r["outcome"], (f, cands, r)
+    # Candidate grasps are feasible, and every feasible grasp is listed once.
+    for g in cands:
+        assert ev["grasps"][g]["feasible"], ev["grasps"][g]
+assert json.load(open(d1 + "/run.json"))["overrides"] == ["--evaluate-all=2"]
+PY
 echo "trials_run_cli_test: ok"

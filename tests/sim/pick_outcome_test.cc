@@ -10,7 +10,8 @@ namespace {
 TEST(PickOutcomeTest, NamesAreTheIssuesAndRoundTrip) {
   const std::set<std::string> expected = {
       "success",      "no_workpiece",      "no_grasp",   "approach_collision", "missed",
-      "dropped_lift", "dropped_transport", "wrong_part", "double_pick",        "physics_failure"};
+      "dropped_lift", "dropped_transport", "wrong_part", "double_pick",        "physics_failure",
+      "planner_error"};
   std::set<std::string> names;
   for (PickOutcome o : kAllPickOutcomes) {
     const std::string name = PickOutcomeName(o);
