@@ -6,13 +6,13 @@
 // ~1 cm with 5 mm of radial noise on the star, gear teeth of pitch ~4 cm), so the number of
 // grasps grows like n and the O(n log n) claim is tested on comparable outlines: the
 // radius grows with n. n counts the vertices of all contours (outer + hole), exactly.
-// After the Google Benchmark runs, a summary prints, per shape and n, the median process
-// CPU time of FindGrasps, time / (n log2 n) and that ratio normalised by the mean over the
-// sizes, the spread against the +-30% target, the time at 1,000 vertices against the 1 ms
-// target, the spreads of time / n and grasps / n (is the work, or the output, linear?) and
-// the speed-up over all pairs (all pairs up to 1e3 vertices only: 1e4 takes minutes). The
-// machine's load average is printed with it. The outlines are tests/support/
-// jagged_outlines.h's, shared with tests/core/grasp_test.cc.
+// After the Google Benchmark runs, a summary prints, per shape and n, the median (and the
+// fastest) process CPU time of FindGrasps (sizes timed in interleaved rounds), time / (n log2 n)
+// and that ratio normalised by the mean over the sizes, the spread against the +-30% target, the
+// time at 1,000 vertices against the 1 ms target, the spreads of time / n and grasps / n (is the
+// work, or the output, linear?) and the speed-up over all pairs (all pairs up to 1e3 vertices only:
+// 1e4 takes minutes). The machine's load average is printed with it. The outlines are
+// tests/support/ jagged_outlines.h's, shared with tests/core/grasp_test.cc.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -22,6 +22,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/grasp.h"
@@ -95,15 +96,15 @@ BENCHMARK(BM_FindGraspsAllPairs)
     ->ArgNames({"n", "gear"})
     ->Unit(benchmark::kMillisecond);
 
-/// Median process CPU time of `runs` calls, in seconds (the machine may be shared).
+/// Process CPU time of one call of f, in seconds (the machine may be shared).
 template <typename F>
-double CpuMedian(int runs, F&& f) {
-  std::vector<double> t;
-  for (int i = 0; i < runs; ++i) {
-    const std::clock_t a = std::clock();
-    f();
-    t.push_back(static_cast<double>(std::clock() - a) / CLOCKS_PER_SEC);
-  }
+double CpuTime(F&& f) {
+  const std::clock_t a = std::clock();
+  f();
+  return static_cast<double>(std::clock() - a) / CLOCKS_PER_SEC;
+}
+
+double Median(std::vector<double> t) {
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
 }
@@ -113,25 +114,50 @@ void Summary() {
   double load[3] = {0.0, 0.0, 0.0};
   if (getloadavg(load, 3) < 0) load[0] = load[1] = load[2] = -1.0;
   std::printf(
-      "\nplanner summary (median process CPU time of FindGrasps, one thread; load average "
-      "%.2f %.2f %.2f)\n",
+      "\nplanner summary (process CPU time of FindGrasps, one thread: median and fastest call; "
+      "load average %.2f %.2f %.2f)\n",
       load[0], load[1], load[2]);
-  std::printf("%-5s %8s %8s %12s %14s %11s %11s %12s %9s\n", "shape", "n", "grasps", "FindGrasps",
-              "per n log2 n", "normalised", "per vertex", "all pairs", "speed-up");
+  std::printf("%-5s %8s %8s %12s %12s %14s %11s %11s %12s %9s\n", "shape", "n", "grasps", "median",
+              "fastest", "per n log2 n", "normalised", "per vertex", "all pairs", "speed-up");
   for (const bool gear : {false, true}) {
-    std::vector<double> ratios, times, counts, sizes, slows;
-    for (const int n : kSizes) {
-      const Silhouette s = Shape(gear, n);
-      const Grasper g;
-      const double vertices = static_cast<double>(Vertices(s));
+    // The sizes are timed in interleaved rounds (9 calls per round at n <= 1e3, 2 at 1e4, 1
+    // at 1e5; 7 rounds; all pairs once in each of the first 3 rounds, n <= 1e3), so that a
+    // change of the machine's load during the summary shifts every size alike.
+    struct Case {
+      Silhouette s;
+      double vertices = 0.0;
       size_t count = 0;
-      const int runs = n <= 1000 ? 51 : (n <= 10000 ? 11 : 5);
-      const double fast = CpuMedian(runs, [&] { count = FindGrasps(s, g).size(); });
-      ratios.push_back(fast / (vertices * std::log2(vertices)));
-      times.push_back(fast);
-      counts.push_back(static_cast<double>(count));
-      sizes.push_back(vertices);
-      slows.push_back(n <= 1000 ? CpuMedian(3, [&] { FindGraspsAllPairs(s, g); }) : 0.0);
+      std::vector<double> fast, slow;
+    };
+    std::vector<Case> cases;
+    for (const int n : kSizes) {
+      Case c;
+      c.s = Shape(gear, n);
+      c.vertices = static_cast<double>(Vertices(c.s));
+      cases.push_back(std::move(c));
+    }
+    const Grasper g;
+    constexpr int kRounds = 7;
+    for (int round = 0; round < kRounds; ++round) {
+      for (Case& c : cases) {
+        const int calls = c.vertices <= 1e3 ? 9 : (c.vertices <= 1e4 ? 2 : 1);
+        for (int i = 0; i < calls; ++i) {
+          c.fast.push_back(CpuTime([&] { c.count = FindGrasps(c.s, g).size(); }));
+        }
+        if (c.vertices <= 1e3 && round < 3) {
+          c.slow.push_back(CpuTime([&] { FindGraspsAllPairs(c.s, g); }));
+        }
+      }
+    }
+    std::vector<double> ratios, times, fastest, counts, sizes, slows;
+    for (const Case& c : cases) {
+      const double t = Median(c.fast);
+      ratios.push_back(t / (c.vertices * std::log2(c.vertices)));
+      times.push_back(t);
+      fastest.push_back(*std::min_element(c.fast.begin(), c.fast.end()));
+      counts.push_back(static_cast<double>(c.count));
+      sizes.push_back(c.vertices);
+      slows.push_back(c.slow.empty() ? 0.0 : Median(c.slow));
     }
     double mean = 0.0;
     for (const double r : ratios) mean += r / static_cast<double>(ratios.size());
@@ -141,9 +167,10 @@ void Summary() {
         std::snprintf(slow_text, sizeof slow_text, "%.3f ms", slows[i] * 1e3);
         std::snprintf(speed_text, sizeof speed_text, "%.1fx", slows[i] / times[i]);
       }
-      std::printf("%-5s %8.0f %8.0f %9.3f ms %11.2f ns %11.3f %8.0f ns %12s %9s\n",
-                  gear ? "gear" : "star", sizes[i], counts[i], times[i] * 1e3, ratios[i] * 1e9,
-                  ratios[i] / mean, times[i] / sizes[i] * 1e9, slow_text, speed_text);
+      std::printf("%-5s %8.0f %8.0f %9.3f ms %9.3f ms %11.2f ns %11.3f %8.0f ns %12s %9s\n",
+                  gear ? "gear" : "star", sizes[i], counts[i], times[i] * 1e3, fastest[i] * 1e3,
+                  ratios[i] * 1e9, ratios[i] / mean, times[i] / sizes[i] * 1e9, slow_text,
+                  speed_text);
     }
     const double lo = *std::min_element(ratios.begin(), ratios.end());
     const double hi = *std::max_element(ratios.begin(), ratios.end());
@@ -171,8 +198,17 @@ void Summary() {
                 *std::min_element(grasps_per_vertex.begin(), grasps_per_vertex.end()),
                 *std::max_element(grasps_per_vertex.begin(), grasps_per_vertex.end()),
                 spread(grasps_per_vertex));
-    std::printf("%-5s 1,000 vertices: %.3f ms (target < 1 ms: %s)\n", gear ? "gear" : "star",
-                times[1] * 1e3, times[1] < 1e-3 ? "met" : "MISSED");
+    std::vector<double> fastest_ratios;
+    for (size_t i = 0; i < fastest.size(); ++i) {
+      fastest_ratios.push_back(fastest[i] / (sizes[i] * std::log2(sizes[i])));
+    }
+    std::printf("%-5s time/(n log2 n) of the fastest calls: +-%.0f%% about the middle\n",
+                gear ? "gear" : "star", spread(fastest_ratios));
+    std::printf(
+        "%-5s 1,000 vertices: median %.3f ms, fastest %.3f ms (target < 1 ms: %s by the median, "
+        "%s by the fastest call)\n",
+        gear ? "gear" : "star", times[1] * 1e3, fastest[1] * 1e3,
+        times[1] < 1e-3 ? "met" : "MISSED", fastest[1] < 1e-3 ? "met" : "missed");
   }
 }
 
