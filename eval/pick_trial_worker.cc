@@ -38,6 +38,9 @@ TrialRecord PickTrialResultToRecord(const sim::PickTrialResult& result) {
   if (result.grasp) {
     r.grasp_type = core::GraspTypeName(result.grasp->type);
     r.grasp_score = result.grasp->score;
+  } else if (result.planned_grasp) {
+    r.grasp_type = "planned";  // a grasp source's (dense-antipodal, exec:...)
+    r.grasp_score = result.planned_grasp->score;
   }
 
   // Deterministic extras (no wall-clock value: see trial_record.h).
@@ -62,7 +65,10 @@ sim::Scenario ScenarioFromJson(const nlohmann::json& scenario, const std::string
   return sim::ParseScenario(scenario, file);
 }
 
-PickTrialWorker::PickTrialWorker(const sim::Scenario& scenario) : trial_(scenario) {}
+PickTrialWorker::PickTrialWorker(const sim::Scenario& scenario, double planner_timeout_s)
+    : trial_(scenario) {
+  trial_.set_planner_timeout(planner_timeout_s);
+}
 
 std::vector<TrialRecord> PickTrialWorker::Run(const TrialContext& context) {
   const std::vector<sim::PickTrialResult> results =
@@ -75,9 +81,11 @@ std::vector<TrialRecord> PickTrialWorker::Run(const TrialContext& context) {
   return records;
 }
 
-TrialWorkerFactory PickTrialWorkers(const std::string& scenario_file) {
-  return [scenario_file](const nlohmann::json& scenario, int) -> std::unique_ptr<TrialWorker> {
-    return std::make_unique<PickTrialWorker>(ScenarioFromJson(scenario, scenario_file));
+TrialWorkerFactory PickTrialWorkers(const std::string& scenario_file, double planner_timeout_s) {
+  return [scenario_file, planner_timeout_s](const nlohmann::json& scenario,
+                                            int) -> std::unique_ptr<TrialWorker> {
+    return std::make_unique<PickTrialWorker>(ScenarioFromJson(scenario, scenario_file),
+                                             planner_timeout_s);
   };
 }
 
@@ -132,7 +140,9 @@ TrialWorkerFactory ClearingWorkers(const std::string& scenario_file, int max_fai
 std::string MujocoVersion() { return mj_versionString(); }
 
 void CheckCriteriaExist(const std::vector<std::string>& criteria) {
-  for (const std::string& name : criteria) core::FindCriterion(name);
+  for (const std::string& name : criteria) {
+    if (!sim::IsGraspSourceName(name)) core::FindCriterion(name);
+  }
 }
 
 }  // namespace binpick::eval

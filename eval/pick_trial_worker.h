@@ -45,7 +45,8 @@ class PickTrialWorker : public TrialWorker {
  public:
   /// Compiles the scene. Throws core::InputError for a bad scenario, sim::MujocoError if
   /// MuJoCo rejects the model.
-  explicit PickTrialWorker(const sim::Scenario& scenario);
+  /// `planner_timeout_s`: the longest an external planner may take to reply.
+  explicit PickTrialWorker(const sim::Scenario& scenario, double planner_timeout_s = 30.0);
   std::vector<TrialRecord> Run(const TrialContext& context) override;
 
  private:
@@ -54,7 +55,8 @@ class PickTrialWorker : public TrialWorker {
 
 /// The factory for RunTrials / RunSweep: parses each scenario document given
 /// (ScenarioFromJson with `scenario_file`) and makes one PickTrialWorker per thread.
-TrialWorkerFactory PickTrialWorkers(const std::string& scenario_file);
+TrialWorkerFactory PickTrialWorkers(const std::string& scenario_file,
+                                    double planner_timeout_s = 30.0);
 
 /// --clear: the record of one criterion's clearing run. The record's own fields are
 /// those of the run's FIRST pick (so success_rate and the other per-pick statistics keep
@@ -83,8 +85,8 @@ TrialWorkerFactory ClearingWorkers(const std::string& scenario_file, int max_fai
 std::string MujocoVersion();
 
 /// Throws core::InputError naming the criterion when one of `criteria` is not a known
-/// ranking criterion (core/ranking.h), so a run with a misspelt name fails before any
-/// trial instead of recording every trial as an error.
+/// ranking criterion (core/ranking.h) or grasp source (sim/grasp_source.h), so a run with a
+/// misspelt name fails before any trial instead of recording every trial as an error.
 void CheckCriteriaExist(const std::vector<std::string>& criteria);
 
 }  // namespace binpick::eval

@@ -12,6 +12,7 @@
 #include "core/polyline_approximation.h"
 #include "core/ranking.h"
 #include "core/silhouette.h"
+#include "sim/depth_camera.h"
 #include "sim/laser_sensor.h"
 #include "sim/pile.h"
 #include "sim/silhouette_trial.h"
@@ -466,8 +467,13 @@ PileResult PickTrial::SettledPile(std::uint64_t seed, std::int64_t index) {
 std::vector<PickTrialResult> PickTrial::Run(std::uint64_t seed, std::int64_t index,
                                             const std::vector<std::string>& criteria) {
   const auto trial_start = Clock::now();
+  // Each criterion: a grasp source, or a ranking criterion of the paper's pipeline.
+  std::vector<GraspSource*> sources;
   std::vector<const core::Criterion*> ranked;
-  for (const std::string& name : criteria) ranked.push_back(&core::FindCriterion(name));
+  for (const std::string& name : criteria) {
+    sources.push_back(Source(name));
+    ranked.push_back(sources.back() != nullptr ? nullptr : &core::FindCriterion(name));
+  }
 
   std::vector<PickTrialResult> results(criteria.size());
   for (size_t c = 0; c < criteria.size(); ++c) results[c].criterion = criteria[c];
@@ -510,6 +516,12 @@ std::vector<PickTrialResult> PickTrial::Run(std::uint64_t seed, std::int64_t ind
                              kCheckSensorStream + c + kPartStride * static_cast<std::uint64_t>(k));
     };
     const auto prepare = [&]() { mj_copyData(work_.get(), pick_model_.get(), pile.data.get()); };
+    if (sources[c] != nullptr) {
+      // The same frame for every source: paired on the sensing as on the pile.
+      PickWithSource(*sources[c], *pile.data, stream(kDepthCameraStream), prepare, work_.get(),
+                     &results[c]);
+      continue;
+    }
     PickOnParts(sensed_at, *ranked[c], check_seed, prepare, work_.get(), &results[c]);
   }
   return set_wall_times();
@@ -521,7 +533,12 @@ CandidateEvaluation PickTrial::EvaluateAll(std::uint64_t seed, std::int64_t inde
     throw core::InputError("--evaluate-all: K must be at least 1, got " + std::to_string(k));
   const auto trial_start = Clock::now();
   std::vector<const core::Criterion*> ranked;
-  for (const std::string& name : criteria) ranked.push_back(&core::FindCriterion(name));
+  for (const std::string& name : criteria) {
+    core::ThrowUnless(!IsGraspSourceName(name),
+                      "--evaluate-all: '" + name +
+                          "' is a grasp source, not a ranking criterion of the paper's grasps");
+    ranked.push_back(&core::FindCriterion(name));
+  }
   CandidateEvaluation out;
   PickTrialResult& common = out.common;
   const auto finish = [&]() {
@@ -615,7 +632,8 @@ CandidateEvaluation PickTrial::EvaluateAll(std::uint64_t seed, std::int64_t inde
 PickTrialResult PickTrial::PickFrom(mjData* data, std::uint64_t stream_seed,
                                     const std::string& criterion) {
   const auto start = Clock::now();
-  const core::Criterion& ranked = core::FindCriterion(criterion);
+  GraspSource* source = Source(criterion);
+  const core::Criterion* ranked = source != nullptr ? nullptr : &core::FindCriterion(criterion);
   PickTrialResult r;
   r.criterion = criterion;
   r.pile_status = "settled";
@@ -626,8 +644,14 @@ PickTrialResult PickTrial::PickFrom(mjData* data, std::uint64_t stream_seed,
     return r;
   }
   if (observer_ != nullptr) observer_->OnPile(*data);
-  std::vector<SensedPart> parts;
   const auto stream = [&](std::uint64_t s) { return Mix(stream_seed + s); };
+  if (source != nullptr) {
+    PickWithSource(
+        *source, *data, stream(kDepthCameraStream), [] {}, data, &r);
+    r.wall_time_s = Seconds(start);
+    return r;
+  }
+  std::vector<SensedPart> parts;
   const auto sensed_at = [&](int k) -> const SensedPart& {
     return SensePart(*data, stream, k, &parts);
   };
@@ -635,7 +659,7 @@ PickTrialResult PickTrial::PickFrom(mjData* data, std::uint64_t stream_seed,
     return Mix(stream_seed + kCheckSensorStream + kPartStride * static_cast<std::uint64_t>(k));
   };
   PickOnParts(
-      sensed_at, ranked, check_seed, [] {}, data, &r);
+      sensed_at, *ranked, check_seed, [] {}, data, &r);
   r.wall_time_s = Seconds(start);
   return r;
 }
@@ -671,6 +695,15 @@ nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
                   {"center", {g.center.x(), g.center.y()}},
                   {"theta", g.theta},
                   {"aperture", g.aperture},
+                  {"score", g.score}};
+  } else if (r.planned_grasp) {
+    const PlannedGrasp& g = *r.planned_grasp;
+    const auto vec = [](const Eigen::Vector3d& v) { return ordered_json{v.x(), v.y(), v.z()}; };
+    j["grasp"] = {{"type", "planned"},
+                  {"position", vec(g.position_W)},
+                  {"approach", vec(g.approach_W)},
+                  {"closing", vec(g.closing_W)},
+                  {"opening", g.opening},
                   {"score", g.score}};
   } else {
     j["grasp"] = nullptr;

@@ -12,14 +12,17 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/breakpoint_follower.h"
 #include "core/grasp.h"
 #include "core/ranking.h"
+#include "sim/grasp_source.h"
 #include "sim/gripper_model.h"
 #include "sim/laser_sensor.h"
 #include "sim/mujoco_handles.h"
@@ -63,6 +66,9 @@ struct PickTrialResult {
   std::string target_model;  ///< its workpiece model's name, "" if none.
   /// The silhouette search's origin (the highest random point), world frame; NaN if none.
   Eigen::Vector3d origin_W = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  /// The executed grasp of a grasp source (dense-antipodal, exec:...), if one was executed;
+  /// `grasp` stays empty then.
+  std::optional<PlannedGrasp> planned_grasp;
   std::optional<PickResult> execution;  ///< the physical pick, if one ran.
   std::int64_t points = 0;              ///< range measurements: silhouette + checks.
   double sensing_time_s = 0.0;          ///< simulated sensor time of those points.
@@ -134,7 +140,10 @@ class PickTrial {
   /// core::InputError for bad workpieces, MujocoError if MuJoCo rejects the model.
   explicit PickTrial(const Scenario& scenario);
 
-  /// Trial `index` of a run with master `seed`: one result per criterion, in order.
+  /// Trial `index` of a run with master `seed`: one result per criterion, in order. A
+  /// criterion is a ranking criterion of the paper's pipeline (core/ranking.h) or a grasp
+  /// source (sim/grasp_source.h: "dense-antipodal", "exec:COMMAND"), which senses the
+  /// same settled pile with the depth camera and plans on its own.
   /// Throws core::InputError for an unknown criterion name.
   std::vector<PickTrialResult> Run(std::uint64_t seed, std::int64_t index,
                                    const std::vector<std::string>& criteria);
@@ -159,6 +168,9 @@ class PickTrial {
   /// the pick physics (physics.pick), ground truth from that state. A blow-up in either
   /// phase is status kExploded with the reason in detail.
   PileResult SettledPile(std::uint64_t seed, std::int64_t index);
+
+  /// The longest an external planner (exec:COMMAND) may take to reply, s (default 30).
+  void set_planner_timeout(double seconds);
 
   /// Watches the following trials (nullptr: none). Not owned.
   void set_observer(PickTrialObserver* observer) { observer_ = observer; }
@@ -211,6 +223,13 @@ class PickTrial {
                         std::uint64_t check_seed, mjData* data, PickTrialResult* result,
                         bool grip_check = false);
 
+  /// The source `name` (made once per trial object), or nullptr for a ranking criterion.
+  GraspSource* Source(const std::string& name);
+  /// One pick by a grasp source: senses `state`, plans, and executes its first executable
+  /// grasp on `data` (after prepare()). `seed` is the depth frame's noise seed.
+  void PickWithSource(GraspSource& source, const mjData& state, std::uint64_t seed,
+                      const std::function<void()>& prepare, mjData* data, PickTrialResult* result);
+
   Scene scene_;
   /// The scene's model with the solver settings of physics.pick (same sizes, so the
   /// settled pile's mjData runs on it unchanged).
@@ -218,6 +237,8 @@ class PickTrial {
   GripperIds ids_;
   DataPtr work_;
   PickTrialObserver* observer_ = nullptr;
+  double planner_timeout_s_ = 30.0;
+  std::vector<std::pair<std::string, std::unique_ptr<GraspSource>>> sources_;
 };
 
 /// The record `binpick pick` prints: outcome, slip, points, times, the grasp, details.

@@ -1,11 +1,15 @@
-// `binpick pick [--scenario F] [--seed S] [--criterion NAME] [--json OUT]`: one complete
-// pick trial (pile, silhouette, grasps, landing checks, execution) and its record.
+// `binpick pick [--scenario F] [--seed S] [--index I] [--criterion NAME | --planner P]
+// [--planner-timeout S] [--json OUT]`: one complete pick trial (pile, silhouette, grasps,
+// landing checks, execution) and its record; trial I of a `binpick trials --seed S` run.
 #include <cstdint>
 #include <cstdio>
 #include <string>
 
+#include "core/errors.h"
 #include "eval/cli/command_registry.h"
 #include "eval/output_file.h"
+#include "eval/pick_trial_worker.h"
+#include "sim/grasp_source.h"
 #include "sim/pick_trial.h"
 #include "sim/scenario.h"
 
@@ -15,20 +19,35 @@ namespace {
 struct PickOptions {
   std::string scenario;
   std::uint64_t seed = 1;
+  std::int64_t index = 0;
   std::string criterion;
+  std::string planner;
+  double planner_timeout = 30.0;
   std::string json_out;
 };
 
 void RunPick(const PickOptions& options) {
   const std::string file = options.scenario.empty() ? sim::DefaultScenarioPath() : options.scenario;
   const sim::Scenario scenario = sim::LoadScenario(file);
-  const std::string criterion =
-      options.criterion.empty() ? scenario.planner.criterion : options.criterion;
+  core::ThrowUnless(options.planner.empty() || options.criterion.empty(),
+                    "--planner and --criterion both given: a pick uses one");
+  core::ThrowUnless(
+      options.planner.empty() || sim::IsGraspSourceName(options.planner),
+      "--planner: expected dense-antipodal or exec:COMMAND, got '" + options.planner + "'");
+  core::ThrowUnless(options.index >= 0,
+                    "--index: expected a trial index >= 0, got " + std::to_string(options.index));
+  const std::string criterion = !options.planner.empty()    ? options.planner
+                                : options.criterion.empty() ? scenario.planner.criterion
+                                                            : options.criterion;
+  CheckCriteriaExist({criterion});
   sim::PickTrial trial(scenario);
-  const std::vector<sim::PickTrialResult> results = trial.Run(options.seed, 0, {criterion});
+  trial.set_planner_timeout(options.planner_timeout);
+  const std::vector<sim::PickTrialResult> results =
+      trial.Run(options.seed, options.index, {criterion});
   nlohmann::ordered_json record = sim::PickTrialResultToJson(results.at(0));
   record["scenario"] = file;
   record["seed"] = options.seed;
+  record["index"] = options.index;
   const std::string text = record.dump(2) + "\n";
   if (!options.json_out.empty()) WriteFileAtomically(options.json_out, text);
   std::fputs(text.c_str(), stdout);
@@ -40,6 +59,12 @@ void SetupPick(CLI::App& app) {
   app.add_option("--seed", options->seed, "Seed of the pile and the sensor noise (default 1)");
   app.add_option("--criterion", options->criterion,
                  "Ranking criterion (default: the scenario's planner.criterion)");
+  app.add_option("--index", options->index,
+                 "Trial index: the pile of trial I of a trials run with the same seed (default 0)");
+  app.add_option("--planner", options->planner,
+                 "Pick with a grasp source instead: dense-antipodal or exec:COMMAND");
+  app.add_option("--planner-timeout", options->planner_timeout,
+                 "Seconds an exec: planner may take to reply (default 30)");
   app.add_option("--json", options->json_out, "Also write the record to this file");
   app.callback([options] { RunPick(*options); });
 }

@@ -6,6 +6,8 @@
 // thread).
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
@@ -21,6 +23,7 @@
 #include "eval/pick_trial_worker.h"
 #include "eval/summary.h"
 #include "eval/trial_runner.h"
+#include "sim/grasp_source.h"
 #include "sim/scenario.h"
 
 namespace binpick::eval::cli {
@@ -39,6 +42,8 @@ struct TrialsArgs {
   std::vector<std::string> sets;
   int clear = 0;         // --clear[=K]: K, the failures in a row that end a clearing run; 0: off
   int evaluate_all = 0;  // --evaluate-all K: candidates per criterion; 0: off
+  std::vector<std::string> planners;  // --planner P: grasp sources added to the criteria
+  double planner_timeout = 30.0;
 };
 
 // After the table: each criterion's clearing figures (--clear).
@@ -104,6 +109,18 @@ void RunTrialsCommand(const TrialsArgs& args) {
       ParseCriteriaList(args.criteria.empty() ? ScenarioValue<std::string>(
                                                     scenario, "planner", "criterion", "paper", file)
                                               : args.criteria);
+  // --planner: whole names (an exec: command may hold commas), after the criteria.
+  for (const std::string& planner : args.planners) {
+    core::ThrowUnless(sim::IsGraspSourceName(planner),
+                      "--planner: expected dense-antipodal or exec:COMMAND, got '" + planner + "'");
+    core::ThrowUnless(std::find(options.criteria.begin(), options.criteria.end(), planner) ==
+                          options.criteria.end(),
+                      "--planner: '" + planner + "' is already among the criteria");
+    options.criteria.push_back(planner);
+  }
+  core::ThrowUnless(
+      std::isfinite(args.planner_timeout) && args.planner_timeout > 0.0,
+      "--planner-timeout: expected seconds > 0, got " + std::to_string(args.planner_timeout));
   options.shard = ParseShard(args.shard);
   options.resume = args.resume;
   core::ThrowUnless(options.trials >= 0, "--trials must be >= 0");
@@ -124,7 +141,7 @@ void RunTrialsCommand(const TrialsArgs& args) {
   const TrialWorkerFactory factory = args.clear > 0 ? ClearingWorkers(file, args.clear)
                                      : args.evaluate_all > 0
                                          ? EvaluateAllWorkers(file, args.evaluate_all)
-                                         : PickTrialWorkers(file);
+                                         : PickTrialWorkers(file, args.planner_timeout);
   options.mujoco_version = MujocoVersion();
 
   // Ctrl-C / SIGTERM: finish the running trials, write valid files, exit 130 / 143.
@@ -181,6 +198,12 @@ void SetupTrials(CLI::App& app) {
                "Clear each pile: pick until the bin is empty or K picks in a row fail "
                "(--clear=K; default K " +
                    std::to_string(sim::kDefaultClearFailures) + ")");
+  app.add_option("--planner", args->planners,
+                 "Grasp source picking from the same piles as the criteria: dense-antipodal or "
+                 "exec:COMMAND (repeatable)")
+      ->allow_extra_args(false);
+  app.add_option("--planner-timeout", args->planner_timeout,
+                 "Seconds an exec: planner may take to reply (default 30)");
   app.add_option("--evaluate-all", args->evaluate_all,
                  "Execute each criterion's K best grasps (deduplicated) from the same settled "
                  "pile; score criteria offline (rank.json, binpick rank)");
