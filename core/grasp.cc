@@ -67,8 +67,8 @@ struct OrientationPiece {
 
 /// A piece as listed in one cell, with what the pairing tests before touching the
 /// primitives (CellEntryFlags): a pair is handled in the cell at the lower corner of the
-/// intersection of its two cell ranges, i.e. where for x and for y one of the two lists
-/// starts its range there.
+/// intersection of its two cell ranges, i.e. where, in x and in y, one of the two
+/// primitives' ranges starts.
 struct CellEntry {
   double lo, hi;
   int prim;
@@ -238,7 +238,7 @@ void ForEachForbidden(const Context& ctx, const Frame& frame, double y, double c
 
 /// The windows c in [c_lo, c_hi] (frame phi) for which the finger rectangle
 /// [c - L/2, c + L/2] x (y - thickness, y) meets no boundary segment (touching is allowed).
-/// Written to `free` as closed, sorted, disjoint intervals.
+/// Written to `free_out` as closed, sorted, disjoint intervals.
 void FreeWindows(const Context& ctx, const Frame& frame, double y, double c_lo, double c_hi,
                  std::vector<Interval>* free_out) {
   std::vector<Interval>& forbidden = Buffers().forbidden;
