@@ -99,7 +99,12 @@ PlannerProcessResult RunPlannerProcess(const std::string& command, const std::st
     dup2(in[0], 0);
     dup2(out[1], 1);
     dup2(err[1], 2);
-    signal(SIGPIPE, SIG_DFL);
+    // A clean signal state for the planner: nothing blocked (a worker thread may block
+    // SIGINT and SIGTERM), default dispositions.
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    for (const int sig : {SIGPIPE, SIGINT, SIGTERM, SIGQUIT, SIGHUP}) signal(sig, SIG_DFL);
     execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
