@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -287,6 +289,29 @@ void CollectPieces(const aiScene& scene, const aiNode& node, const aiMatrix4x4& 
   }
 }
 
+// assimp 5.2.5's PLY reader never returns on an ASCII header without an `end_header` line
+// (a truncated or damaged file; found by fuzz/mesh_fuzz.cc). Such files are refused before
+// assimp sees them: a file named .ply or starting with the `ply` magic line must have one.
+void CheckPlyHeader(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  if (!std::getline(in, line)) return;  // empty: assimp reports it
+  const auto trimmed = [](std::string t) {
+    const size_t b = t.find_first_not_of(" \t\r");
+    const size_t e = t.find_last_not_of(" \t\r");
+    return b == std::string::npos ? std::string() : t.substr(b, e - b + 1);
+  };
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext != ".ply" && trimmed(line) != "ply") return;
+  while (std::getline(in, line)) {
+    if (trimmed(line) == "end_header") return;
+  }
+  throw core::InputError(path +
+                         ": PLY header has no 'end_header' line (truncated or damaged file)");
+}
+
 std::string FormatDouble(double x) {
   std::ostringstream s;
   s.precision(6);
@@ -301,9 +326,14 @@ Workpiece LoadWorkpiece(const std::string& path, double unit_scale, const std::s
                     path + ": unit scale must be finite and > 0, got " + FormatDouble(unit_scale));
   std::error_code ec;
   core::ThrowUnless(fs::is_regular_file(path, ec), path + ": mesh file not found");
+  CheckPlyHeader(path);
   Assimp::Importer importer;
+  // ValidateDataStructure runs first: a malformed file (e.g. PLY faces with missing or out
+  // of range indices) is then an import error, not an assertion failure in Triangulate
+  // that aborts the process (found by fuzz/mesh_fuzz.cc).
   const aiScene* scene =
-      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+      importer.ReadFile(path, aiProcess_ValidateDataStructure | aiProcess_Triangulate |
+                                  aiProcess_JoinIdenticalVertices);
   if (scene == nullptr || scene->mRootNode == nullptr ||
       (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
     throw core::InputError(path + ": cannot read mesh file: " + importer.GetErrorString());
