@@ -241,13 +241,17 @@ bool PickTrial::PickOnParts(const std::function<const SensedPart&(int)>& sensed_
   std::vector<SensedPart> resensed;
   resensed.reserve(kMaxPartsTried);
   std::vector<core::SearchRegion::Disc> tried;
+  // The record of the released attempt: it stands if no later grasp is executed.
   bool released = false;
-  PickOutcome released_outcome = PickOutcome::kMissed;
-  std::string released_detail;
+  PickTrialResult released_record;
   const auto finish = [&]() {
     if (released) {
-      r->outcome = released_outcome;
-      r->detail = released_detail;
+      r->outcome = released_record.outcome;
+      r->detail = released_record.detail;
+      r->target_part = released_record.target_part;
+      r->target_model = released_record.target_model;
+      r->origin_W = released_record.origin_W;
+      r->grasps_found = released_record.grasps_found;
     }
     return released;
   };
@@ -278,8 +282,12 @@ bool PickTrial::PickOnParts(const std::function<const SensedPart&(int)>& sensed_
     }
     if (!r->execution->grip_check_failed) return true;
     released = true;
-    released_outcome = r->outcome;
-    released_detail = r->detail;
+    released_record.outcome = r->outcome;
+    released_record.detail = r->detail;
+    released_record.target_part = r->target_part;
+    released_record.target_model = r->target_model;
+    released_record.origin_W = r->origin_W;
+    released_record.grasps_found = r->grasps_found;
   }
   return finish();
 }

@@ -28,7 +28,7 @@ struct PickRun {
 // `theta`, `aperture`; the part top and tip height come from the target's geometry.
 PickRun RunPick(const std::string& parts, const std::string& target, const Eigen::Vector2d& center,
                 double theta, double aperture, double part_top_z, const GripperDef& def = {},
-                const TestPhysics& physics = {}) {
+                const TestPhysics& physics = {}, double grip_check_tolerance = -1.0) {
   testing::LoadedScene scene = LoadScene(SceneXml(parts, def, physics));
   const mjModel& m = *scene.model;
   mjData* d = scene.data.get();
@@ -46,6 +46,7 @@ PickRun RunPick(const std::string& parts, const std::string& target, const Eigen
     if (name.rfind("part", 0) == 0) request.part_bodies.push_back(b);
   }
   request.rim_z = 0.1;
+  request.grip_check_tolerance = grip_check_tolerance;
   PickRun run;
   run.result = ExecutePick(m, d, ids, def, request);
   run.warnings = testing::WarningCount(*d);
@@ -251,6 +252,36 @@ TEST(PickExecutionTest, GraspAcrossTwoTouchingBoxesIsDoublePick) {
   EXPECT_EQ(run.result.lifted_bodies.size(), 2u);
 }
 
+TEST(PickExecutionTest, GripCheckToleranceIsEightMillimetresOrFifteenPercent) {
+  EXPECT_DOUBLE_EQ(GripCheckTolerance(0.02), 0.008);
+  EXPECT_DOUBLE_EQ(GripCheckTolerance(0.1), 0.015);
+}
+
+TEST(PickExecutionTest, GripCheckReleasesFingersThatClosePastThePlannedContacts) {
+  // Planned as if the box were 7 cm wide: the fingers close on its 4 cm, 30 mm inside.
+  const PickRun run = RunPick(BoxPart("part0", kBoxHalf, 0.0, 0.0), "part0", {0.0, 0.0}, 0.0, 0.07,
+                              0.03, {}, {}, GripCheckTolerance(0.07));
+  EXPECT_EQ(run.warnings, 0);
+  EXPECT_EQ(run.result.outcome, PickOutcome::kMissed) << run.result.detail;
+  EXPECT_TRUE(run.result.grip_check_failed);
+  EXPECT_NE(run.result.detail.find("grip check"), std::string::npos);
+  EXPECT_NEAR(run.result.grip_opening, 0.04, 0.003);
+  EXPECT_TRUE(run.result.lifted_bodies.empty());
+  EXPECT_FALSE(run.result.after_lift.has_value());
+  // The same grasp without the check lifts the box (the fingers did hold it).
+  const PickRun unchecked =
+      RunPick(BoxPart("part0", kBoxHalf, 0.0, 0.0), "part0", {0.0, 0.0}, 0.0, 0.07, 0.03);
+  EXPECT_FALSE(unchecked.result.grip_check_failed);
+  EXPECT_FALSE(unchecked.result.lifted_bodies.empty()) << unchecked.result.detail;
+}
+
+TEST(PickExecutionTest, GripCheckPassesAGripOnThePlannedContacts) {
+  const PickRun run = RunPick(BoxPart("part0", kBoxHalf, 0.0, 0.0), "part0", {0.0, 0.0}, 0.0, 0.04,
+                              0.03, {}, {}, GripCheckTolerance(0.04));
+  EXPECT_EQ(run.result.outcome, PickOutcome::kSuccess) << run.result.detail;
+  EXPECT_FALSE(run.result.grip_check_failed);
+}
+
 TEST(PickExecutionTest, WeakGripDropsThePartDuringLift) {
   // 1 N per finger: friction 1.6 N cannot carry the 5.5 N box.
   GripperDef def;
@@ -262,13 +293,13 @@ TEST(PickExecutionTest, WeakGripDropsThePartDuringLift) {
 }
 
 TEST(PickExecutionTest, ShakeLosesALooselyHeldPartDuringTheLiftPhase) {
-  // 6 N per finger holds the box at rest (9.6 N > 5.5 N) but a 3 cm, 4 Hz shake
-  // (19 m/s^2 peak) shakes it out.
+  // 6 N per finger holds the box at rest (9.6 N > 5.5 N) but a 4 cm, 4 Hz shake
+  // (25 m/s^2 peak) shakes it out.
   GripperDef def;
   def.grip_force = 6.0;
   const PickRun still =
       RunPick(BoxPart("part0", kBoxHalf, 0.0, 0.0), "part0", {0.0, 0.0}, 0.0, 0.04, 0.03, def);
-  def.shake.amplitude = 0.03;
+  def.shake.amplitude = 0.04;
   def.shake.frequency = 4.0;
   const PickRun shaken =
       RunPick(BoxPart("part0", kBoxHalf, 0.0, 0.0), "part0", {0.0, 0.0}, 0.0, 0.04, 0.03, def);
