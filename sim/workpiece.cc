@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 
@@ -305,8 +306,19 @@ void CheckPlyHeader(const std::string& path) {
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext != ".ply" && trimmed(line) != "ply") return;
+  bool ascii = false;
   while (std::getline(in, line)) {
-    if (trimmed(line) == "end_header") return;
+    const std::string t = trimmed(line);
+    if (t.rfind("format ascii", 0) == 0) ascii = true;
+    if (t != "end_header") continue;
+    // A NUL byte in an ASCII body makes assimp misread a vertex line and then fail an
+    // assertion in its triangulation (abort; found by mesh_fuzz).
+    const std::string body{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    const size_t nul = ascii ? body.find('\0') : std::string::npos;
+    core::ThrowUnless(nul == std::string::npos,
+                      path + ": NUL byte in the body of an ASCII PLY file (" + std::to_string(nul) +
+                          " bytes after end_header)");
+    return;
   }
   throw core::InputError(path +
                          ": PLY header has no 'end_header' line (truncated or damaged file)");
