@@ -262,7 +262,7 @@ void DetectBox(ConvexPiece* piece, double tolerance) {
 
 void CollectPieces(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent,
                    double scale, std::vector<ConvexPiece>* pieces,
-                   std::vector<std::string>* names) {
+                   std::vector<std::string>* names, std::string* bad_face) {
   const aiMatrix4x4 transform = parent * node.mTransformation;
   for (unsigned k = 0; k < node.mNumMeshes; ++k) {
     const aiMesh& mesh = *scene.mMeshes[node.mMeshes[k]];
@@ -274,19 +274,35 @@ void CollectPieces(const aiScene& scene, const aiNode& node, const aiMatrix4x4& 
                                   scale * static_cast<double>(p.y),
                                   scale * static_cast<double>(p.z));
     }
+    // Polygons are fanned here rather than by aiProcess_Triangulate, which aborts the
+    // process on some malformed PLY bodies (an assertion; found by fuzz/mesh_fuzz.cc).
+    // A fan is exact for the convex faces of convex pieces; a non-convex face fails the
+    // closed-surface and convexity checks below like any other defect.
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
       const aiFace& face = mesh.mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines
-      piece.triangles.push_back({static_cast<int>(face.mIndices[0]),
-                                 static_cast<int>(face.mIndices[1]),
-                                 static_cast<int>(face.mIndices[2])});
+      if (face.mNumIndices < 3 || face.mIndices == nullptr) continue;  // points and lines
+      bool in_range = true;
+      for (unsigned i = 0; i < face.mNumIndices; ++i) {
+        in_range = in_range && face.mIndices[i] < mesh.mNumVertices;
+      }
+      if (!in_range) {
+        *bad_face = "face " + std::to_string(f) + " of mesh " + std::to_string(k) +
+                    " refers to a vertex beyond its " + std::to_string(mesh.mNumVertices);
+        return;
+      }
+      for (unsigned i = 1; i + 1 < face.mNumIndices; ++i) {
+        piece.triangles.push_back({static_cast<int>(face.mIndices[0]),
+                                   static_cast<int>(face.mIndices[i]),
+                                   static_cast<int>(face.mIndices[i + 1])});
+      }
     }
     pieces->push_back(std::move(piece));
     names->push_back(mesh.mName.length > 0 ? mesh.mName.C_Str()
                                            : "mesh " + std::to_string(pieces->size() - 1));
   }
   for (unsigned c = 0; c < node.mNumChildren; ++c) {
-    CollectPieces(scene, *node.mChildren[c], transform, scale, pieces, names);
+    CollectPieces(scene, *node.mChildren[c], transform, scale, pieces, names, bad_face);
+    if (!bad_face->empty()) return;
   }
 }
 
@@ -324,6 +340,44 @@ void CheckPlyHeader(const std::string& path) {
                          ": PLY header has no 'end_header' line (truncated or damaged file)");
 }
 
+// Element counts in a PLY ("element vertex N") or OFF ("V F E") header that the file
+// cannot hold (every element takes at least one byte): assimp would allocate them all up
+// front and run out of memory (an OFF face count of 4e19; found by fuzz/mesh_fuzz.cc).
+void CheckHeaderCounts(const std::string& path) {
+  std::error_code ec;
+  const auto size = static_cast<long double>(fs::file_size(path, ec));
+  if (ec) return;  // assimp reports an unreadable file
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  const auto check = [&](const std::string& word, const char* what) {
+    // assimp reads the leading digits (strtoul): so does this.
+    const std::string token = word.substr(0, word.find_first_not_of("0123456789"));
+    if (token.empty()) return;
+    core::ThrowUnless(std::stold(token) <= size, path + ": header declares " + token + " " +
+                                                     what + " in a file of " +
+                                                     std::to_string(static_cast<long long>(size)) +
+                                                     " bytes");
+  };
+  for (int n = 0; n < 64 && std::getline(in, line); ++n) {
+    std::istringstream words(line);
+    std::string first, second, third;
+    words >> first >> second >> third;
+    if (first == "element") check(third, ("'" + second + "' elements").c_str());
+    if (first == "end_header") return;
+    // OFF: the first line of numbers after the OFF keyword holds the counts (it may also
+    // follow the keyword on the same line).
+    if (n == 0 && first.size() >= 3 && first.compare(first.size() - 3, 3, "OFF") == 0) {
+      if (second.empty() && !std::getline(in, line)) return;
+      std::istringstream counts(second.empty() ? line : line.substr(line.find(second)));
+      std::string v, f;
+      counts >> v >> f;
+      check(v, "vertices");
+      check(f, "faces");
+      return;
+    }
+  }
+}
+
 std::string FormatDouble(double x) {
   std::ostringstream s;
   s.precision(6);
@@ -339,13 +393,14 @@ Workpiece LoadWorkpiece(const std::string& path, double unit_scale, const std::s
   std::error_code ec;
   core::ThrowUnless(fs::is_regular_file(path, ec), path + ": mesh file not found");
   CheckPlyHeader(path);
+  CheckHeaderCounts(path);
   Assimp::Importer importer;
-  // ValidateDataStructure runs first: a malformed file (e.g. PLY faces with missing or out
-  // of range indices) is then an import error, not an assertion failure in Triangulate
-  // that aborts the process (found by fuzz/mesh_fuzz.cc).
-  const aiScene* scene =
-      importer.ReadFile(path, aiProcess_ValidateDataStructure | aiProcess_Triangulate |
-                                  aiProcess_JoinIdenticalVertices);
+  // ValidateDataStructure: a malformed file (e.g. PLY faces with missing or out of range
+  // indices) is an import error. No aiProcess_Triangulate: it asserts (aborts the
+  // process) on some malformed PLY bodies (found by fuzz/mesh_fuzz.cc); CollectPieces
+  // fans the polygons instead.
+  const aiScene* scene = importer.ReadFile(
+      path, aiProcess_ValidateDataStructure | aiProcess_JoinIdenticalVertices);
   if (scene == nullptr || scene->mRootNode == nullptr ||
       (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
     throw core::InputError(path + ": cannot read mesh file: " + importer.GetErrorString());
@@ -356,7 +411,9 @@ Workpiece LoadWorkpiece(const std::string& path, double unit_scale, const std::s
   part.source_file = path;
   std::vector<std::string> names;
   aiMatrix4x4 identity;
-  CollectPieces(*scene, *scene->mRootNode, identity, unit_scale, &part.pieces, &names);
+  std::string bad_face;
+  CollectPieces(*scene, *scene->mRootNode, identity, unit_scale, &part.pieces, &names, &bad_face);
+  core::ThrowUnless(bad_face.empty(), path + ": " + bad_face);
   part.pieces.erase(std::remove_if(part.pieces.begin(), part.pieces.end(),
                                    [](const ConvexPiece& p) { return p.triangles.empty(); }),
                     part.pieces.end());
