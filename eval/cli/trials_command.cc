@@ -21,6 +21,7 @@
 #include "eval/offline_ranking.h"
 #include "eval/output_file.h"
 #include "eval/pick_trial_worker.h"
+#include "eval/snapshots.h"
 #include "eval/summary.h"
 #include "eval/trial_runner.h"
 #include "sim/grasp_source.h"
@@ -44,6 +45,7 @@ struct TrialsArgs {
   int evaluate_all = 0;  // --evaluate-all K: candidates per criterion; 0: off
   std::vector<std::string> planners;  // --planner P: grasp sources added to the criteria
   double planner_timeout = 30.0;
+  std::int64_t snapshots = 0;  // --snapshots K: the first K trials and some failures
 };
 
 // After the table: each criterion's clearing figures (--clear).
@@ -121,6 +123,10 @@ void RunTrialsCommand(const TrialsArgs& args) {
   core::ThrowUnless(
       std::isfinite(args.planner_timeout) && args.planner_timeout > 0.0,
       "--planner-timeout: expected seconds > 0, got " + std::to_string(args.planner_timeout));
+  core::ThrowUnless(args.snapshots >= 0,
+                    "--snapshots: K must be >= 0, got " + std::to_string(args.snapshots));
+  core::ThrowUnless(args.snapshots == 0 || (args.clear == 0 && args.evaluate_all == 0),
+                    "--snapshots: plain trials only (not with --clear or --evaluate-all)");
   options.shard = ParseShard(args.shard);
   options.resume = args.resume;
   core::ThrowUnless(options.trials >= 0, "--trials must be >= 0");
@@ -154,6 +160,21 @@ void RunTrialsCommand(const TrialsArgs& args) {
     if (!points[k].folder.empty()) std::printf("\n%s\n", points[k].folder.c_str());
     std::fputs(FormatSummaryTable(results[k].summary).c_str(), stdout);
     PrintClearing(results[k].summary);
+    if (args.snapshots > 0 && signals.signal() == 0) {
+      // Replays of the chosen trials after the run: the same pictures at any --threads.
+      const std::string dir =
+          points[k].folder.empty() ? options.out_dir : options.out_dir + "/" + points[k].folder;
+      const RunSnapshotsResult shots = WriteRunSnapshots(dir, args.snapshots, options.threads);
+      std::fprintf(stderr, "snapshots: %zu trials in %s/snapshots (%d frames, %.2f s each)\n",
+                   shots.trials.size(), dir.c_str(), shots.frames,
+                   shots.frames > 0 ? shots.render_seconds / shots.frames : 0.0);
+      if (!shots.mismatched.empty()) {
+        std::fprintf(stderr,
+                     "binpick: warning: %zu replayed trials ended differently from their "
+                     "records (see snapshots/index.json)\n",
+                     shots.mismatched.size());
+      }
+    }
     if (args.evaluate_all > 0 && signals.signal() == 0) {
       // Every criterion scored on the candidates, as `binpick rank` would.
       const std::string dir =
@@ -204,6 +225,9 @@ void SetupTrials(CLI::App& app) {
       ->allow_extra_args(false);
   app.add_option("--planner-timeout", args->planner_timeout,
                  "Seconds an exec: planner may take to reply (default 30)");
+  app.add_option("--snapshots", args->snapshots,
+                 "Keep PNG snapshots of the first K trials and of the first 2 failures of each "
+                 "outcome in DIR/snapshots/ (rendered after the run by replaying them)");
   app.add_option("--evaluate-all", args->evaluate_all,
                  "Execute each criterion's K best grasps (deduplicated) from the same settled "
                  "pile; score criteria offline (rank.json, binpick rank)");

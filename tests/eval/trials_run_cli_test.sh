@@ -158,4 +158,14 @@ for i in (0, 1):
         assert ev["grasps"][g]["feasible"], ev["grasps"][g]
 assert json.load(open(d1 + "/run.json"))["overrides"] == ["--evaluate-all=2"]
 PY
+# --snapshots 1: trial 0 and the first failures of each outcome, replayed after the run.
+"$binpick" trials --scenario "$scenario" --trials 2 --seed 11 --threads 2 --snapshots 1 \
+  --out "$tmp/snap" >/dev/null 2>"$tmp/err" || fail "--snapshots: $(cat "$tmp/err")"
+[ -s "$tmp/snap/snapshots/trial_000000/top.png" ] || fail "no snapshot of trial 0"
+[ -s "$tmp/snap/snapshots/index.json" ] || fail "no snapshot index"
+grep -q "^snapshots: " "$tmp/err" || fail "no snapshots line: $(cat "$tmp/err")"
+grep -q "ended differently" "$tmp/err" && fail "a replayed trial differs from its record"
+"$binpick" trials --scenario "$scenario" --trials 1 --snapshots 1 --clear=2 --out "$tmp/snapc" \
+  >/dev/null 2>"$tmp/err" && fail "--snapshots with --clear accepted"
+[ ! -e "$tmp/snapc" ] || fail "a rejected run created its output folder"
 echo "trials_run_cli_test: ok"
