@@ -4,7 +4,7 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <regex>
+#include <cctype>
 #include <set>
 #include <string>
 
@@ -83,15 +83,21 @@ class ReportTest : public ::testing::Test {
   fs::path root_;
 };
 
-// Every src= and href= of the page that is not an anchor or a data: URI.
+// Every src= and href= of the page that is not an anchor or a data: URI. (A plain scan:
+// std::regex trips GCC 12's -Wmaybe-uninitialized in the sanitizer build.)
 std::vector<std::string> References(const std::string& html) {
   std::vector<std::string> refs;
-  const std::regex attribute("(src|href)=\"([^\"]*)\"");
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), attribute);
-       it != std::sregex_iterator(); ++it) {
-    const std::string value = (*it)[2];
-    if (value.empty() || value[0] == '#' || value.rfind("data:", 0) == 0) continue;
-    refs.push_back(value);
+  for (const std::string key : {"src=\"", "href=\""}) {
+    for (size_t at = html.find(key); at != std::string::npos; at = html.find(key, at + 1)) {
+      // Only whole attribute names: "src=" must not be the end of e.g. "data-src=".
+      if (at > 0 && std::isspace(static_cast<unsigned char>(html[at - 1])) == 0) continue;
+      const size_t begin = at + key.size();
+      const size_t end = html.find('"', begin);
+      if (end == std::string::npos) break;
+      const std::string value = html.substr(begin, end - begin);
+      if (value.empty() || value[0] == '#' || value.rfind("data:", 0) == 0) continue;
+      refs.push_back(value);
+    }
   }
   return refs;
 }
