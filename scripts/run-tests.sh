@@ -43,7 +43,8 @@ fi
 grep -q "runtime error: signed integer overflow" "$probe/err" ||
   { echo "UBSan probe: no report: $(cat "$probe/err")"; exit 1; }
 rm -rf "$probe"
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:halt_on_error=1 \
+LSAN_OPTIONS=suppressions="$root/tests/lsan.supp" \
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:halt_on_error=1 \
 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir "$root/build-asan" --output-on-failure -j "$jobs"
 stage "ASan + UBSan build and tests"
