@@ -42,10 +42,9 @@ set(binpick_fuzz_args_breakpoint_fuzz -max_len=300)  # 2 + 2..17 x 2..17 nodes +
 set(binpick_fuzz_libs_scenario_fuzz binpick_sim)
 set(binpick_fuzz_libs_mesh_fuzz binpick_sim)
 # The silhouette reader is the one file of binpick_eval it needs; it is compiled in with
-# the atomic writer and the JSON checks it uses, so that the target needs binpick_core only.
+# the JSON checks it uses (the file helpers are in binpick_core), so that the target needs binpick_core only.
 set(binpick_fuzz_libs_silhouette_fuzz binpick_core nlohmann_json::nlohmann_json)
 set(binpick_fuzz_sources_silhouette_fuzz ${PROJECT_SOURCE_DIR}/eval/silhouette_io.cc
-                                         ${PROJECT_SOURCE_DIR}/eval/output_file.cc
                                          ${PROJECT_SOURCE_DIR}/sim/json_checks.cc)
 file(GLOB fuzz_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cc)
 foreach(src ${fuzz_sources})

@@ -3,14 +3,13 @@
 #include <png.h>
 
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include "core/errors.h"
+#include "core/file_io.h"
 
 namespace binpick::sim {
 namespace {
@@ -27,33 +26,6 @@ std::uint16_t Units(double z) {
   if (!(z > 0.0)) return 0;
   const double units = std::round(z / kDepthPngUnit);
   return units >= 1.0 && units <= 65535.0 ? static_cast<std::uint16_t>(units) : 0;
-}
-
-// The same temporary-and-rename write as eval::WriteFileAtomically (sim/ cannot use eval/).
-void WriteAtomically(const std::string& path, const std::string& content) {
-  const std::string temporary = path + ".partial";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write '" + path + "': folder missing or unwritable");
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) {
-      std::remove(temporary.c_str());
-      throw std::runtime_error("write to '" + path + "' failed");
-    }
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    throw std::runtime_error("cannot rename '" + temporary + "' to '" + path + "'");
-  }
-}
-
-std::string ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw core::InputError("cannot read '" + path + "'");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
 }
 
 }  // namespace
@@ -242,15 +214,15 @@ CaptureFiles WriteCapture(const std::string& dir, const core::DepthImage& image,
   const fs::path base = fs::absolute(dir, ec).lexically_normal();
   CaptureFiles files{(base / "depth.png").string(), (base / "camera.json").string(),
                      (base / "cloud.ply").string(), (base / "cloud.pcd").string()};
-  WriteAtomically(files.depth_png, png);
-  WriteAtomically(files.ply, ply);
-  WriteAtomically(files.pcd, pcd);
-  WriteAtomically(files.camera_json, camera_text);  // last: it names the others
+  core::WriteFileAtomically(files.depth_png, png);
+  core::WriteFileAtomically(files.ply, ply);
+  core::WriteFileAtomically(files.pcd, pcd);
+  core::WriteFileAtomically(files.camera_json, camera_text);  // last: it names the others
   return files;
 }
 
 core::DepthImage ReadCapture(const std::string& camera_json_path) {
-  const std::string text = ReadBytes(camera_json_path);
+  const std::string text = core::ReadFileOrThrow(camera_json_path);
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
@@ -266,7 +238,8 @@ core::DepthImage ReadCapture(const std::string& camera_json_path) {
     png = j["files"]["depth_png"].get<std::string>();
   }
   const fs::path png_path = fs::path(camera_json_path).parent_path() / png;
-  return DecodeDepthPng(ReadBytes(png_path.string()), intrinsics, X_WC, png_path.string());
+  return DecodeDepthPng(core::ReadFileOrThrow(png_path.string()), intrinsics, X_WC,
+                        png_path.string());
 }
 
 }  // namespace binpick::sim

@@ -1,4 +1,4 @@
-#include "eval/output_file.h"
+#include "core/file_io.h"
 
 #include <cstdio>
 #include <fstream>
@@ -7,7 +7,7 @@
 
 #include "core/errors.h"
 
-namespace binpick::eval {
+namespace binpick::core {
 
 void WriteFileAtomically(const std::string& path, const std::string& content) {
   const std::string temporary = path + ".partial";
@@ -29,10 +29,10 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
 
 std::string ReadFileOrThrow(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw core::InputError("cannot read '" + path + "'");
+  if (!in) throw InputError("cannot read '" + path + "'");
   std::ostringstream buffer;
   buffer << in.rdbuf();
   return buffer.str();
 }
 
-}  // namespace binpick::eval
+}  // namespace binpick::core
