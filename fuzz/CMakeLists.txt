@@ -32,8 +32,8 @@ if(NOT BINPICK_FUZZ_ASAN)
   endforeach()
 endif()
 # Warnings are errors here too, with one exception: clang flags a float initialising a
-# double (-Wdouble-promotion; sim/clearing_run.cc reads MuJoCo's float mesh vertices), which
-# gcc accepts. In sim/ that one only warns.
+# double (-Wdouble-promotion; sim/sensor_raycast.cc reads MuJoCo's float mesh vertices),
+# which gcc accepts. In sim/ that one only warns.
 if(TARGET binpick_sim)
   target_compile_options(binpick_sim PRIVATE -Wno-error=double-promotion)
 endif()

@@ -48,7 +48,8 @@ double LowestPoint(const mjModel &m, const mjData &d, const ScenePart &part) {
     if (m.geom_type[g] == mjGEOM_MESH && mesh >= 0) {
       for (int v = 0; v < m.mesh_vertnum[mesh]; ++v) {
         const float *x = m.mesh_vert + 3 * (m.mesh_vertadr[mesh] + v);
-        const double vx = x[0], vy = x[1], vz = x[2];
+        const double vx = static_cast<double>(x[0]), vy = static_cast<double>(x[1]),
+                     vz = static_cast<double>(x[2]);
         lowest = std::min(lowest, p[2] + r[6] * vx + r[7] * vy + r[8] * vz);
       }
     } else {
