@@ -18,6 +18,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <utility>
@@ -104,14 +105,77 @@ struct Scratch {
   std::vector<int> prim_cells, prim_cells_start, cell_start, fill;
   std::vector<CellEntry> cell_entries;
   std::array<std::vector<OrientationPiece>, 5> pieces;
+  std::vector<OrientationPiece> sorted_pieces;
+  std::vector<uint64_t> sort_keys, sort_keys_tmp;
   std::vector<char> wraps;
   CellTable table;
   std::vector<Grasp> grasps;  ///< found, before sorting
 };
 
+/// The order of the orientation pieces in a list: by lower end, then by tag (each tag occurs
+/// once in a list, so this is a strict total order and the sorted list is unique).
+bool PieceBefore(const OrientationPiece& a, const OrientationPiece& b) {
+  return a.lo < b.lo || (a.lo == b.lo && a.tagged < b.tagged);
+}
+
+/// Sorts `list` by PieceBefore: a radix sort on the upper 33 bits of lo (lo >= 0, so its bit
+/// pattern orders like its value; -0 is taken as +0), stable, then each run of equal upper
+/// bits by the comparison. The result is the unique sorted order, as std::sort's.
+void SortPieces(std::vector<OrientationPiece>* list, Scratch* scratch);
+
 Scratch& ThreadScratch() {
   thread_local Scratch scratch;
   return scratch;
+}
+
+void SortPieces(std::vector<OrientationPiece>* list, Scratch* scratch) {
+  std::vector<OrientationPiece>& v = *list;
+  const size_t n = v.size();
+  if (n < 256 || n >= (size_t{1} << 31)) {
+    std::sort(v.begin(), v.end(), PieceBefore);
+    return;
+  }
+  // Keys: the upper 33 bits of lo in bits 31..63, the index in bits 0..30.
+  std::vector<uint64_t>& keys = scratch->sort_keys;
+  std::vector<uint64_t>& tmp = scratch->sort_keys_tmp;
+  keys.resize(n);
+  tmp.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    uint64_t bits;
+    const double lo = v[i].lo + 0.0;  // -0 -> +0
+    std::memcpy(&bits, &lo, sizeof bits);
+    keys[i] = ((bits >> 31) << 31) | static_cast<uint64_t>(i);
+  }
+  constexpr int kDigit = 11;
+  constexpr size_t kBuckets = size_t{1} << kDigit;
+  std::array<uint32_t, kBuckets> count;
+  for (int shift = 31; shift < 64; shift += kDigit) {
+    count.fill(0);
+    for (const uint64_t k : keys) ++count[(k >> shift) & (kBuckets - 1)];
+    if (count[(keys[0] >> shift) & (kBuckets - 1)] == n) continue;  // one digit value: no-op
+    uint32_t sum = 0;
+    for (uint32_t& c : count) {
+      const uint32_t here = c;
+      c = sum;
+      sum += here;
+    }
+    for (const uint64_t k : keys) tmp[count[(k >> shift) & (kBuckets - 1)]++] = k;
+    keys.swap(tmp);
+  }
+  std::vector<OrientationPiece>& out = scratch->sorted_pieces;
+  out.resize(n);
+  constexpr uint64_t kIndex = (uint64_t{1} << 31) - 1;
+  for (size_t i = 0; i < n; ++i) out[i] = v[keys[i] & kIndex];
+  // Runs of equal upper bits (equal lo, e.g. the wrapped pieces at 0): by the comparison.
+  for (size_t i = 0; i < n;) {
+    size_t j = i + 1;
+    while (j < n && (keys[j] >> 31) == (keys[i] >> 31)) ++j;
+    if (j - i > 1)
+      std::sort(out.begin() + static_cast<std::ptrdiff_t>(i),
+                out.begin() + static_cast<std::ptrdiff_t>(j), PieceBefore);
+    i = j;
+  }
+  v.swap(out);
 }
 
 struct Context {
@@ -978,11 +1042,7 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
         break;
     }
   }
-  for (auto& list : pieces) {
-    std::sort(list.begin(), list.end(), [](const OrientationPiece& a, const OrientationPiece& b) {
-      return a.lo < b.lo || (a.lo == b.lo && a.tagged < b.tagged);
-    });
-  }
+  for (auto& list : pieces) SortPieces(&list, &scratch);
   // Per (cell, role), its pieces in sorted order, contiguous: cell_entries[cell_start[c *
   // kRoles + r] .. cell_start[c * kRoles + r + 1]).
   std::vector<int>& cell_start = scratch.cell_start;

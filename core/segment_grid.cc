@@ -19,26 +19,26 @@ void CellTable::Reserve(size_t keys) {
 int CellTable::Insert(uint64_t key) {
   if (2 * (keys_.size() + 1) > slots_.size()) Rehash(std::max<size_t>(16, 2 * slots_.size()));
   size_t i = Hash(key) & (slots_.size() - 1);
-  while (slots_[i] >= 0) {
-    if (keys_[static_cast<size_t>(slots_[i])] == key) return slots_[i];
+  while (slots_[i].index >= 0) {
+    if (slots_[i].key == key) return slots_[i].index;
     i = (i + 1) & (slots_.size() - 1);
   }
-  slots_[i] = static_cast<int>(keys_.size());
+  slots_[i] = {key, static_cast<int>(keys_.size())};
   keys_.push_back(key);
   key_slots_.push_back(i);
-  return slots_[i];
+  return slots_[i].index;
 }
 
 void CellTable::Rehash(size_t slots) {
   if (keys_.empty() && slots < slots_.size()) {
-    std::vector<int>(slots, -1).swap(slots_);  // release the larger table
+    std::vector<Slot>(slots, kEmpty).swap(slots_);  // release the larger table
   } else {
-    slots_.assign(slots, -1);
+    slots_.assign(slots, kEmpty);
   }
   for (size_t k = 0; k < keys_.size(); ++k) {
     size_t i = Hash(keys_[k]) & (slots_.size() - 1);
-    while (slots_[i] >= 0) i = (i + 1) & (slots_.size() - 1);
-    slots_[i] = static_cast<int>(k);
+    while (slots_[i].index >= 0) i = (i + 1) & (slots_.size() - 1);
+    slots_[i] = {keys_[k], static_cast<int>(k)};
     key_slots_[k] = i;
   }
 }

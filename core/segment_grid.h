@@ -28,7 +28,7 @@ class CellTable {
   void Reserve(size_t keys);
   /// Removes every key, keeping the memory; O(number of keys), not of the table size.
   void Clear() {
-    for (const size_t slot : key_slots_) slots_[slot] = -1;
+    for (const size_t slot : key_slots_) slots_[slot] = kEmpty;
     keys_.clear();
     key_slots_.clear();
   }
@@ -38,8 +38,8 @@ class CellTable {
   int Find(uint64_t key) const {
     if (slots_.empty()) return -1;
     for (size_t i = Hash(key) & (slots_.size() - 1);; i = (i + 1) & (slots_.size() - 1)) {
-      const int s = slots_[i];
-      if (s < 0 || keys_[static_cast<size_t>(s)] == key) return s;
+      const Slot& s = slots_[i];
+      if (s.index < 0 || s.key == key) return s.index;
     }
   }
   int Size() const { return static_cast<int>(keys_.size()); }
@@ -52,7 +52,13 @@ class CellTable {
     return z ^ (z >> 31);
   }
   void Rehash(size_t slots);
-  std::vector<int> slots_;
+  /// A slot holds its key next to its index (-1: empty), so a lookup reads one place.
+  struct Slot {
+    uint64_t key;
+    int index;
+  };
+  static constexpr Slot kEmpty{0, -1};
+  std::vector<Slot> slots_;
   std::vector<uint64_t> keys_;
   std::vector<size_t> key_slots_;  ///< slot of each key
 };
