@@ -50,6 +50,9 @@ TrialRecord PickTrialResultToRecord(const sim::PickTrialResult& result) {
   d["grasps_found"] = result.grasps_found;
   d["grasps_skipped"] = result.grasps_skipped;
   d["target_part"] = result.target_part;
+  d["target_model"] = result.target_model;
+  d["parts_tried"] = result.parts_tried;
+  d["attempts"] = nlohmann::json::parse(sim::PartAttemptsToJson(result.attempts).dump());
   if (e != nullptr) {
     d["slip_after_close_mm"] = OrNull(SlipMm(e->after_close));
     d["slip_after_lift_mm"] = OrNull(SlipMm(e->after_lift));

@@ -551,10 +551,15 @@ PickResult ExecutePick(const mjModel& model, mjData* data, const GripperIds& ids
                         t0);
   }
   if (!contains(result.lifted_bodies, target)) {
-    return finish(
-        PickOutcome::kWrongPart,
-        "lifted part body " + std::to_string(result.lifted_bodies[0]) + " instead of the target",
-        &run, t0);
+    // Named by their index in part_bodies (the scene's part numbers), as records are.
+    const auto part_of = [&](int body) {
+      const auto it = std::find(request.part_bodies.begin(), request.part_bodies.end(), body);
+      return std::to_string(it - request.part_bodies.begin());
+    };
+    return finish(PickOutcome::kWrongPart,
+                  "lifted part " + part_of(result.lifted_bodies[0]) +
+                      " instead of the target part " + part_of(target),
+                  &run, t0);
   }
   result.after_lift = checkpoint();
 

@@ -268,8 +268,33 @@ bool PickTrial::PickOnParts(const std::function<const SensedPart&(int)>& sensed_
     const SensedPart& sensed = *part;
     tried.push_back(core::DiscAround(sensed.silhouette, kExclusionMargin));
     Record(sensed, r);
-    if (sensed.silhouette.status == core::BreakpointStatus::kNoWorkpiece) return finish();
-    if (sensed.grasps.empty()) continue;
+    // `closed`: a grasp was executed on this part (r->execution is its pick).
+    const auto attempt = [&](const char* result, bool closed = false) {
+      PartAttempt a;
+      a.target_part = r->target_part;
+      a.target_model = r->target_model;
+      a.grasps_found = static_cast<int>(sensed.grasps.size());
+      a.result = result != nullptr ? result : PickOutcomeName(r->outcome);
+      a.detail = r->detail;
+      if (closed && r->execution && r->grasp) {
+        a.grip_opening = r->execution->grip_opening;
+        a.aperture = r->grasp->aperture;
+      }
+      r->attempts.push_back(std::move(a));
+    };
+    if (sensed.silhouette.status == core::BreakpointStatus::kNoWorkpiece) {
+      if (r->parts_tried == 1) {
+        attempt(nullptr);
+      } else {
+        attempt("no_workpiece");
+        r->attempts.back().detail = sensed.silhouette.reason;
+      }
+      return finish();
+    }
+    if (sensed.grasps.empty()) {
+      attempt(nullptr);
+      continue;
+    }
     if (!released) prepare();
     std::optional<PickResult> previous = std::move(r->execution);
     r->execution.reset();
@@ -277,9 +302,11 @@ bool PickTrial::PickOnParts(const std::function<const SensedPart&(int)>& sensed_
     // leaves parts to try.
     RankCheckExecute(sensed, k, criterion, check_seed(k), data, r, k + 1 < kMaxPartsTried);
     if (!r->execution) {
+      attempt(nullptr);
       r->execution = std::move(previous);
       continue;
     }
+    attempt(r->execution->grip_check_failed ? "released" : nullptr, true);
     if (!r->execution->grip_check_failed) return true;
     released = true;
     released_record.outcome = r->outcome;
@@ -672,6 +699,24 @@ PickTrialResult PickTrial::PickFrom(mjData* data, std::uint64_t stream_seed,
   return r;
 }
 
+nlohmann::ordered_json PartAttemptsToJson(const std::vector<PartAttempt>& attempts) {
+  using nlohmann::ordered_json;
+  ordered_json list = ordered_json::array();
+  const auto or_null = [](const std::optional<double>& v) {
+    return v ? ordered_json(*v) : ordered_json(nullptr);
+  };
+  for (const PartAttempt& a : attempts) {
+    list.push_back({{"target_part", a.target_part},
+                    {"target_model", a.target_model},
+                    {"grasps_found", a.grasps_found},
+                    {"result", a.result},
+                    {"detail", a.detail},
+                    {"grip_opening", or_null(a.grip_opening)},
+                    {"aperture", or_null(a.aperture)}});
+  }
+  return list;
+}
+
 nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
   using nlohmann::ordered_json;
   const auto slip = [](const std::optional<PartInHand>& pose) {
@@ -728,6 +773,7 @@ nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
   j["part_top_z"] = r.part_top_z;
   j["grip_z"] = r.grip_z;
   j["landing_max_z"] = r.landing_max_z;
+  j["attempts"] = PartAttemptsToJson(r.attempts);
   if (e) {
     j["execution"] = {{"descent_stopped", e->descent_stopped},
                       {"tip_z_reached", e->tip_z_reached},

@@ -43,6 +43,20 @@ inline constexpr int kMaxPartsTried = 5;
 /// next part (grasps ruled out by known geometry, e.g. the bin wall, do not count).
 inline constexpr int kMaxGraspsTried = 5;
 
+/// One part tried during a pick, in order: what happened to it.
+struct PartAttempt {
+  int target_part = -1;      ///< the scene part under the search's origin, -1 if none.
+  std::string target_model;  ///< its model's name, "" if none.
+  int grasps_found = 0;
+  /// "no_workpiece", "no_grasp" (none stable, or none admissible), "released" (the grip
+  /// check opened the fingers again), or the outcome of the pick executed on it.
+  std::string result;
+  std::string detail;
+  /// Finger opening after closing and the planned aperture (m), when a grasp was closed.
+  std::optional<double> grip_opening;
+  std::optional<double> aperture;
+};
+
 /// How one criterion's pick ended.
 struct PickTrialResult {
   std::string criterion;
@@ -55,6 +69,7 @@ struct PickTrialResult {
   int grasps_found = 0;    ///< stable grasps on the silhouette.
   int grasps_skipped = 0;  ///< rejected (bin wall, landing zones) before the executed one.
   int parts_tried = 0;     ///< silhouettes extracted for this pick (the topmost part first).
+  std::vector<PartAttempt> attempts;  ///< one per part tried, in order.
   /// The measured heights around the executed grasp: the part's top (highest reading at
   /// its centre and contacts) and the highest point of its landing zones (world z, m).
   double part_top_z = 0.0;
@@ -243,5 +258,8 @@ class PickTrial {
 
 /// The record `binpick pick` prints: outcome, slip, points, times, the grasp, details.
 nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& result);
+
+/// The parts tried, in order, as a JSON array (`binpick pick` and the trial records).
+nlohmann::ordered_json PartAttemptsToJson(const std::vector<PartAttempt>& attempts);
 
 }  // namespace binpick::sim

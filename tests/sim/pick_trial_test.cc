@@ -67,6 +67,14 @@ TEST(PickTrialTest, LonePartIsSensedGraspedAndPlacedOnTheTable) {
   ASSERT_TRUE(r.grasp.has_value());
   EXPECT_EQ(r.target_model, "u_channel");
   EXPECT_GE(r.parts_tried, 1);
+  // One attempt per part tried; the last is the executed pick, closed on its aperture.
+  ASSERT_EQ(r.attempts.size(), static_cast<size_t>(r.parts_tried));
+  EXPECT_EQ(r.attempts.back().result, "success");
+  EXPECT_EQ(r.attempts.back().target_model, "u_channel");
+  ASSERT_TRUE(r.attempts.back().grip_opening.has_value());
+  ASSERT_TRUE(r.attempts.back().aperture.has_value());
+  EXPECT_NEAR(*r.attempts.back().grip_opening, r.grasp->aperture, 0.008);
+  EXPECT_EQ(PickTrialResultToJson(r)["attempts"].size(), r.attempts.size());
   // The random points, the silhouette and the landing checks all cost measurements.
   EXPECT_GT(r.points, core::BreakpointParams{}.num_random_points + 50);
   EXPECT_GT(r.simulated_time_s, r.sensing_time_s + 1.0);
