@@ -249,7 +249,7 @@ Frame FrameAt(double phi) { return {phi, Direction(phi), LeftNormal(phi)}; }
 
 /// Interval lists the grasp solvers reuse from one pair to the next on the same thread.
 struct WindowBuffers {
-  std::vector<Interval> forbidden, free, negated, pieces, next;
+  std::vector<Interval> forbidden, forbidden1, forbidden2, free, negated, pieces, next;
 };
 WindowBuffers& Buffers() {
   thread_local WindowBuffers buffers;
@@ -283,6 +283,12 @@ void ForEachForbidden(const Context& ctx, const Frame& frame, double y, double c
   ctx.grid.ForEachCandidate(box, [&](int k) {
     const Segment2& e = ctx.grid.segments()[k];
     const double s0 = e.a.dot(u), s1 = e.b.dot(u), y0 = e.a.dot(n), y1 = e.b.dot(n);
+    // Clear of the slab or of the window range by more than eps (far more than the rounding
+    // of the exact test below, which would reject the segment too): skip the divisions.
+    if (std::max(y0, y1) < y_lo - eps || std::min(y0, y1) > y_hi + eps ||
+        std::max(s0, s1) < s_lo - eps || std::min(s0, s1) > s_hi + eps) {
+      return;
+    }
     double ta = 0.0, tb = 1.0;
     if (y1 != y0) {
       double t_lo = (y_lo - y0) / (y1 - y0), t_hi = (y_hi - y0) / (y1 - y0);
@@ -302,10 +308,12 @@ void ForEachForbidden(const Context& ctx, const Frame& frame, double y, double c
 
 /// The windows c in [c_lo, c_hi] (frame phi) for which the finger rectangle
 /// [c - L/2, c + L/2] x (y - thickness, y) meets no boundary segment (touching is allowed).
-/// Written to `free_out` as closed, sorted, disjoint intervals.
+/// Written to `free_out` as closed, sorted, disjoint intervals; the open forbidden intervals
+/// meeting [c_lo, c_hi] are left in `forbidden_out` (a scratch list if null).
 void FreeWindows(const Context& ctx, const Frame& frame, double y, double c_lo, double c_hi,
-                 std::vector<Interval>* free_out) {
-  std::vector<Interval>& forbidden = Buffers().forbidden;
+                 std::vector<Interval>* free_out, std::vector<Interval>* forbidden_out = nullptr) {
+  std::vector<Interval>& forbidden =
+      forbidden_out != nullptr ? *forbidden_out : Buffers().forbidden;
   forbidden.clear();
   ForEachForbidden(ctx, frame, y, c_lo, c_hi, [&](const Interval& f) { forbidden.push_back(f); });
   // Allowed = [c_lo, c_hi] minus the union of the open forbidden intervals.
@@ -329,6 +337,16 @@ bool FingerFree(const Context& ctx, const Frame& frame, double y, double c) {
   bool free = true;
   ForEachForbidden(ctx, frame, y, c, c, [&](const Interval&) { free = false; });
   return free;
+}
+
+/// FingerFree(ctx, frame, y, c) for a c in [c_lo, c_hi] of an earlier FreeWindows call at the
+/// same frame and height y, from the forbidden intervals it left: every interval forbidding c
+/// meets [c_lo, c_hi], and each is computed from its segment alone.
+bool FreeAmong(const std::vector<Interval>& forbidden, double c) {
+  for (const Interval& f : forbidden) {
+    if (f.hi > c && f.lo < c) return false;
+  }
+  return true;
 }
 
 /// The pairwise intersections of two interval lists, into `out` (cleared first).
@@ -527,12 +545,12 @@ void SolveValley(const Context& ctx, GraspType type, int p, int q, double theta,
   std::vector<Interval>& pieces = buffers.pieces;
   pieces.assign(1, range);
   if (flush1) {
-    FreeWindows(ctx, fr1, f1.height, range.lo, range.hi, &buffers.free);
+    FreeWindows(ctx, fr1, f1.height, range.lo, range.hi, &buffers.free, &buffers.forbidden1);
     IntersectPieces(pieces, buffers.free, &buffers.next);
     pieces.swap(buffers.next);
   }
   if (flush2) {
-    FreeWindows(ctx, fr2, f2.height, -range.hi, -range.lo, &buffers.free);
+    FreeWindows(ctx, fr2, f2.height, -range.hi, -range.lo, &buffers.free, &buffers.forbidden2);
     Negated(buffers.free, &buffers.negated);
     IntersectPieces(pieces, buffers.negated, &buffers.next);
     pieces.swap(buffers.next);
@@ -553,8 +571,16 @@ void SolveValley(const Context& ctx, GraspType type, int p, int q, double theta,
   const FingerContact g1 = ContactAt(ctx, p, fr1, pose.delta);
   const FingerContact g2 = ContactAt(ctx, q, fr2, -pose.delta);
   if (!g1.valid || !g2.valid) return;
-  if (!FingerFree(ctx, fr1, g1.height, pose.delta)) return;
-  if (!FingerFree(ctx, fr2, g2.height, -pose.delta)) return;
+  // A finger whose windows were trimmed at this same height (a V's always is; an S's when
+  // its contact height did not change) is checked against the intervals found then.
+  if (!(flush1 && g1.height == f1.height ? FreeAmong(buffers.forbidden1, pose.delta)
+                                         : FingerFree(ctx, fr1, g1.height, pose.delta))) {
+    return;
+  }
+  if (!(flush2 && g2.height == f2.height ? FreeAmong(buffers.forbidden2, -pose.delta)
+                                         : FingerFree(ctx, fr2, g2.height, -pose.delta))) {
+    return;
+  }
   Finish(ctx, type, p, q, pose, fr1, g1.height, -g2.height, g1.contact, g2.contact, out);
 }
 

@@ -34,6 +34,11 @@ double BoxDistance(const Box2& a, const Box2& b) {
   return gap.norm();
 }
 
+double BoxGapSquared(const Box2& a, const Box2& b) {
+  const Vec2 gap = (a.lo - b.hi).cwiseMax(b.lo - a.hi).cwiseMax(Vec2::Zero());
+  return gap.squaredNorm();
+}
+
 Interval Around(double lo, double hi) {
   // Express [lo, hi] with lo in (-pi, pi].
   const double shift = WrapAngle(lo) - lo;
@@ -185,6 +190,7 @@ void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, Primi
   set.primitives.reserve(3 * vertices);
   set.geometry.reserve(3 * vertices);
   const double L = grasper.finger_length;
+  const double long_chord = L * L * (1.0 + 1e-12);  // a squared length whose root is > L
   const double cone = std::atan(grasper.friction);
   const auto add = [&set](Primitive p, PrimitiveGeometry g) {
     set.primitives.push_back(p);
@@ -245,6 +251,8 @@ void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, Primi
             const Vec2& pi = at(i);
             const Vec2& pj = at(i + m);
             const Vec2 chord = pj - pi;
+            // Clearly longer than L (by far more than the rounding of the square root).
+            if (chord.squaredNorm() > long_chord) continue;
             const double len = chord.norm();
             if (!(len > 0.0) || len > L) continue;
             const double tol = 1e-12 * len;
@@ -301,7 +309,9 @@ void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, Primi
             if (m >= 2) {
               // A jaw of length L must fit between the legs: their distance <= L <= the
               // largest distance between their end points.
-              if (BoxDistance(SegmentBox(e1), SegmentBox(e2)) > L) continue;
+              const Box2 box1 = SegmentBox(e1), box2 = SegmentBox(e2);
+              if (BoxGapSquared(box1, box2) > long_chord) continue;  // clearly farther than L
+              if (BoxDistance(box1, box2) > L) continue;
               const double far = std::max({(e1.a - e2.a).norm(), (e1.a - e2.b).norm(),
                                            (e1.b - e2.a).norm(), (e1.b - e2.b).norm()});
               if (far < L) continue;
