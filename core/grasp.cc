@@ -40,6 +40,8 @@ using planner::StraightContact;
 namespace {
 
 constexpr double kTwoPi = 2.0 * M_PI;
+/// Side of the pairing's cells, in grasp reaches (FindGrasps, step 1).
+constexpr double kCellReaches = 3.0;
 /// Orientations closer than this are treated as equal (edges this close to antiparallel
 /// form a trapezoid; rounding of atan2 is ~1e-16).
 constexpr double kAngleTolerance = 1e-9;
@@ -101,7 +103,7 @@ struct Scratch {
   std::vector<StraightFrame> frames;
   std::vector<Box2> regions;
   std::vector<CellRange> ranges;
-  std::vector<int64_t> cell_x, cell_y;
+  std::vector<unsigned char> prim_cell_flags;
   std::vector<int> prim_cells, prim_cells_start, cell_start, fill;
   std::vector<CellEntry> cell_entries;
   std::array<std::vector<OrientationPiece>, 5> pieces;
@@ -969,10 +971,15 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
   // 1. Bucket the primitives by space: each in the cells of its contact region grown by
   //    half the reach, so two primitives of one grasp share at least one cell (for any cell
   //    size). A pair is handled only in the first cell its two cell ranges share (no
-  //    duplicates to sort out). Cells of side `reach`, counted from the lower corner of all
-  //    regions (the cell coordinates stay below 2^31 whatever the coordinates), and doubled
-  //    while the primitives would fill more than 16 cells each on average: a very long edge
-  //    or a tiny grasper cannot make the bucketing outgrow the input.
+  //    duplicates to sort out). Cells of side kCellReaches * reach, counted from the lower
+  //    corner of all regions (the cell coordinates stay below 2^31 whatever the coordinates),
+  //    and doubled while the primitives would fill more than 16 cells each on average: a very
+  //    long edge or a tiny grasper cannot make the bucketing outgrow the input. Larger cells
+  //    put each primitive in fewer cells (fewer entries to distribute and merge, fewer pairs
+  //    met in several cells) and let through more pairs too far apart for a grasp, which the
+  //    box-gap test drops cheaply: 3 reaches was the fastest of 1, 1.5, 2, 3 and 4 on star
+  //    rings, gear rims and perforated plates of 1e2..1e4 vertices (and no slower on compact
+  //    random star polygons, where every primitive is within a few reaches of all others).
   const double reach = GraspReach(grasper) * (1.0 + 1e-9) + ctx.eps;
   Box2 all{Vec2::Zero(), Vec2::Zero()};
   for (int k = 0; k < n; ++k) {
@@ -981,47 +988,42 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
   }
   const Vec2 origin = all.lo - Vec2::Constant(reach);
   const double extent = (all.hi - all.lo).maxCoeff() + 2.0 * reach;
-  double cell = std::max(reach, extent * 0x1.0p-30);
+  double cell = std::max(kCellReaches * reach, extent * 0x1.0p-30);
   const auto coord = [&cell](double v) { return static_cast<int64_t>(std::floor(v / cell)); };
   const auto range_of = [&](const Box2& r) {
     return CellRange{
         coord(r.lo.x() - origin.x() - 0.5 * reach), coord(r.hi.x() - origin.x() + 0.5 * reach),
         coord(r.lo.y() - origin.y() - 0.5 * reach), coord(r.hi.y() - origin.y() + 0.5 * reach)};
   };
+  std::vector<CellRange>& ranges = scratch.ranges;
+  ranges.resize(static_cast<size_t>(n));
   for (;;) {
     double total = 0.0;  // cells over all primitives
     for (int k = 0; k < n; ++k) {
-      const CellRange g = range_of(regions[k]);
+      const CellRange& g = ranges[k] = range_of(regions[k]);
       total += static_cast<double>(g.x1 - g.x0 + 1) * static_cast<double>(g.y1 - g.y0 + 1);
     }
     if (total <= 16.0 * n + 1024.0 || cell >= extent) break;
     cell *= 2.0;
   }
-  std::vector<CellRange>& ranges = scratch.ranges;
-  ranges.resize(static_cast<size_t>(n));
   CellTable& table = scratch.table;
   table.Clear();
   table.Reserve(static_cast<size_t>(n));
-  std::vector<int64_t>& cell_x = scratch.cell_x;
-  std::vector<int64_t>& cell_y = scratch.cell_y;
-  cell_x.clear();
-  cell_y.clear();
-  // The cells of each primitive (CSR), as indices into the table.
+  // The cells of each primitive (CSR), as indices into the table, with the CellEntryFlags
+  // kFirstColumn and kFirstRow of each.
   std::vector<int>& prim_cells = scratch.prim_cells;
+  std::vector<unsigned char>& prim_cell_flags = scratch.prim_cell_flags;
   std::vector<int>& prim_cells_start = scratch.prim_cells_start;
   prim_cells.clear();
+  prim_cell_flags.clear();
   prim_cells_start.assign(static_cast<size_t>(n) + 1, 0);
   for (int k = 0; k < n; ++k) {
-    CellRange& g = ranges[k];
-    g = range_of(regions[k]);
+    const CellRange& g = ranges[k];
     for (int64_t ix = g.x0; ix <= g.x1; ++ix) {
       for (int64_t iy = g.y0; iy <= g.y1; ++iy) {
-        const int c = table.Insert(CellTable::Key(ix, iy));
-        if (c == static_cast<int>(cell_x.size())) {  // new cell
-          cell_x.push_back(ix);
-          cell_y.push_back(iy);
-        }
-        prim_cells.push_back(c);
+        prim_cells.push_back(table.Insert(CellTable::Key(ix, iy)));
+        prim_cell_flags.push_back(static_cast<unsigned char>((ix == g.x0 ? kFirstColumn : 0u) |
+                                                             (iy == g.y0 ? kFirstRow : 0u)));
       }
     }
     prim_cells_start[k + 1] = static_cast<int>(prim_cells.size());
@@ -1088,15 +1090,12 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
   for (int r = 0; r < kRoles; ++r) {
     for (const OrientationPiece& piece : pieces[r]) {
       const int prim = piece.prim;
-      const CellRange& g = ranges[prim];
       unsigned flags = piece.tagged < 0 ? kWrappedPiece : 0u;
       if (wraps[2 * static_cast<size_t>(prim) + (r >= kSecondS ? 1 : 0)]) flags |= kWraps;
       for (int c = prim_cells_start[prim]; c < prim_cells_start[prim + 1]; ++c) {
         const int cell_index = prim_cells[c];
-        const unsigned here = (cell_x[cell_index] == g.x0 ? kFirstColumn : 0u) |
-                              (cell_y[cell_index] == g.y0 ? kFirstRow : 0u);
-        entries[fill[static_cast<size_t>(cell_index) * kRoles + r]++] = {piece.lo, piece.hi, prim,
-                                                                         flags | here};
+        entries[fill[static_cast<size_t>(cell_index) * kRoles + r]++] = {
+            piece.lo, piece.hi, prim, flags | prim_cell_flags[c]};
       }
     }
   }
