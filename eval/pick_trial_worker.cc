@@ -47,6 +47,8 @@ TrialRecord PickTrialResultToRecord(const sim::PickTrialResult& result) {
   nlohmann::json d;
   d["detail"] = result.detail;
   d["pile_status"] = result.pile_status;
+  d["pile_draws"] = result.pile_draws;
+  d["pile_discarded"] = result.pile_discarded;
   d["grasps_found"] = result.grasps_found;
   d["grasps_skipped"] = result.grasps_skipped;
   d["target_part"] = result.target_part;

@@ -485,18 +485,27 @@ std::string PickTrial::Resettle(mjData* pile) {
 }
 
 PileResult PickTrial::SettledPile(std::uint64_t seed, std::int64_t index) {
-  PileResult pile = GeneratePile(scene_, seed, static_cast<int>(index));
-  if (pile.status == PileStatus::kExploded) return pile;
-  // The pile settled under the settling physics; it takes the pick physics' contact
-  // forces (another friction cone and impratio jolt it a little) before it is sensed.
-  if (const std::string why = Resettle(pile.data.get()); !why.empty()) {
-    pile.status = PileStatus::kExploded;
-    pile.detail = "under the pick physics: " + why;
+  std::vector<std::string> discarded;
+  for (int draw = 0;;) {
+    PileResult pile = GeneratePile(scene_, seed, static_cast<int>(index), draw);
+    discarded.insert(discarded.end(), pile.discarded.begin(), pile.discarded.end());
+    pile.discarded = discarded;
+    if (pile.status == PileStatus::kExploded) return pile;
+    // The pile settled under the settling physics; it takes the pick physics' contact
+    // forces (another friction cone and impratio jolt it a little) before it is sensed.
+    // A blow-up there is the simulator's too: the next draw replaces it.
+    if (const std::string why = Resettle(pile.data.get()); !why.empty()) {
+      pile.status = PileStatus::kExploded;
+      pile.detail = "under the pick physics: " + why;
+      if (pile.draw + 1 >= kMaxPileDraws) return pile;
+      discarded.push_back("draw " + std::to_string(pile.draw) + ": " + pile.detail);
+      draw = pile.draw + 1;
+      continue;
+    }
+    mj_forward(pick_model_.get(), pile.data.get());
+    pile.truth = ComputeGroundTruth(scene_, *pile.data);
     return pile;
   }
-  mj_forward(pick_model_.get(), pile.data.get());
-  pile.truth = ComputeGroundTruth(scene_, *pile.data);
-  return pile;
 }
 
 std::vector<PickTrialResult> PickTrial::Run(std::uint64_t seed, std::int64_t index,
@@ -525,7 +534,11 @@ std::vector<PickTrialResult> PickTrial::Run(std::uint64_t seed, std::int64_t ind
 
   // 1. The pile.
   PileResult pile = SettledPile(seed, index);
-  for (PickTrialResult& r : results) r.pile_status = PileStatusName(pile.status);
+  for (PickTrialResult& r : results) {
+    r.pile_status = PileStatusName(pile.status);
+    r.pile_draws = pile.draw + 1;
+    r.pile_discarded = pile.discarded;
+  }
   if (pile.status == PileStatus::kExploded) {
     for (PickTrialResult& r : results) {
       r.outcome = PickOutcome::kPhysicsFailure;
@@ -583,6 +596,8 @@ CandidateEvaluation PickTrial::EvaluateAll(std::uint64_t seed, std::int64_t inde
 
   PileResult pile = SettledPile(seed, index);
   common.pile_status = PileStatusName(pile.status);
+  common.pile_draws = pile.draw + 1;
+  common.pile_discarded = pile.discarded;
   if (pile.status == PileStatus::kExploded) {
     common.outcome = PickOutcome::kPhysicsFailure;
     common.detail = "pile: " + pile.detail;
@@ -762,6 +777,8 @@ nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
     j["grasp"] = nullptr;
   }
   j["pile_status"] = r.pile_status;
+  j["pile_draws"] = r.pile_draws;
+  j["pile_discarded"] = r.pile_discarded;
   j["grasps_found"] = r.grasps_found;
   j["grasps_skipped"] = r.grasps_skipped;
   j["parts_tried"] = r.parts_tried;

@@ -64,6 +64,10 @@ struct PickTrialResult {
   std::string detail;  ///< one line: why this outcome.
   /// The pile's status ("settled", "not_settled", "exploded", "lost_parts").
   std::string pile_status;
+  /// Drops made for this trial's pile (1 unless an earlier drop blew up, see
+  /// kMaxPileDraws) and why each discarded one was discarded.
+  int pile_draws = 1;
+  std::vector<std::string> pile_discarded;
   /// The executed grasp (with this criterion's score), if one was executed.
   std::optional<core::Grasp> grasp;
   int grasps_found = 0;    ///< stable grasps on the silhouette.

@@ -185,13 +185,24 @@ GroundTruth ComputeGroundTruth(const Scene& scene, const mjData& data) {
   return truth;
 }
 
-PileResult GeneratePile(const Scene& scene, std::uint64_t seed, int trial_index) {
+std::uint64_t PileDrawSeed(std::uint64_t seed, int trial_index, int draw) {
+  std::uint64_t state = PileSeed(seed, trial_index);
+  if (draw == 0) return state;
+  state ^= static_cast<std::uint64_t>(static_cast<std::uint32_t>(draw)) * 0x9E3779B97F4A7C15ull;
+  return SplitMix64(&state);
+}
+
+namespace {
+
+// One drop: draw `draw` of trial `trial_index`.
+PileResult DropPile(const Scene& scene, std::uint64_t seed, int trial_index, int draw) {
   const Scenario& sc = scene.scenario();
   const mjModel& m = scene.model();
   PileResult result;
   result.seed = seed;
   result.trial_index = trial_index;
-  result.pile_seed = PileSeed(seed, trial_index);
+  result.draw = draw;
+  result.pile_seed = PileDrawSeed(seed, trial_index, draw);
   result.data = scene.MakeData();
   mjData* d = result.data.get();
   PlaceParts(scene, result.pile_seed, d);
@@ -315,6 +326,20 @@ PileResult GeneratePile(const Scene& scene, std::uint64_t seed, int trial_index)
   }
   // An exploded pile has no meaningful truth (poses may be NaN): truth stays empty.
   return result;
+}
+
+}  // namespace
+
+PileResult GeneratePile(const Scene& scene, std::uint64_t seed, int trial_index, int first_draw) {
+  std::vector<std::string> discarded;
+  for (int draw = first_draw;; ++draw) {
+    PileResult pile = DropPile(scene, seed, trial_index, draw);
+    if (pile.status != PileStatus::kExploded || draw + 1 >= kMaxPileDraws) {
+      pile.discarded = std::move(discarded);
+      return pile;
+    }
+    discarded.push_back("draw " + std::to_string(draw) + ": " + pile.detail);
+  }
 }
 
 }  // namespace binpick::sim

@@ -57,16 +57,32 @@ struct PileResult {
   int steps = 0;                ///< mj_step calls.
   int max_contacts = 0;         ///< most contacts in one step (buffer: model().nconmax).
   int max_constraints = 0;      ///< most constraint rows in one step (model().njmax).
+  /// Which drop this is: 0 is the trial's own; a drop that blew up is replaced by the
+  /// next one (see kMaxPileDraws).
+  int draw = 0;
+  /// Why the earlier drops of this trial were discarded, one line each, in order.
+  std::vector<std::string> discarded;
 };
+
+/// Drops per trial: a drop whose simulation blows up while settling (a thin pin driven
+/// through a hull by a coarse step, say) is a failure of the simulator, not a pile a
+/// cell could meet, so it is dropped again from the next seeded draw; the pile is
+/// `exploded` only when every draw blew up.
+inline constexpr int kMaxPileDraws = 3;
 
 /// The drop's random stream seed for trial `trial_index` of a run with master `seed`
 /// (splitmix64 of both).
 std::uint64_t PileSeed(std::uint64_t seed, int trial_index);
 
-/// Drops every part of the scene's scenario and settles them. Deterministic: the same
-/// (scene, seed, trial_index) gives a bitwise-identical data->qpos. Thread-safe for one
-/// Scene shared by several threads.
-PileResult GeneratePile(const Scene& scene, std::uint64_t seed, int trial_index);
+/// The seed of draw `draw` of a trial: PileSeed itself for draw 0.
+std::uint64_t PileDrawSeed(std::uint64_t seed, int trial_index, int draw);
+
+/// Drops every part of the scene's scenario and settles them, from draw `first_draw`
+/// on: a drop that explodes is replaced by the next draw, up to kMaxPileDraws in all.
+/// Deterministic: the same (scene, seed, trial_index) gives a bitwise-identical
+/// data->qpos. Thread-safe for one Scene shared by several threads.
+PileResult GeneratePile(const Scene& scene, std::uint64_t seed, int trial_index,
+                        int first_draw = 0);
 
 /// Ground truth of the state in `data` (mj_kinematics is run on a copy of nothing: it
 /// reads xpos/xquat, so call mj_forward or mj_kinematics first).

@@ -70,6 +70,8 @@ void RunScene(const SceneOptions& options) {
                            {"seed", options.seed},
                            {"trial", options.trial},
                            {"pile_seed", pile.pile_seed},
+                           {"draw", pile.draw},
+                           {"discarded", pile.discarded},
                            {"status", sim::PileStatusName(pile.status)},
                            {"detail", pile.detail},
                            {"sim_time_s", pile.sim_time},

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "sim/scenario.h"
@@ -93,6 +94,32 @@ TEST(PileTest, TooSmallContactBufferIsReportedNotHidden) {
   const PileResult pile = GeneratePile(scene, 1, 0);
   EXPECT_EQ(pile.status, PileStatus::kExploded);
   EXPECT_NE(pile.detail.find("nconmax"), std::string::npos) << pile.detail;
+}
+
+TEST(PileTest, ADropThatBlowsUpIsReplacedByTheNextDraw) {
+  // The paper's first drop holds: draw 0, nothing discarded, the trial's own seed.
+  EXPECT_EQ(CachedPile(0).draw, 0);
+  EXPECT_TRUE(CachedPile(0).discarded.empty());
+  EXPECT_EQ(CachedPile(0).pile_seed, PileSeed(1, 0));
+  EXPECT_EQ(PileDrawSeed(1, 0, 0), PileSeed(1, 0));
+  EXPECT_NE(PileDrawSeed(1, 0, 1), PileDrawSeed(1, 0, 0));
+  EXPECT_NE(PileDrawSeed(1, 0, 1), PileDrawSeed(1, 0, 2));
+  EXPECT_NE(PileDrawSeed(1, 0, 1), PileDrawSeed(1, 1, 1));
+  // A one-contact buffer overflows in every draw: the pile is exploded after
+  // kMaxPileDraws drops, each discarded drop's reason kept.
+  const Scene scene = Scene::Build(ParseScenario(nlohmann::json::parse(R"({
+    "bin": {"inner_size": [0.3, 0.3], "height": 0.3},
+    "workpieces": [{"model": "hex_nut", "count": 1}, {"model": "gear_blank", "count": 1}],
+    "drop": {"height": [0.02, 0.1], "region": [0.2, 0.2]},
+    "physics": {"nconmax": 1}
+  })"),
+                                                 "diverging.json"));
+  const PileResult pile = GeneratePile(scene, 3, 0);
+  ASSERT_EQ(pile.status, PileStatus::kExploded);
+  EXPECT_EQ(pile.draw, kMaxPileDraws - 1);
+  ASSERT_EQ(pile.discarded.size(), static_cast<size_t>(kMaxPileDraws - 1));
+  EXPECT_EQ(pile.discarded[0].rfind("draw 0: ", 0), 0u) << pile.discarded[0];
+  EXPECT_EQ(pile.pile_seed, PileDrawSeed(3, 0, kMaxPileDraws - 1));
 }
 
 TEST(PileTest, PartsThrownOutOfALowBinAreLost) {
