@@ -206,15 +206,19 @@ std::string ClosedSurfaceDefect(const ConvexPiece& piece) {
     s << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
     return s.str();
   };
+  // The edge is named only once it is found at fault (formatting every edge's coordinates
+  // cost more than the test itself).
+  const auto name = [&point](const std::pair<int, int>& edge) {
+    return "edge " + point(edge.first) + "-" + point(edge.second) + " m";
+  };
   for (const auto& [edge, count] : directed) {
-    const std::string name = "edge " + point(edge.first) + "-" + point(edge.second) + " m";
     if (count > 1) {
-      return name + " is used by " + std::to_string(count) +
+      return name(edge) + " is used by " + std::to_string(count) +
              " triangles in the same direction (a flipped triangle, or more than two "
              "triangles on one edge)";
     }
     if (directed.count({edge.second, edge.first}) == 0) {
-      return name + " has a triangle on one side only (the surface has a hole)";
+      return name(edge) + " has a triangle on one side only (the surface has a hole)";
     }
   }
   return "";
@@ -261,8 +265,8 @@ void DetectBox(ConvexPiece* piece, double tolerance) {
 }
 
 void CollectPieces(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent,
-                   double scale, std::vector<ConvexPiece>* pieces,
-                   std::vector<std::string>* names, std::string* bad_face) {
+                   double scale, std::vector<ConvexPiece>* pieces, std::vector<std::string>* names,
+                   std::string* bad_face) {
   const aiMatrix4x4 transform = parent * node.mTransformation;
   for (unsigned k = 0; k < node.mNumMeshes; ++k) {
     const aiMesh& mesh = *scene.mMeshes[node.mMeshes[k]];
@@ -323,9 +327,22 @@ void CheckPlyHeader(const std::string& path) {
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext != ".ply" && trimmed(line) != "ply") return;
   bool ascii = false;
-  while (std::getline(in, line)) {
+  // A second element of the same name (e.g. 'element face 2' then 'element face 5') makes
+  // assimp 5.2.5 write past the face array it sized from the first (heap corruption;
+  // found by mesh_fuzz): each element may be declared once.
+  std::map<std::string, int> element_lines;
+  for (int number = 2; std::getline(in, line); ++number) {
     const std::string t = trimmed(line);
     if (t.rfind("format ascii", 0) == 0) ascii = true;
+    std::istringstream words(t);
+    std::string keyword, element;
+    words >> keyword >> element;
+    if (keyword == "element" && !element.empty()) {
+      const auto [it, first] = element_lines.emplace(element, number);
+      core::ThrowUnless(first, path + ": PLY header declares element '" + element +
+                                   "' twice (lines " + std::to_string(it->second) + " and " +
+                                   std::to_string(number) + ")");
+    }
     if (t != "end_header") continue;
     // A NUL byte in an ASCII body makes assimp misread a vertex line and then fail an
     // assertion in its triangulation (abort; found by mesh_fuzz).
@@ -353,10 +370,9 @@ void CheckHeaderCounts(const std::string& path) {
     // assimp reads the leading digits (strtoul): so does this.
     const std::string token = word.substr(0, word.find_first_not_of("0123456789"));
     if (token.empty()) return;
-    core::ThrowUnless(std::stold(token) <= size, path + ": header declares " + token + " " +
-                                                     what + " in a file of " +
-                                                     std::to_string(static_cast<long long>(size)) +
-                                                     " bytes");
+    core::ThrowUnless(std::stold(token) <= size,
+                      path + ": header declares " + token + " " + what + " in a file of " +
+                          std::to_string(static_cast<long long>(size)) + " bytes");
   };
   for (int n = 0; n < 64 && std::getline(in, line); ++n) {
     std::istringstream words(line);
@@ -399,8 +415,8 @@ Workpiece LoadWorkpiece(const std::string& path, double unit_scale, const std::s
   // indices) is an import error. No aiProcess_Triangulate: it asserts (aborts the
   // process) on some malformed PLY bodies (found by fuzz/mesh_fuzz.cc); CollectPieces
   // fans the polygons instead.
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_ValidateDataStructure | aiProcess_JoinIdenticalVertices);
+  const aiScene* scene =
+      importer.ReadFile(path, aiProcess_ValidateDataStructure | aiProcess_JoinIdenticalVertices);
   if (scene == nullptr || scene->mRootNode == nullptr ||
       (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
     throw core::InputError(path + ": cannot read mesh file: " + importer.GetErrorString());
