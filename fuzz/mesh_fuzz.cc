@@ -1,12 +1,14 @@
 // Fuzzes mesh loading through assimp (sim::LoadWorkpiece) and what the scene builds from a
 // workpiece (its top-view outline): any file is either a workpiece or a core::InputError.
 // Input: the first byte chooses the file extension (obj, stl, ply, off), the rest is the
-// file's content, written to a temporary file.
+// file's content, written to a temporary file that LoadWorkpiece then reads like any
+// user's mesh file (in /dev/shm when there is one: a RAM file system, no disk I/O).
 #include <unistd.h>
 
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
@@ -46,8 +48,10 @@ void CheckWorkpiece(const binpick::sim::Workpiece& part) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
   static const char* const kExtensions[] = {"obj", "stl", "ply", "off"};
-  const std::string path =
-      "/tmp/binpick_mesh_fuzz_" + std::to_string(getpid()) + "." + kExtensions[data[0] % 4];
+  static const std::string kPrefix =
+      std::string(access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp") + "/binpick_mesh_fuzz_" +
+      std::to_string(getpid()) + ".";
+  const std::string path = kPrefix + kExtensions[data[0] % 4];
   {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
