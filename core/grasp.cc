@@ -180,6 +180,16 @@ void SortPieces(std::vector<OrientationPiece>* list, Scratch* scratch) {
   v.swap(out);
 }
 
+StraightFrame FrameOf(const Primitive& p) {
+  StraightFrame f;
+  f.u = Direction(p.a);
+  f.n = LeftNormal(p.a);
+  f.s0 = std::min(p.segment.a.dot(f.u), p.segment.b.dot(f.u));
+  f.s1 = std::max(p.segment.a.dot(f.u), p.segment.b.dot(f.u));
+  f.h = p.h;
+  return f;
+}
+
 struct Context {
   Context(const Silhouette& s, const Grasper& g, Scratch* scratch);
   const Grasper& grasper;
@@ -188,6 +198,8 @@ struct Context {
   /// Per primitive, the orientations at which it can carry a contact of a grasp: as
   /// `orientation`, except C: only where both bridge ends can fall within its legs.
   std::vector<Interval>& join_orientation;
+  /// Per S primitive, its frame at its own orientation a (u(a), n(a) as FrameAt(a) has them).
+  std::vector<StraightFrame>& frames;
   SegmentGrid& grid;
   double eps = 0.0;  ///< length tolerance, m
 };
@@ -210,6 +222,7 @@ Context::Context(const Silhouette& s, const Grasper& g, Scratch* scratch)
       set(scratch->set),
       orientation(scratch->orientation),
       join_orientation(scratch->join_orientation),
+      frames(scratch->frames),
       grid(scratch->grid) {
   planner::BuildPrimitives(s, g, &set);
   AllEdges(s, &scratch->edges);
@@ -223,6 +236,10 @@ Context::Context(const Silhouette& s, const Grasper& g, Scratch* scratch)
   eps = 1e-10 * scale;
   orientation.reserve(set.primitives.size());
   join_orientation.reserve(set.primitives.size());
+  frames.resize(set.primitives.size());
+  for (size_t i = 0; i < set.primitives.size(); ++i) {
+    if (set.primitives[i].type == PrimitiveType::kStraight) frames[i] = FrameOf(set.primitives[i]);
+  }
   for (size_t i = 0; i < set.primitives.size(); ++i) {
     Interval o = set.geometry[i].orientation;
     switch (set.primitives[i].type) {
@@ -506,9 +523,10 @@ bool Finish(const Context& ctx, GraspType type, int p, int q, const Pose& pose, 
 }
 
 /// Trapezoid (S, S) and triangle (S, V): flat valleys in delta at orientation theta.
+/// `frame1` is the frame of theta if given (else computed).
 void SolveValley(const Context& ctx, GraspType type, int p, int q, double theta, double theta_half,
-                 std::vector<Grasp>* out) {
-  const Frame fr1 = FrameAt(theta), fr2 = FrameAt(theta + M_PI);
+                 std::vector<Grasp>* out, const Frame* frame1 = nullptr) {
+  const Frame fr1 = frame1 != nullptr ? *frame1 : FrameAt(theta), fr2 = FrameAt(theta + M_PI);
   const Interval r1 = ValleyRange(ctx, p, fr1);
   const Interval r2c = ValleyRange(ctx, q, fr2);
   Interval range{std::max(r1.lo, -r2c.hi), std::min(r1.hi, -r2c.lo)};
@@ -605,7 +623,8 @@ void SolveTriangle(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
       IntersectCircular({theta - M_PI, theta + M_PI}, {v.lo - M_PI, v.hi - M_PI});
   const double cone = std::atan(ctx.grasper.friction);
   const double half = std::max(0.0, std::min({cone, theta - around.lo, around.hi - theta}));
-  SolveValley(ctx, GraspType::kTriangle, p, q, theta, half, out);
+  const Frame frame{theta, ctx.frames[p].u, ctx.frames[p].n};  // = FrameAt(theta)
+  SolveValley(ctx, GraspType::kTriangle, p, q, theta, half, out, &frame);
 }
 
 /// The C finger (primitive q, finger 2 when `second`) at finger-1 orientation theta.
@@ -620,7 +639,7 @@ void SolveTunnel(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
   const Bridge b = BridgeFor(ctx, q, theta, true);
   if (!b.valid) return;
   const double delta = -b.center;
-  const Frame fr1 = FrameAt(theta);
+  const Frame fr1{theta, ctx.frames[p].u, ctx.frames[p].n};  // = FrameAt(theta)
   const Interval r1 = ValleyRange(ctx, p, fr1);
   if (!r1.Contains(delta)) return;
   const FingerContact f1 = ContactAt(ctx, p, fr1, delta);
@@ -826,16 +845,6 @@ double BoxGap(const Box2& a, const Box2& b) {
   return (a.lo - b.hi).cwiseMax(b.lo - a.hi).cwiseMax(Vec2::Zero()).norm();
 }
 
-StraightFrame FrameOf(const Primitive& p) {
-  StraightFrame f;
-  f.u = Direction(p.a);
-  f.n = LeftNormal(p.a);
-  f.s0 = std::min(p.segment.a.dot(f.u), p.segment.b.dot(f.u));
-  f.s1 = std::max(p.segment.a.dot(f.u), p.segment.b.dot(f.u));
-  f.h = p.h;
-  return f;
-}
-
 /// Projections of a box's corners on u and n: [s_lo, s_hi] x [y_lo, y_hi].
 void ProjectBox(const Box2& b, const Vec2& u, const Vec2& n, Interval* s, Interval* y) {
   const double cu = 0.5 * (b.lo + b.hi).dot(u), cn = 0.5 * (b.lo + b.hi).dot(n);
@@ -957,16 +966,10 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
   Scratch& scratch = ThreadScratch();
   const Context ctx(silhouette, grasper, &scratch);
   const int n = static_cast<int>(ctx.set.primitives.size());
-  std::vector<StraightFrame>& frames = scratch.frames;
+  const std::vector<StraightFrame>& frames = ctx.frames;
   std::vector<Box2>& regions = scratch.regions;
-  frames.resize(static_cast<size_t>(n));
   regions.resize(static_cast<size_t>(n));
-  for (int k = 0; k < n; ++k) {
-    if (ctx.set.primitives[k].type == PrimitiveType::kStraight) {
-      frames[k] = FrameOf(ctx.set.primitives[k]);
-    }
-    regions[k] = ctx.set.geometry[k].region;
-  }
+  for (int k = 0; k < n; ++k) regions[k] = ctx.set.geometry[k].region;
 
   // 1. Bucket the primitives by space: each in the cells of its contact region grown by
   //    half the reach, so two primitives of one grasp share at least one cell (for any cell
