@@ -9,6 +9,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -359,13 +360,12 @@ void CheckPlyHeader(const std::string& path) {
 
 // Element counts in a PLY ("element vertex N") or OFF ("V F E") header that the file
 // cannot hold (every element takes at least one byte): assimp would allocate them all up
-// front and run out of memory (an OFF face count of 4e19; found by fuzz/mesh_fuzz.cc).
+// front and run out of memory or time (an OFF face count of 4e19; found by
+// fuzz/mesh_fuzz.cc).
 void CheckHeaderCounts(const std::string& path) {
   std::error_code ec;
   const auto size = static_cast<long double>(fs::file_size(path, ec));
   if (ec) return;  // assimp reports an unreadable file
-  std::ifstream in(path, std::ios::binary);
-  std::string line;
   const auto check = [&](const std::string& word, const char* what) {
     // assimp reads the leading digits (strtoul): so does this.
     const std::string token = word.substr(0, word.find_first_not_of("0123456789"));
@@ -374,24 +374,71 @@ void CheckHeaderCounts(const std::string& path) {
                       path + ": header declares " + token + " " + what + " in a file of " +
                           std::to_string(static_cast<long long>(size)) + " bytes");
   };
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
   for (int n = 0; n < 64 && std::getline(in, line); ++n) {
     std::istringstream words(line);
     std::string first, second, third;
     words >> first >> second >> third;
     if (first == "element") check(third, ("'" + second + "' elements").c_str());
-    if (first == "end_header") return;
-    // OFF: the first line of numbers after the OFF keyword holds the counts (it may also
-    // follow the keyword on the same line).
-    if (n == 0 && first.size() >= 3 && first.compare(first.size() - 3, 3, "OFF") == 0) {
-      if (second.empty() && !std::getline(in, line)) return;
-      std::istringstream counts(second.empty() ? line : line.substr(line.find(second)));
-      std::string v, f;
-      counts >> v >> f;
-      check(v, "vertices");
-      check(f, "faces");
-      return;
-    }
+    if (first == "end_header") break;
   }
+
+  // OFF, read the way assimp 5.2.5's OFF reader reads its header: '#' lines are comments;
+  // then an optional keyword, the prefixes ST, C, N, 4 and n (each optional, in that
+  // order) and OFF, which the counts may follow without a space ("OFF4 433333333" declares
+  // 4 vertices and 433,333,333 faces: assimp constructed all those faces, 7 GB; found by
+  // mesh_fuzz); a dimension after an n prefix; then the vertex and the face count. The
+  // keyword may be missing in a file named .off.
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  in.clear();
+  in.seekg(0);
+  std::string text(1 << 20, '\0');  // the header is in the first MiB unless comments fill it
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<size_t>(in.gcount()));
+  size_t at = 0;
+  const auto next_token = [&text, &at]() {
+    const auto skip_space = [&]() {
+      while (at < text.size() && std::strchr(" \t\r\n", text[at]) != nullptr && text[at] != '\0') {
+        ++at;
+      }
+    };
+    skip_space();
+    while (at < text.size() && text[at] == '#') {
+      while (at < text.size() && text[at] != '\n') ++at;
+      skip_space();
+    }
+  };
+  const auto take = [&text, &at](const char* prefix) {
+    const size_t n = std::strlen(prefix);
+    if (text.compare(at, n, prefix) != 0) return false;
+    at += n;
+    return true;
+  };
+  const auto digits = [&text, &at]() {
+    const size_t begin = at;
+    while (at < text.size() && text[at] >= '0' && text[at] <= '9') ++at;
+    return text.substr(begin, at - begin);
+  };
+  next_token();
+  take("ST");
+  take("C");
+  take("N");
+  take("4");
+  const bool dimension = take("n");
+  if (!take("OFF") && ext != ".off") return;
+  next_token();
+  if (dimension) {
+    digits();
+    next_token();
+  }
+  const std::string vertices = digits();
+  next_token();
+  const std::string faces = digits();
+  check(vertices, "vertices");
+  check(faces, "faces");
 }
 
 std::string FormatDouble(double x) {
