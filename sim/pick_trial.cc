@@ -67,22 +67,6 @@ std::vector<int> GripperBodies(const GripperIds& ids) {
   return {ids.hand_body, ids.finger_body[0], ids.finger_body[1]};
 }
 
-// Index of the scene part whose geom a vertical ray down through xy hits first, or -1.
-int PartUnder(const Scene& scene, const mjData& data, const core::Vec2& xy) {
-  const mjModel& m = scene.model();
-  const mjtNum origin[3] = {xy.x(), xy.y(), 10.0};
-  const mjtNum down[3] = {0.0, 0.0, -1.0};
-  mjtByte groups[mjNGROUP] = {};
-  groups[kPartGeomGroup] = 1;
-  int geom = -1;
-  if (mj_ray(&m, &data, origin, down, groups, 0, -1, &geom) < 0.0 || geom < 0) return -1;
-  const int body = m.geom_bodyid[geom];
-  for (size_t i = 0; i < scene.parts().size(); ++i) {
-    if (scene.parts()[i].body_id == body) return static_cast<int>(i);
-  }
-  return -1;
-}
-
 // Inside the silhouette: even-odd over its closed contours.
 bool InsideOutline(const core::Silhouette& silhouette, const core::Vec2& p) {
   bool inside = false;
@@ -183,7 +167,7 @@ SensedPart PickTrial::Sense(const mjData& state, std::uint64_t sensor_seed,
     out.plan_error = e.what();
   }
   out.plan_time = Seconds(plan_start);
-  out.target = PartUnder(scene_, state, out.silhouette.origin_W.head<2>());
+  out.target = PartAtPoint(scene_, state, out.silhouette.origin_W, scenario.sensor.laser_pivot);
   return out;
 }
 

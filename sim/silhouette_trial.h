@@ -17,6 +17,7 @@
 #include "core/breakpoint_follower.h"
 #include "sim/laser_sensor.h"
 #include "sim/scenario.h"
+#include "sim/scene.h"
 
 namespace binpick::sim {
 
@@ -31,6 +32,15 @@ std::uint64_t TrialStreamSeed(std::uint64_t seed, std::int64_t index, std::uint6
 /// Where the random points of the search fall: the bin's inner rectangle, floor z = 0
 /// (an origin on the floor is no workpiece), the same rectangle as the interior.
 core::SearchRegion BinSearchRegion(const BinDef& bin);
+
+/// Index of the scene part whose surface holds the measured point `p_W` (the search's
+/// origin, say): the part the laser's beam from `pivot_W` towards it meets first, when
+/// that hit lies within 5 mm of `p_W`; else, of vertical rays through p_W's xy and on
+/// rings up to 2 cm around it, the part hit nearest p_W (in 3-D), within 2 cm (a reading
+/// displaced by noise, or a mixed reading at a depth edge); -1 if none. Ground truth, for
+/// naming the intended part of a pick.
+int PartAtPoint(const Scene& scene, const mjData& data, const core::Vec3& p_W,
+                const core::Vec3& pivot_W);
 
 /// The silhouette of one trial, and what it cost.
 struct TrialSilhouette {

@@ -342,21 +342,6 @@ void RunHeightMap(const SilhouetteOptions& o, std::uint64_t seed, const PlyForma
   }
 }
 
-// Index of the scene part whose geom a vertical ray down through xy meets first, or -1.
-int PartUnder(const sim::Scene& scene, const mjData& data, const core::Vec2& xy) {
-  const mjModel& m = scene.model();
-  const mjtNum from[3] = {xy.x(), xy.y(), 10.0};
-  const mjtNum down[3] = {0.0, 0.0, -1.0};
-  mjtByte groups[mjNGROUP] = {};
-  groups[sim::kPartGeomGroup] = 1;
-  int geom = -1;
-  if (mj_ray(&m, &data, from, down, groups, 0, -1, &geom) < 0.0 || geom < 0) return -1;
-  for (size_t i = 0; i < scene.parts().size(); ++i) {
-    if (scene.parts()[i].body_id == m.geom_bodyid[geom]) return static_cast<int>(i);
-  }
-  return -1;
-}
-
 // Finite numbers as they are; +inf (no silhouette) as null.
 nlohmann::json FiniteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
 
@@ -441,7 +426,8 @@ void RunScenario(const SilhouetteOptions& o, std::uint64_t seed, const PlyFormat
           : nlohmann::json(nullptr);
   const bool searched =
       pile.status != sim::PileStatus::kExploded && r.status == core::BreakpointStatus::kOk;
-  const int origin_part = searched ? PartUnder(scene, *pile.data, r.origin_W.head<2>()) : -1;
+  const int origin_part =
+      searched ? sim::PartAtPoint(scene, *pile.data, r.origin_W, scenario.sensor.laser_pivot) : -1;
   t["origin_part"] = origin_part;
   t["origin_on_topmost"] = origin_part >= 0 && origin_part == pile.truth.topmost;
   out["truth"] = t;

@@ -51,6 +51,25 @@ TEST(SilhouetteTrialTest, SearchRegionIsTheBinInterior) {
   EXPECT_EQ(*r.interior_max_W, r.max_W);
 }
 
+TEST(SilhouetteTrialTest, PartAtPointNamesThePartAMeasuredPointLiesOn) {
+  const Scene scene = Scene::Build(Flange());
+  const PileResult pile = GeneratePile(scene, 1, 0);
+  ASSERT_EQ(pile.status, PileStatus::kSettled) << pile.detail;
+  const PartTruth& flange = pile.truth.parts.at(0);
+  const core::Vec3 pivot(0.0, 0.0, 4.0);
+  // On its top face (a flange lies flat: the ring between r 20 and 60 mm, top at top_z).
+  const core::Vec3 c = flange.p_WP;
+  const core::Vec3 on_top(c.x() + 0.04, c.y(), flange.top_z);
+  EXPECT_EQ(PartAtPoint(scene, *pile.data, on_top, pivot), 0);
+  // A reading 1 cm beyond the outer rim at the top's height (a mixed reading at the
+  // depth edge): still the flange.
+  EXPECT_EQ(PartAtPoint(scene, *pile.data, core::Vec3(c.x() + 0.07, c.y(), flange.top_z), pivot),
+            0);
+  // 3 cm above the top is on no part, and so is the floor 20 cm away.
+  EXPECT_EQ(PartAtPoint(scene, *pile.data, on_top + core::Vec3(0.0, 0.0, 0.03), pivot), -1);
+  EXPECT_EQ(PartAtPoint(scene, *pile.data, core::Vec3(c.x() + 0.2, c.y(), 0.0), pivot), -1);
+}
+
 TEST(SilhouetteTrialTest, FollowsTheFlangeDeterministically) {
   const Scenario scenario = Flange();
   const Scene scene = Scene::Build(scenario);
