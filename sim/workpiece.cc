@@ -345,6 +345,12 @@ void CheckPlyHeader(const std::string& path) {
                                    std::to_string(number) + ")");
     }
     if (t != "end_header") continue;
+    // A file that ends on its end_header line (no line end, no data) made assimp 5.2.5
+    // loop for ever when the header also held a line it did not understand (found by
+    // mesh_fuzz): a mesh needs data, so such a file is refused whatever its header.
+    core::ThrowUnless(!in.eof(), path +
+                                     ": PLY file ends at its end_header line (no data after "
+                                     "the header; truncated or damaged file)");
     // A NUL byte in an ASCII body makes assimp misread a vertex line and then fail an
     // assertion in its triangulation (abort; found by mesh_fuzz).
     const std::string body{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
