@@ -5,9 +5,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
+#include <cstddef>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -483,9 +485,12 @@ Workpiece LoadWorkpiece(const std::string& path, double unit_scale, const std::s
   std::string bad_face;
   CollectPieces(*scene, *scene->mRootNode, identity, unit_scale, &part.pieces, &names, &bad_face);
   core::ThrowUnless(bad_face.empty(), path + ": " + bad_face);
-  part.pieces.erase(std::remove_if(part.pieces.begin(), part.pieces.end(),
-                                   [](const ConvexPiece& p) { return p.triangles.empty(); }),
-                    part.pieces.end());
+  // Pieces without triangles (points, lines) are dropped, with their names.
+  for (size_t k = part.pieces.size(); k-- > 0;) {
+    if (!part.pieces[k].triangles.empty()) continue;
+    part.pieces.erase(part.pieces.begin() + static_cast<std::ptrdiff_t>(k));
+    names.erase(names.begin() + static_cast<std::ptrdiff_t>(k));
+  }
   core::ThrowUnless(!part.pieces.empty(), path + ": mesh file contains no triangles");
 
   double total_volume = 0.0;
@@ -548,6 +553,20 @@ Workpiece LoadWorkpiece(const std::string& path, double unit_scale, const std::s
     DetectBox(&piece, tolerance);
     total_volume += volume;
     total_moment += moment;
+  }
+  // A piece repeated (the same vertices again) counts its volume and mass twice, and the
+  // union of its outline with itself left the top-view outline empty (boost::geometry on
+  // coincident polygons; found by mesh_fuzz).
+  std::map<std::vector<std::array<double, 3>>, size_t> seen;
+  for (size_t k = 0; k < part.pieces.size(); ++k) {
+    std::vector<std::array<double, 3>> key;
+    for (const Vec3& v : part.pieces[k].vertices) key.push_back({v.x(), v.y(), v.z()});
+    std::sort(key.begin(), key.end());
+    const auto [it, first] = seen.emplace(std::move(key), k);
+    core::ThrowUnless(first, path + ": mesh '" + names[k] + "' (piece " + std::to_string(k) +
+                                 ") repeats mesh '" + names[it->second] + "' (piece " +
+                                 std::to_string(it->second) +
+                                 "): the same vertices twice; each piece may appear once");
   }
   part.volume = total_volume;
   part.centroid = total_moment / total_volume;
