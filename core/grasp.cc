@@ -632,6 +632,32 @@ Bridge BridgeFor(const Context& ctx, int q, double theta, bool second) {
   return BridgeAt(ctx.set.geometry[q], second ? theta + M_PI : theta, ctx.grasper.finger_length);
 }
 
+/// BridgeAt(g, phi, L).center, computed the same way, when the bridge is defined; its
+/// validity (ends within the legs, chain above the jaw) is not checked. Root finding only.
+bool BridgeCenter(const PrimitiveGeometry& g, double phi, double finger_length, double* center) {
+  if (!(g.len1 > 0.0)) {  // legs not prepared by BuildPrimitives
+    const Bridge b = BridgeAt(g, phi, finger_length);
+    *center = b.center;
+    return b.defined;
+  }
+  const double cp = std::cos(phi), sp = std::sin(phi);
+  const Vec2 u(cp, sp), n(-sp, cp);
+  const Vec2& b1 = g.unit1;
+  const Vec2& b2 = g.unit2;
+  const double b1n = b1.dot(n), b1u = b1.dot(u), b2n = b2.dot(n), b2u = b2.dot(u);
+  constexpr double kLean = 1e-9;  // as in BridgeAt
+  if (!(b1n > kLean && b1u > kLean && b2n < -kLean && b2u > kLean)) return false;
+  const Vec2& a1 = g.leg1.a;
+  const Vec2& a2 = g.leg2.a;
+  const Vec2 w = (a2 - a1) - finger_length * u;
+  const double x = Cross(b1, b2);
+  const double tau1 = Cross(w, b2) / x, tau2 = Cross(w, b1) / x;
+  const Vec2 end1 = a1 + tau1 * b1;
+  const Vec2 end2 = a2 + tau2 * b2;
+  *center = 0.5 * (end1.dot(u) + end2.dot(u));
+  return true;
+}
+
 void SolveTunnel(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
   const double theta = ctx.set.primitives[p].a;
   const double phi2 = theta + M_PI;
@@ -695,13 +721,65 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
     if (std::abs(c.dot(mid.u)) > reach) return;
     if (std::abs(c.dot(mid.n)) > reach + ctx.grasper.max_opening) return;
   }
+  const double L = ctx.grasper.finger_length;
+  const PrimitiveGeometry& gp = ctx.set.geometry[p];
+  const PrimitiveGeometry& gq = ctx.set.geometry[q];
+  if (gp.len1 > 0.0 && gq.len1 > 0.0) {
+    // Exact sign test. In exact arithmetic a primitive's bridge centre at phi is
+    // A.u(phi) - (L / X) (P cos 2 phi + Q sin 2 phi), A the leg lines' intersection, X =
+    // Cross(b1, b2), P = (b1x b2y + b1y b2x) / 2, Q = (b1y b2y - b1x b2x) / 2 (whether or not
+    // the ends fall within the legs), so f(t) = V.u(t) - R.(cos 2t, sin 2t) with V = A_p - A_q
+    // and R the sum of both (L / X) (P, Q). The solver evaluates f only within the sample
+    // brackets that meet `feasible` (samples are at most 0.098 of the width apart): if f
+    // keeps one sign there by more than a bound of the rounding, no bracket changes sign.
+    struct Terms {
+      Vec2 apex, r;
+      double scale;
+    };
+    const auto terms = [L](const PrimitiveGeometry& g) {
+      const Vec2& b1 = g.unit1;
+      const Vec2& b2 = g.unit2;
+      const Vec2 d = g.leg2.a - g.leg1.a;
+      const double x = Cross(b1, b2);
+      const double k1 = Cross(d, b2), k2 = Cross(d, b1);
+      const double lx = L / x;
+      return Terms{
+          g.leg1.a + (k1 / x) * b1,
+          {lx * 0.5 * (b1.x() * b2.y() + b1.y() * b2.x()),
+           lx * 0.5 * (b1.y() * b2.y() - b1.x() * b2.x())},
+          g.leg1.a.norm() + g.leg2.a.norm() + L + (std::abs(k1) + std::abs(k2) + L) / std::abs(x)};
+    };
+    const Terms tp = terms(gp), tq = terms(gq);
+    const double gap = 0.1 * common.Width();
+    const double lo = std::max(common.lo, feasible.lo - gap);
+    const double hi = std::min(common.hi, feasible.hi + gap);
+    const double h = 0.5 * (hi - lo) * (1.0 + 1e-9) + 1e-12;
+    if (lo <= hi && h < 0.25 * M_PI) {
+      const Frame m = FrameAt(0.5 * (lo + hi));
+      const double ch = std::cos(h), sh = std::sin(h);
+      const Vec2 v = tp.apex - tq.apex, r = tp.r + tq.r;
+      // The range of X cos d + Y sin d = |(X, Y)| cos(d - psi) over |d| <= w (w < pi/2).
+      const auto range = [](double x, double y, double c, double s, double* mn, double* mx) {
+        const double norm = std::hypot(x, y);
+        const double side = std::abs(y) * c;
+        *mx = (x > 0.0 && side <= x * s) ? norm : x * c + std::abs(y) * s;
+        *mn = (x < 0.0 && side <= -x * s) ? -norm : x * c - std::abs(y) * s;
+      };
+      double v_lo = 0.0, v_hi = 0.0, r_lo = 0.0, r_hi = 0.0;
+      range(v.dot(m.u), v.dot(m.n), ch, sh, &v_lo, &v_hi);
+      const Vec2 e(m.u.x() * m.u.x() - m.u.y() * m.u.y(), 2.0 * m.u.x() * m.u.y());
+      const Vec2 e_n(-e.y(), e.x());
+      range(r.dot(e), r.dot(e_n), ch * ch - sh * sh, 2.0 * sh * ch, &r_lo, &r_hi);
+      const double margin = 1e-9 * (tp.scale + tq.scale + v.norm() + r.norm());
+      if (v_lo - r_hi > margin || v_hi - r_lo < -margin) return;
+    }
+  }
   // f(theta) = delta of finger 1's bridge - delta of finger 2's; roots by sampling and
   // bisection over the open common interval.
   const auto f = [&](double t, bool* defined) {
-    const Bridge b1 = BridgeFor(ctx, p, t, false);
-    const Bridge b2 = BridgeFor(ctx, q, t, true);
-    *defined = b1.defined && b2.defined;
-    return b1.center + b2.center;
+    double c1 = 0.0, c2 = 0.0;
+    *defined = BridgeCenter(gp, t, L, &c1) && BridgeCenter(gq, t + M_PI, L, &c2);
+    return c1 + c2;
   };
   // Samples whose neighbouring brackets both miss `feasible` are not evaluated (a root
   // there gives no butterfly); a bracket with a sign change is solved by the Illinois

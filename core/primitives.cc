@@ -152,21 +152,19 @@ Interval EndsWithinLegs(const PrimitiveGeometry& g, double beta2, double spread,
   const double x_lo = std::max(spread - 0.5 * M_PI, 0.0), x_hi = std::min(spread, 0.5 * M_PI);
   double lo = x_lo, hi = x_hi;
   const Interval none{1.0, 0.0};
-  // tau_1 <= l_1: sin x >= -vA.
+  // tau_1 <= l_1: sin x >= -vA; tau_1 >= 0: sin x <= -vB; tau_2 <= l_2: sin(spread - x)
+  // <= vC; tau_2 >= 0: sin(spread - x) >= vD. Bounds that no x meets first, then arcsines.
   const double va = -(k1 - (g.len1 + eps) * X) / L;
   if (va >= 1.0) return none;
-  if (va > 0.0) lo = std::max(lo, std::asin(va));
-  // tau_1 >= 0: sin x <= -vB.
   const double vb = -(k1 + eps * X) / L;
   if (vb <= 0.0) return none;
-  if (vb < 1.0) hi = std::min(hi, std::asin(vb));
-  // tau_2 <= l_2: sin(spread - x) <= vC.
   const double vc = (k2 - (g.len2 + eps) * X) / L;
   if (vc <= 0.0) return none;
-  if (vc < 1.0) lo = std::max(lo, spread - std::asin(vc));
-  // tau_2 >= 0: sin(spread - x) >= vD.
   const double vd = (k2 + eps * X) / L;
   if (vd >= 1.0) return none;
+  if (va > 0.0) lo = std::max(lo, std::asin(va));
+  if (vb < 1.0) hi = std::min(hi, std::asin(vb));
+  if (vc < 1.0) lo = std::max(lo, spread - std::asin(vc));
   if (vd > 0.0) hi = std::min(hi, spread - std::asin(vd));
   constexpr double kSlack = 1e-9;  // rad: rounding of atan2, asin and of u(phi) in BridgeAt
   lo = std::max(lo - kSlack, x_lo);
