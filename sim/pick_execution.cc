@@ -9,6 +9,14 @@
 namespace binpick::sim {
 namespace {
 
+// A part body named by its index in request.part_bodies (the scene's part number, as the
+// records name parts), or "body N" for another body.
+std::string PartIndexName(const PickRequest& request, int body) {
+  const auto it = std::find(request.part_bodies.begin(), request.part_bodies.end(), body);
+  if (it == request.part_bodies.end()) return "body " + std::to_string(body);
+  return std::to_string(it - request.part_bodies.begin());
+}
+
 // Instability thresholds: far beyond anything a bin-picking cell does (hand moves at
 // < 1 m/s, parts fall a few decimetres), far below what a diverging solver produces.
 constexpr double kMaxSpeed = kMaxPhysicalSpeed;  // any qvel entry, m/s or rad/s.
@@ -417,7 +425,7 @@ PickResult ExecutePick(const mjModel& model, mjData* data, const GripperIds& ids
   if (end == MoveEnd::kStopped) {
     return finish(
         PickOutcome::kApproachCollision,
-        "the gripper touched part body " + std::to_string(collided) + " while approaching", &run,
+        "the gripper touched part " + PartIndexName(request, collided) + " while approaching", &run,
         t0);
   }
 
@@ -445,7 +453,7 @@ PickResult ExecutePick(const mjModel& model, mjData* data, const GripperIds& ids
     result.descent_contact_body = touched;
     if (run.IsPart(touched) && touched != target) {
       return finish(PickOutcome::kApproachCollision,
-                    "a finger landed on part body " + std::to_string(touched), &run, t0);
+                    "a finger landed on part " + PartIndexName(request, touched), &run, t0);
     }
   }
   if (run.Idle(0.05) == MoveEnd::kFailed) return failed();  // let the weld catch up.
@@ -551,14 +559,9 @@ PickResult ExecutePick(const mjModel& model, mjData* data, const GripperIds& ids
                         t0);
   }
   if (!contains(result.lifted_bodies, target)) {
-    // Named by their index in part_bodies (the scene's part numbers), as records are.
-    const auto part_of = [&](int body) {
-      const auto it = std::find(request.part_bodies.begin(), request.part_bodies.end(), body);
-      return std::to_string(it - request.part_bodies.begin());
-    };
     return finish(PickOutcome::kWrongPart,
-                  "lifted part " + part_of(result.lifted_bodies[0]) +
-                      " instead of the target part " + part_of(target),
+                  "lifted part " + PartIndexName(request, result.lifted_bodies[0]) +
+                      " instead of the target part " + PartIndexName(request, target),
                   &run, t0);
   }
   result.after_lift = checkpoint();
