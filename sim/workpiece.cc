@@ -449,6 +449,8 @@ void CheckHeaderCounts(const std::string& path) {
   check(faces, "faces");
 }
 
+constexpr double kMaxPartSize = 10.0;  // m, the largest extent of a workpiece
+
 std::string FormatDouble(double x) {
   std::ostringstream s;
   s.precision(6);
@@ -578,6 +580,14 @@ Workpiece LoadWorkpiece(const std::string& path, double unit_scale, const std::s
       part.bounding_radius = std::max(part.bounding_radius, (v - part.centroid).norm());
     }
   }
+  // Parts for a bin are well under 10 m across (the silhouette reader's bound too). Larger
+  // ones are a unit mistake (millimetres read as metres), and kilometre-long slivers left
+  // the top-view outline empty (boost::geometry's union; found by mesh_fuzz).
+  const double across = (part.aabb_max - part.aabb_min).maxCoeff();
+  core::ThrowUnless(across <= kMaxPartSize,
+                    path + ": the part is " + FormatDouble(across) + " m across (at most " +
+                        FormatDouble(kMaxPartSize) + " m); check its unit scale (" +
+                        FormatDouble(unit_scale) + " m per mesh unit; 0.001 for millimetres)");
   return part;
 }
 
