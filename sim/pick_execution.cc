@@ -99,6 +99,7 @@ class PickRunner {
     for (int i = 0; i < 2; ++i) d_->ctrl[ids_.actuator[i]] = closing_;
     WriteMocap();
     mj_step(&m_, d_);
+    if (req_.sleep != nullptr) req_.sleep->AfterStep(d_);
     ++steps_;
     Check();
     return !failed();
@@ -368,12 +369,28 @@ PickResult ExecutePick(const mjModel& model, mjData* data, const GripperIds& ids
       request.part_bodies.end()) {
     throw std::invalid_argument("pick: the target body is not among the part bodies");
   }
+  if (request.sleep != nullptr && request.sleep->model() != &model) {
+    throw std::invalid_argument("pick: the part sleep was built on another model");
+  }
+  // The model's contact bitmasks are restored however the pick ends.
+  struct SleepScope {
+    PartSleep* sleep;
+    explicit SleepScope(PartSleep* s) : sleep(s) {
+      if (sleep != nullptr) sleep->Begin();
+    }
+    ~SleepScope() {
+      if (sleep != nullptr) sleep->End();
+    }
+    SleepScope(const SleepScope&) = delete;
+    SleepScope& operator=(const SleepScope&) = delete;
+  } sleep_scope(request.sleep);
   const auto finish = [&](PickOutcome outcome, const std::string& detail, const PickRunner* r,
                           double t0) {
     result.outcome = outcome;
     result.detail = detail;
     if (r != nullptr) {
       result.steps = r->steps();
+      if (request.sleep != nullptr) result.asleep_fraction = request.sleep->AsleepFraction();
       result.sim_time = data->time - t0;
     }
     result.wall_time =

@@ -33,6 +33,7 @@
 
 #include "sim/gripper_def.h"
 #include "sim/gripper_model.h"
+#include "sim/part_sleep.h"
 #include "sim/pick_outcome.h"
 
 namespace binpick::sim {
@@ -79,6 +80,10 @@ struct PickRequest {
   /// Called, if set, at each checkpoint the pick reaches (snapshots, debugging); it must
   /// not change the state.
   std::function<void(PickCheckpoint, const mjData&)> on_checkpoint;
+  /// Parts at rest sleep during the pick (sim/part_sleep.h), if set: it must be built on
+  /// the model the pick runs on, whose contact bitmasks it switches while the pick runs
+  /// (restored when ExecutePick returns). Null: every part is simulated at every step.
+  PartSleep* sleep = nullptr;
 };
 
 /// The grip check's tolerance for a planned aperture: max(kGripCheckMinTolerance,
@@ -151,6 +156,7 @@ struct PickResult {
   std::vector<int> table_bodies;    ///< parts on the table at the end.
   double sim_time = 0.0;            ///< simulated seconds of the whole pick.
   long steps = 0;                   ///< mj_step calls.
+  double asleep_fraction = 0.0;     ///< part-steps spent asleep (PickRequest::sleep).
   double wall_time = 0.0;           ///< seconds.
 };
 

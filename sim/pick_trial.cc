@@ -135,7 +135,15 @@ PickTrial::PickTrial(const Scenario& scenario)
     : scene_(BuildPickScene(scenario)),
       pick_model_(MakePickModel(scene_.model(), scenario.physics.pick)),
       ids_(FindGripperIds(scene_.model())),
-      work_(scene_.MakeData()) {}
+      work_(scene_.MakeData()) {
+  if (scenario.physics.pick.sleep_time > 0.0) {
+    std::vector<int> bodies;
+    for (const ScenePart& p : scene_.parts()) bodies.push_back(p.body_id);
+    PartSleepDef def;
+    def.time_to_sleep = scenario.physics.pick.sleep_time;
+    sleep_ = std::make_unique<PartSleep>(pick_model_.get(), std::move(bodies), def);
+  }
+}
 
 std::vector<core::SearchRegion::Disc> PickTrial::Exclusions(const std::vector<SensedPart>& parts) {
   std::vector<core::SearchRegion::Disc> discs;
@@ -387,6 +395,7 @@ void PickTrial::Execute(const SensedPart& sensed, const core::Grasp& grasp,
   request.rim_z = scenario.bin.height;
   request.floor_z = 0.0;
   request.grip_check_tolerance = grip_check ? GripCheckTolerance(grasp.aperture) : -1.0;
+  request.sleep = sleep_.get();
   if (observer_ != nullptr) {
     const std::string criterion = r->criterion;
     request.on_checkpoint = [this, criterion](PickCheckpoint checkpoint, const mjData& d) {
@@ -785,7 +794,8 @@ nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
                       {"lifted_bodies", e->lifted_bodies},
                       {"table_bodies", e->table_bodies},
                       {"sim_time_s", e->sim_time},
-                      {"steps", e->steps}};
+                      {"steps", e->steps},
+                      {"asleep_fraction", e->asleep_fraction}};
   }
   return j;
 }

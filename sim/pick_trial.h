@@ -255,6 +255,8 @@ class PickTrial {
   ModelPtr pick_model_;
   GripperIds ids_;
   DataPtr work_;
+  /// Sleeping parts during picks, on pick_model_ (null when physics.pick.sleep_time is 0).
+  std::unique_ptr<PartSleep> sleep_;
   PickTrialObserver* observer_ = nullptr;
   double planner_timeout_s_ = 30.0;
   std::vector<std::pair<std::string, std::unique_ptr<GraspSource>>> sources_;

@@ -68,6 +68,7 @@ void PickTrial::PickWithSource(GraspSource& source, const mjData& state, std::ui
     for (const ScenePart& p : scene_.parts()) request->part_bodies.push_back(p.body_id);
     request->rim_z = scenario.bin.height;
     request->floor_z = 0.0;
+    request->sleep = sleep_.get();
     if (observer_ != nullptr) {
       const std::string criterion = r->criterion;
       request->on_checkpoint = [this, criterion](PickCheckpoint checkpoint, const mjData& d) {

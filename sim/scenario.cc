@@ -241,7 +241,7 @@ PhysicsDef ParsePhysics(const json& j, const std::string& file) {
     PickPhysicsDef& k = p.pick;
     Section t(s.At("pick"), file, s.PathOf("pick"),
               {"timestep", "solver", "iterations", "tolerance", "cone", "impratio",
-               "noslip_iterations"});
+               "noslip_iterations", "sleep_time"});
     t.Number("timestep", &k.timestep, 0.0, 0.1, true);
     t.Choice("solver", &k.solver, {"PGS", "CG", "Newton"});
     t.Integer("iterations", &k.iterations, 1, 100000);
@@ -249,6 +249,7 @@ PhysicsDef ParsePhysics(const json& j, const std::string& file) {
     t.Choice("cone", &k.cone, {"pyramidal", "elliptic"});
     t.Number("impratio", &k.impratio, 0.0, 1e4, true);
     t.Integer("noslip_iterations", &k.noslip_iterations, 0, 100000);
+    t.Number("sleep_time", &k.sleep_time, 0.0, 60.0);
   }
   return p;
 }
@@ -461,7 +462,8 @@ json ScenarioToJson(const Scenario& sc) {
                     {"tolerance", p.pick.tolerance},
                     {"cone", p.pick.cone},
                     {"impratio", p.pick.impratio},
-                    {"noslip_iterations", p.pick.noslip_iterations}}}};
+                    {"noslip_iterations", p.pick.noslip_iterations},
+                    {"sleep_time", p.pick.sleep_time}}}};
   j["sensor"] = SensorDefToJson(sc.sensor);
   j["gripper"] = GripperDefToJson(sc.gripper);
   const core::BreakpointParams& b = sc.planner.silhouette;

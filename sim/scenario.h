@@ -79,6 +79,9 @@ struct PickPhysicsDef {
   std::string cone = "elliptic";
   double impratio = 10.0;
   int noslip_iterations = 0;
+  /// A part at rest this long, untouched by anything moving, sleeps until touched
+  /// (sim/part_sleep.h), s; 0: parts never sleep.
+  double sleep_time = 0.5;
 };
 
 struct PhysicsDef {
