@@ -31,9 +31,14 @@ constexpr double kTouchForce = 0.5;
 constexpr double kGripOvershoot = 1.5;
 constexpr double kGripRampTime = 0.2;
 constexpr double kGripSettleTime = 0.2;
-// Parts at rest: every body speed below these.
+// Parts at rest on the table: during kRestWindow, the centre of mass stayed within
+// kRestSpeed x kRestWindow of where it was at the window's start and the part within
+// kRestAngularSpeed x kRestWindow of its orientation (2 mm and 1.1 degrees).
+// A window, as for the pile's stillness (sim/pile.h): a part lying still jitters under
+// the soft contacts, its instantaneous speed flickering above these for a step or two.
 constexpr double kRestSpeed = 0.01;        // m/s.
 constexpr double kRestAngularSpeed = 0.1;  // rad/s.
+constexpr double kRestWindow = 0.2;        // s.
 // Hand retreat after releasing, m.
 constexpr double kRetreat = 0.1;
 // Slack below the fingertips assumed for a held part's lowest point when placing, m.
@@ -218,13 +223,6 @@ class PickRunner {
       if (c.geom2 == ids_.table_geom && pred(m_.geom_bodyid[c.geom1])) return true;
     }
     return false;
-  }
-
-  bool BodyAtRest(int b) const {
-    mjtNum v[6];
-    mj_objectVelocity(&m_, d_, mjOBJ_BODY, b, v, 0);
-    return std::hypot(v[3], v[4], v[5]) < kRestSpeed &&
-           std::hypot(v[0], v[1], v[2]) < kRestAngularSpeed;
   }
 
  private:
@@ -628,15 +626,41 @@ PickResult ExecutePick(const mjModel& model, mjData* data, const GripperIds& ids
     }
     return bodies;
   };
-  const auto all_at_rest = [&]() {
-    for (int b : table_parts()) {
-      if (!run.BodyAtRest(b)) return false;
+  // Settle for settle_time, its last kRestWindow watched; then more windows (up to
+  // max_extra_settle_time) until every part on the table held still over one.
+  std::vector<int> still;  // table parts that held still over the last window.
+  const auto watch_window = [&]() {
+    const std::vector<int> bodies = table_parts();
+    std::vector<Eigen::Vector3d> com0;
+    std::vector<Eigen::Quaterniond> q0;
+    for (int b : bodies) {
+      com0.push_back(run.BodyCom(b));
+      q0.push_back(run.BodyOrientation(b));
+    }
+    // Largest excursion from the window's first pose, over every step of the window.
+    std::vector<double> moved(bodies.size(), 0.0), turned(bodies.size(), 0.0);
+    const auto track = [&]() {
+      for (size_t i = 0; i < bodies.size(); ++i) {
+        moved[i] = std::max(moved[i], (run.BodyCom(bodies[i]) - com0[i]).norm());
+        turned[i] = std::max(turned[i], RotationDegrees(q0[i], run.BodyOrientation(bodies[i])) *
+                                            kPi / 180.0);
+      }
+      return false;
+    };
+    if (run.Idle(kRestWindow, track) == MoveEnd::kFailed) return false;
+    still.clear();
+    for (size_t i = 0; i < bodies.size(); ++i) {
+      if (moved[i] < kRestSpeed * kRestWindow && turned[i] < kRestAngularSpeed * kRestWindow) {
+        still.push_back(bodies[i]);
+      }
     }
     return true;
   };
-  if (run.Idle(def.settle_time) == MoveEnd::kFailed) return failed();
-  if (!all_at_rest() && run.Idle(def.max_extra_settle_time, all_at_rest) == MoveEnd::kFailed) {
-    return failed();
+  if (run.Idle(std::max(0.0, def.settle_time - kRestWindow)) == MoveEnd::kFailed) return failed();
+  const int extra_windows = static_cast<int>(std::ceil(def.max_extra_settle_time / kRestWindow - 1e-9));
+  for (int w = 0; w <= extra_windows; ++w) {
+    if (!watch_window()) return failed();
+    if (still == table_parts()) break;
   }
   result.table_bodies = table_parts();
   observe(PickCheckpoint::kPlaced);
@@ -655,7 +679,7 @@ PickResult ExecutePick(const mjModel& model, mjData* data, const GripperIds& ids
                                                           : "the part fell during the transport",
                   &run, t0);
   }
-  if (!run.BodyAtRest(target)) {
+  if (!contains(still, target)) {
     return finish(PickOutcome::kDroppedTransport, "the part did not come to rest on the table",
                   &run, t0);
   }
