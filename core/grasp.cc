@@ -120,9 +120,10 @@ bool PieceBefore(const OrientationPiece& a, const OrientationPiece& b) {
   return a.lo < b.lo || (a.lo == b.lo && a.tagged < b.tagged);
 }
 
-/// Sorts `list` by PieceBefore: a radix sort on the upper 33 bits of lo (lo >= 0, so its bit
-/// pattern orders like its value; -0 is taken as +0), stable, then each run of equal upper
-/// bits by the comparison. The result is the unique sorted order, as std::sort's.
+/// Sorts `list` by PieceBefore: a radix sort on a 22-bit key of lo, floor(lo 2^22 / (2 pi))
+/// (lo in [0, 2 pi]; a rounded product by a positive constant is non-decreasing in lo, so
+/// the key is too), stable, then each run of equal keys by the comparison. The result is
+/// the unique sorted order, as std::sort's.
 void SortPieces(std::vector<OrientationPiece>* list, Scratch* scratch);
 
 Scratch& ThreadScratch() {
@@ -137,38 +138,44 @@ void SortPieces(std::vector<OrientationPiece>* list, Scratch* scratch) {
     std::sort(v.begin(), v.end(), PieceBefore);
     return;
   }
-  // Keys: the upper 33 bits of lo in bits 31..63, the index in bits 0..30.
+  // Keys: the 22-bit key of lo in bits 31..52, the index in bits 0..30.
   std::vector<uint64_t>& keys = scratch->sort_keys;
   std::vector<uint64_t>& tmp = scratch->sort_keys_tmp;
   keys.resize(n);
   tmp.resize(n);
+  constexpr int kKeyBits = 22;
+  constexpr double kScale = 0x1.0p22 / kTwoPi;
+  constexpr uint64_t kKeyMax = (uint64_t{1} << kKeyBits) - 1;
   for (size_t i = 0; i < n; ++i) {
-    uint64_t bits;
-    const double lo = v[i].lo + 0.0;  // -0 -> +0
-    std::memcpy(&bits, &lo, sizeof bits);
-    keys[i] = ((bits >> 31) << 31) | static_cast<uint64_t>(i);
+    const double scaled = v[i].lo * kScale;  // lo >= 0 (-0 gives 0)
+    const uint64_t key = scaled >= static_cast<double>(kKeyMax)
+                             ? kKeyMax
+                             : static_cast<uint64_t>(std::max(scaled, 0.0));
+    keys[i] = (key << 31) | static_cast<uint64_t>(i);
   }
-  constexpr int kDigit = 11;
-  constexpr size_t kBuckets = size_t{1} << kDigit;
-  std::array<uint32_t, kBuckets> count;
-  for (int shift = 31; shift < 64; shift += kDigit) {
-    count.fill(0);
-    for (const uint64_t k : keys) ++count[(k >> shift) & (kBuckets - 1)];
-    if (count[(keys[0] >> shift) & (kBuckets - 1)] == n) continue;  // one digit value: no-op
+  // Digits of 8 bits below 4,096 pieces (3 passes), of 11 bits above (2 passes): the cost
+  // of the bucket counts stays below that of the pieces.
+  const int digit = n < 4096 ? 8 : 11;
+  const uint64_t mask = (uint64_t{1} << digit) - 1;
+  std::array<uint32_t, size_t{1} << 11> count;
+  for (int shift = 31; shift < 31 + kKeyBits; shift += digit) {
+    std::fill(count.begin(), count.begin() + static_cast<std::ptrdiff_t>(mask + 1), 0u);
+    for (const uint64_t k : keys) ++count[(k >> shift) & mask];
+    if (count[(keys[0] >> shift) & mask] == n) continue;  // one digit value: no-op
     uint32_t sum = 0;
-    for (uint32_t& c : count) {
-      const uint32_t here = c;
-      c = sum;
+    for (size_t d = 0; d <= mask; ++d) {
+      const uint32_t here = count[d];
+      count[d] = sum;
       sum += here;
     }
-    for (const uint64_t k : keys) tmp[count[(k >> shift) & (kBuckets - 1)]++] = k;
+    for (const uint64_t k : keys) tmp[count[(k >> shift) & mask]++] = k;
     keys.swap(tmp);
   }
   std::vector<OrientationPiece>& out = scratch->sorted_pieces;
   out.resize(n);
   constexpr uint64_t kIndex = (uint64_t{1} << 31) - 1;
   for (size_t i = 0; i < n; ++i) out[i] = v[keys[i] & kIndex];
-  // Runs of equal upper bits (equal lo, e.g. the wrapped pieces at 0): by the comparison.
+  // Runs of equal keys (lo within 2 pi / 2^22, e.g. the wrapped pieces at 0): by the comparison.
   for (size_t i = 0; i < n;) {
     size_t j = i + 1;
     while (j < n && (keys[j] >> 31) == (keys[i] >> 31)) ++j;
@@ -180,10 +187,10 @@ void SortPieces(std::vector<OrientationPiece>* list, Scratch* scratch) {
   v.swap(out);
 }
 
-StraightFrame FrameOf(const Primitive& p) {
+StraightFrame FrameOf(const Primitive& p, const PrimitiveGeometry& g) {
   StraightFrame f;
-  f.u = Direction(p.a);
-  f.n = LeftNormal(p.a);
+  f.u = g.u;  // = Direction(p.a), LeftNormal(p.a) (BuildPrimitives)
+  f.n = g.n;
   f.s0 = std::min(p.segment.a.dot(f.u), p.segment.b.dot(f.u));
   f.s1 = std::max(p.segment.a.dot(f.u), p.segment.b.dot(f.u));
   f.h = p.h;
@@ -224,7 +231,7 @@ Context::Context(const Silhouette& s, const Grasper& g, Scratch* scratch)
       join_orientation(scratch->join_orientation),
       frames(scratch->frames),
       grid(scratch->grid) {
-  planner::BuildPrimitives(s, g, &set);
+  planner::BuildPrimitives(s, g, &set, /*vertex_parameters=*/false);
   AllEdges(s, &scratch->edges);
   grid.Assign(scratch->edges, SegmentGrid::SuggestCellSize(scratch->edges));
   orientation.clear();
@@ -238,7 +245,9 @@ Context::Context(const Silhouette& s, const Grasper& g, Scratch* scratch)
   join_orientation.reserve(set.primitives.size());
   frames.resize(set.primitives.size());
   for (size_t i = 0; i < set.primitives.size(); ++i) {
-    if (set.primitives[i].type == PrimitiveType::kStraight) frames[i] = FrameOf(set.primitives[i]);
+    if (set.primitives[i].type == PrimitiveType::kStraight) {
+      frames[i] = FrameOf(set.primitives[i], set.geometry[i]);
+    }
   }
   for (size_t i = 0; i < set.primitives.size(); ++i) {
     Interval o = set.geometry[i].orientation;
@@ -445,7 +454,7 @@ double MinValleyWidth(const Context& ctx) { return 1e-6 * ctx.grasper.finger_len
 bool Flush(const Context& ctx, int k, double phi) {
   const Primitive& p = ctx.set.primitives[k];
   if (p.type == PrimitiveType::kConvex) return true;
-  return std::abs(WrapAngle(phi - p.a)) <= kAngleTolerance;
+  return std::abs(planner::Wrap(phi - p.a)) <= kAngleTolerance;
 }
 
 /// Gradient point (d/dtheta, d/ddelta) of a contact point at world `x` on a line of
@@ -511,7 +520,7 @@ bool Finish(const Context& ctx, GraspType type, int p, int q, const Pose& pose, 
   Grasp g;
   g.type = type;
   g.primitives = {p, q};
-  g.theta = WrapAngle(pose.theta);
+  g.theta = planner::Wrap(pose.theta);
   g.theta_range = {g.theta - pose.theta_half, g.theta + pose.theta_half};
   g.delta = pose.delta;
   g.delta_range = pose.delta_range;
@@ -706,7 +715,7 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
   const Interval both = IntersectCircular(wp, {wq.lo - M_PI, wq.hi - M_PI});
   if (both.Empty()) return;
   // `both` in the branch of `common` (both are expressed near orientation[p]).
-  const double branch = kTwoPi * std::round((common.Mid() - both.Mid()) / kTwoPi);
+  const double branch = kTwoPi * planner::RoundBranch((common.Mid() - both.Mid()) / kTwoPi);
   const Interval feasible{both.lo + branch, both.hi + branch};
   {
     // Cheap bounds first: both bridge centres lie in their regions' bounding circles; over
@@ -760,10 +769,9 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
       const Vec2 v = tp.apex - tq.apex, r = tp.r + tq.r;
       // The range of X cos d + Y sin d = |(X, Y)| cos(d - psi) over |d| <= w (w < pi/2).
       const auto range = [](double x, double y, double c, double s, double* mn, double* mx) {
-        const double norm = std::hypot(x, y);
         const double side = std::abs(y) * c;
-        *mx = (x > 0.0 && side <= x * s) ? norm : x * c + std::abs(y) * s;
-        *mn = (x < 0.0 && side <= -x * s) ? -norm : x * c - std::abs(y) * s;
+        *mx = (x > 0.0 && side <= x * s) ? std::hypot(x, y) : x * c + std::abs(y) * s;
+        *mn = (x < 0.0 && side <= -x * s) ? -std::hypot(x, y) : x * c - std::abs(y) * s;
       };
       double v_lo = 0.0, v_hi = 0.0, r_lo = 0.0, r_hi = 0.0;
       range(v.dot(m.u), v.dot(m.n), ch, sh, &v_lo, &v_hi);
@@ -923,6 +931,15 @@ double BoxGap(const Box2& a, const Box2& b) {
   return (a.lo - b.hi).cwiseMax(b.lo - a.hi).cwiseMax(Vec2::Zero()).norm();
 }
 
+/// BoxGap(a, b) > limit, with the square root only where the squared gap is within 1e-9 of
+/// limit^2 (`limit_squared` = limit^2): elsewhere the squares decide as the root would.
+bool BoxGapExceeds(const Box2& a, const Box2& b, double limit, double limit_squared) {
+  const double squared = (a.lo - b.hi).cwiseMax(b.lo - a.hi).cwiseMax(Vec2::Zero()).squaredNorm();
+  if (squared < limit_squared * (1.0 - 1e-9)) return false;
+  if (squared > limit_squared * (1.0 + 1e-9)) return true;
+  return BoxGap(a, b) > limit;
+}
+
 /// Projections of a box's corners on u and n: [s_lo, s_hi] x [y_lo, y_hi].
 void ProjectBox(const Box2& b, const Vec2& u, const Vec2& n, Interval* s, Interval* y) {
   const double cu = 0.5 * (b.lo + b.hi).dot(u), cn = 0.5 * (b.lo + b.hi).dot(n);
@@ -1070,7 +1087,10 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
   const Vec2 origin = all.lo - Vec2::Constant(reach);
   const double extent = (all.hi - all.lo).maxCoeff() + 2.0 * reach;
   double cell = std::max(kCellReaches * reach, extent * 0x1.0p-30);
-  const auto coord = [&cell](double v) { return static_cast<int64_t>(std::floor(v / cell)); };
+  const auto coord = [&cell](double v) {
+    const double q = v / cell;  // >= 0 here: std::floor is the truncation
+    return q >= 0.0 && q < 0x1.0p62 ? static_cast<int64_t>(q) : static_cast<int64_t>(std::floor(q));
+  };
   const auto range_of = [&](const Box2& r) {
     return CellRange{
         coord(r.lo.x() - origin.x() - 0.5 * reach), coord(r.hi.x() - origin.x() + 0.5 * reach),
@@ -1124,7 +1144,8 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
   wraps.assign(2 * static_cast<size_t>(n), 0);
   const auto add_pieces = [&](const Interval& in, int prim, int role) {
     std::vector<OrientationPiece>& out = pieces[static_cast<size_t>(role)];
-    double lo = std::fmod(in.lo, kTwoPi);
+    // fmod returns an |in.lo| < 2 pi unchanged.
+    double lo = std::abs(in.lo) < kTwoPi ? in.lo : std::fmod(in.lo, kTwoPi);
     if (lo < 0.0) lo += kTwoPi;
     const double hi = lo + in.Width();
     out.push_back({lo, std::min(hi, kTwoPi), prim, prim});
@@ -1188,12 +1209,13 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
   std::vector<Grasp>& grasps = ThreadScratch().grasps;
   grasps.clear();
   constexpr unsigned kCorner = kFirstColumn | kFirstRow;
+  const double reach_squared = reach * reach;
   const auto emit = [&](const CellEntry& x, const CellEntry& y, bool same_type) {
     if (((x.flags | y.flags) & kCorner) != kCorner) return;  // handled in another cell
     const int p = x.prim, q = y.prim;
     if (same_type && !(p < q)) return;  // (S, S) and (C, C): each physical pair once
     if ((x.flags & y.flags & kWraps) && !(x.flags & y.flags & kWrappedPiece)) return;
-    if (BoxGap(regions[p], regions[q]) > reach) return;
+    if (BoxGapExceeds(regions[p], regions[q], reach, reach_squared)) return;
     if (!MayPair(ctx, frames, p, q) || !OrientationsMeet(ctx, p, q)) return;
     Solve(ctx, p, q, &grasps);
   };

@@ -7,15 +7,22 @@
 namespace binpick::core {
 namespace {
 
-// The paper's parameters (l, a, d, h) of an oriented segment.
-void SetParameters(const Segment2& seg, Primitive* p, const double* angle = nullptr) {
+// The paper's parameters (l, a, d, h) of an oriented segment; with `frame`, also u(a) and
+// n(a) into it (the values d and h are computed with).
+void SetParameters(const Segment2& seg, Primitive* p, const double* angle = nullptr,
+                   planner::PrimitiveGeometry* frame = nullptr) {
   const Vec2 delta = seg.b - seg.a;
   p->segment = seg;
   p->l = delta.norm();
   p->a = angle != nullptr ? *angle : std::atan2(delta.y(), delta.x());
   const Vec2 mid = 0.5 * (seg.a + seg.b);
-  p->d = mid.dot(Direction(p->a));
-  p->h = mid.dot(LeftNormal(p->a));
+  const Vec2 u = Direction(p->a), n = LeftNormal(p->a);
+  p->d = mid.dot(u);
+  p->h = mid.dot(n);
+  if (frame != nullptr) {
+    frame->u = u;
+    frame->n = n;
+  }
 }
 
 double Angle(const Vec2& v) { return std::atan2(v.y(), v.x()); }
@@ -41,7 +48,7 @@ double BoxGapSquared(const Box2& a, const Box2& b) {
 
 Interval Around(double lo, double hi) {
   // Express [lo, hi] with lo in (-pi, pi].
-  const double shift = WrapAngle(lo) - lo;
+  const double shift = planner::Wrap(lo) - lo;
   return {lo + shift, hi + shift};
 }
 
@@ -63,7 +70,7 @@ namespace planner {
 
 Interval IntersectCircular(const Interval& a, const Interval& b) {
   constexpr double kTwoPi = 2.0 * M_PI;
-  const double k = std::round((a.Mid() - b.Mid()) / kTwoPi);
+  const double k = RoundBranch((a.Mid() - b.Mid()) / kTwoPi);
   const Interval shifted{b.lo + k * kTwoPi, b.hi + k * kTwoPi};
   return {std::max(a.lo, shifted.lo), std::min(a.hi, shifted.hi)};
 }
@@ -179,7 +186,8 @@ PrimitiveSet BuildPrimitives(const Silhouette& silhouette, const Grasper& graspe
   return set;
 }
 
-void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, PrimitiveSet* out) {
+void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, PrimitiveSet* out,
+                     bool vertex_parameters) {
   PrimitiveSet& set = *out;
   set.primitives.clear();
   set.geometry.clear();
@@ -188,28 +196,35 @@ void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, Primi
   set.primitives.reserve(3 * vertices);
   set.geometry.reserve(3 * vertices);
   const double L = grasper.finger_length;
-  const double long_chord = L * L * (1.0 + 1e-12);  // a squared length whose root is > L
+  const double long_chord = L * L * (1.0 + 1e-12);   // a squared length whose root is > L
+  const double short_chord = L * L * (1.0 - 1e-12);  // ... whose root is < L
   const double cone = std::atan(grasper.friction);
   const auto add = [&set](Primitive p, PrimitiveGeometry g) {
     set.primitives.push_back(p);
     set.geometry.push_back(std::move(g));
   };
-  // Per contour, once: edge vectors, lengths and directions (atan2), reused by every pass.
+  // Per contour, once: edge vectors, lengths and directions (atan2), reused by every pass;
+  // contour ci's edges are [first_edge[ci], first_edge[ci + 1]) of the flat arrays, whose
+  // memory is kept for the thread's next call.
   const size_t contours = silhouette.contours.size();
-  std::vector<std::vector<Vec2>> edge_vecs(contours);
-  std::vector<std::vector<double>> edge_lens(contours), edge_angles(contours);
-  for (size_t ci = 0; ci < contours; ++ci) {
+  thread_local std::vector<Vec2> all_edge_vecs;
+  thread_local std::vector<double> all_edge_lens, all_edge_angles;
+  thread_local std::vector<size_t> first_edge;
+  all_edge_vecs.resize(vertices);
+  all_edge_lens.resize(vertices);
+  all_edge_angles.resize(vertices);
+  first_edge.assign(contours + 1, 0);
+  for (size_t ci = 0, e = 0; ci < contours; ++ci) {
     const auto& P = silhouette.contours[ci].points;
     const size_t n = P.size();
-    edge_vecs[ci].resize(n);
-    edge_lens[ci].resize(n);
-    edge_angles[ci].resize(n);
-    for (size_t k = 0; k < n; ++k) {
+    first_edge[ci] = e;
+    for (size_t k = 0; k < n; ++k, ++e) {
       const Vec2 d = P[k + 1 < n ? k + 1 : 0] - P[k];
-      edge_vecs[ci][k] = d;
-      edge_lens[ci][k] = d.norm();
-      edge_angles[ci][k] = Angle(d);
+      all_edge_vecs[e] = d;
+      all_edge_lens[e] = d.norm();
+      all_edge_angles[e] = Angle(d);
     }
+    first_edge[ci + 1] = e;
   }
   // Pass 1: S edges; pass 2: S bridges; pass 3: V; pass 4: C (deterministic order).
   for (int pass = 0; pass < 4; ++pass) {
@@ -223,9 +238,9 @@ void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, Primi
       const auto wrap = [n](int k) { return k < 0 ? k + n : (k >= n ? k - n : k); };
       const auto at = [&](int k) -> const Vec2& { return P[wrap(k)]; };
       const auto edge = [&](int k) { return Segment2{at(k), at(k + 1)}; };
-      const std::vector<Vec2>& edge_vec = edge_vecs[ci];
-      const std::vector<double>& edge_len = edge_lens[ci];
-      const std::vector<double>& edge_angle = edge_angles[ci];
+      const Vec2* const edge_vec = all_edge_vecs.data() + first_edge[ci];
+      const double* const edge_len = all_edge_lens.data() + first_edge[ci];
+      const double* const edge_angle = all_edge_angles.data() + first_edge[ci];
 
       if (pass == 0) {
         for (int i = 0; i < edges; ++i) {
@@ -234,8 +249,8 @@ void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, Primi
           p.contour = ci;
           p.vertex = i;
           p.end_vertex = wrap(i + 1);
-          SetParameters(edge(i), &p, &edge_angle[i]);  // the same atan2 of the same vector
           PrimitiveGeometry g;
+          SetParameters(edge(i), &p, &edge_angle[i], &g);  // the same atan2 of the same vector
           g.orientation = Around(p.a - cone, p.a + cone);
           g.region = SegmentBox(p.segment);
           add(p, std::move(g));
@@ -254,11 +269,21 @@ void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, Primi
             const double len = chord.norm();
             if (!(len > 0.0) || len > L) continue;
             const double tol = 1e-12 * len;
-            bool ok = Cross(chord, at(i - 1) - pi) >= -tol * (at(i - 1) - pi).norm() &&
-                      Cross(chord, at(i + m + 1) - pi) >= -tol * (at(i + m + 1) - pi).norm();
-            for (int k = i + 1; ok && k < i + m; ++k) {
-              ok = Cross(chord, at(k) - pi) > tol * (at(k) - pi).norm();
-            }
+            // Cross(chord, v) >= -tol |v| and > tol |v|, with |v| taken only where the sign
+            // of the cross product, or its bound by tol (|v_x| + |v_y|) >= tol |v| (with a
+            // relative margin of 1e-12, far above the rounding), does not decide.
+            const auto on_left_or_on = [&](const Vec2& v) {
+              const double c = Cross(chord, v);
+              return c >= 0.0 || c >= -tol * v.norm();
+            };
+            const auto strictly_left = [&](const Vec2& v) {
+              const double c = Cross(chord, v);
+              if (!(c > 0.0)) return false;
+              if (c > tol * (std::abs(v.x()) + std::abs(v.y())) * (1.0 + 1e-12)) return true;
+              return c > tol * v.norm();
+            };
+            bool ok = on_left_or_on(at(i - 1) - pi) && on_left_or_on(at(i + m + 1) - pi);
+            for (int k = i + 1; ok && k < i + m; ++k) ok = strictly_left(at(k) - pi);
             if (!ok) continue;
             Primitive p;
             p.type = PrimitiveType::kStraight;
@@ -266,8 +291,8 @@ void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, Primi
             p.vertex = wrap(i);
             p.end_vertex = wrap(i + m);
             p.bridge = true;
-            SetParameters({pi, pj}, &p);
             PrimitiveGeometry g;
+            SetParameters({pi, pj}, &p, nullptr, &g);
             g.orientation = Around(p.a - cone, p.a + cone);
             g.region = SegmentBox(p.segment);
             add(p, std::move(g));
@@ -280,13 +305,18 @@ void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, Primi
           const Vec2& dout = edge_vec[e_out];
           if (!(Cross(din, dout) > 0.0)) continue;
           const double beta_in = edge_angle[e_in];
-          const double turn = WrapAngle(edge_angle[e_out] - beta_in);  // in (0, pi)
+          const double turn = planner::Wrap(edge_angle[e_out] - beta_in);  // in (0, pi)
           Primitive p;
           p.type = PrimitiveType::kConvex;
           p.contour = ci;
           p.vertex = p.end_vertex = i;
           const Vec2 axis = (din.normalized() + dout.normalized()).normalized();
-          SetParameters({at(i) - 0.5 * L * axis, at(i) + 0.5 * L * axis}, &p);
+          const Segment2 seg{at(i) - 0.5 * L * axis, at(i) + 0.5 * L * axis};
+          if (vertex_parameters) {
+            SetParameters(seg, &p);
+          } else {
+            p.segment = seg;
+          }
           PrimitiveGeometry g;
           g.orientation = Around(beta_in, beta_in + turn);
           g.region = BoxOf({at(i)});
@@ -301,18 +331,26 @@ void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, Primi
             if (!closed && i + m >= edges) break;
             const int j = wrap(i + m);
             const double beta1 = edge_angle[i], beta2 = edge_angle[j];
-            const double spread = WrapAngle(beta1 - beta2);
+            const double spread = planner::Wrap(beta1 - beta2);
             if (!(spread > 1e-9 && spread < M_PI - 1e-9)) continue;
             const Segment2 e1 = edge(i), e2 = edge(j);
             if (m >= 2) {
               // A jaw of length L must fit between the legs: their distance <= L <= the
               // largest distance between their end points.
               const Box2 box1 = SegmentBox(e1), box2 = SegmentBox(e2);
-              if (BoxGapSquared(box1, box2) > long_chord) continue;  // clearly farther than L
-              if (BoxDistance(box1, box2) > L) continue;
-              const double far = std::max({(e1.a - e2.a).norm(), (e1.a - e2.b).norm(),
-                                           (e1.b - e2.a).norm(), (e1.b - e2.b).norm()});
-              if (far < L) continue;
+              const double gap2 = BoxGapSquared(box1, box2);
+              if (gap2 > long_chord) continue;  // clearly farther than L
+              // The square roots only where the squares are within 1e-12 of L^2 (clearly
+              // nearer, or clearly farther, decides as the roots would).
+              if (!(gap2 < short_chord) && BoxDistance(box1, box2) > L) continue;
+              const double far2 =
+                  std::max({(e1.a - e2.a).squaredNorm(), (e1.a - e2.b).squaredNorm(),
+                            (e1.b - e2.a).squaredNorm(), (e1.b - e2.b).squaredNorm()});
+              if (!(far2 > long_chord)) {
+                const double far = std::max({(e1.a - e2.a).norm(), (e1.a - e2.b).norm(),
+                                             (e1.b - e2.a).norm(), (e1.b - e2.b).norm()});
+                if (far < L) continue;
+              }
             }
             PrimitiveGeometry g;
             g.leg1 = e1;
@@ -367,7 +405,11 @@ void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, Primi
             p.contour = ci;
             p.vertex = wrap(i + 1);
             p.end_vertex = j;
-            SetParameters({e1.a, e2.b}, &p);
+            if (vertex_parameters) {
+              SetParameters({e1.a, e2.b}, &p);
+            } else {
+              p.segment = {e1.a, e2.b};
+            }
             add(p, std::move(g));
           }
         }

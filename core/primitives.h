@@ -11,6 +11,7 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "core/grasp.h"
@@ -49,6 +50,9 @@ struct PrimitiveGeometry {
   /// orientation at which the bridge exists (the exact test is BridgeAt). lo in (-pi, pi].
   Interval orientation;
   Box2 region;  ///< bounding box of every point the jaw can touch on the primitive.
+  /// S only: u = Direction(a) and n = LeftNormal(a) of the primitive's own orientation a, the
+  /// values its (d, h) were computed with (the planner's frame of the S at theta = a).
+  Vec2 u = Vec2::Zero(), n = Vec2::Zero();
   // C only: the two legs, each from its start to its end in contour order, and the
   // vertices strictly between the bridge ends (the chain that must stay above the jaw).
   Segment2 leg1, leg2;
@@ -70,7 +74,12 @@ struct PrimitiveSet {
 /// Segments the silhouette (SegmentPrimitives is BuildPrimitives(...).primitives).
 PrimitiveSet BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper);
 /// The same into `out`, whose vectors are cleared and refilled (their memory is reused).
-void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, PrimitiveSet* out);
+/// With `vertex_parameters` false, the paper's parameters (l, a, d, h) of the V and C
+/// primitives are left at zero (their segments, geometry and everything of the S primitives
+/// are the same): the grasp planner reads them of S primitives only, and they cost an atan2
+/// and a sincos each.
+void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, PrimitiveSet* out,
+                     bool vertex_parameters = true);
 
 /// Orientation samples of an open interval (lo, hi), k = 1 .. count - 1, denser towards
 /// the ends (where a bridge turns parallel to a leg and its position changes fastest).
@@ -111,10 +120,30 @@ Bridge BridgeAt(const PrimitiveGeometry& g, double phi, double finger_length);
 Interval EndsWithinLegs(const PrimitiveGeometry& g, double beta2, double spread,
                         double finger_length);
 
+/// WrapAngle(angle), bit for bit, without its fmod where angle + pi is already in (0, 2 pi]
+/// (fmod returns such a value unchanged): the common case of a difference of two angles.
+inline double Wrap(double angle) {
+  const double shifted = angle + M_PI;
+  if (shifted > 0.0 && shifted <= 2.0 * M_PI) return shifted - M_PI;
+  return WrapAngle(angle);
+}
+
+/// std::round(x) (halves away from zero), bit for bit, without the library call where
+/// |x| < 2^52: the integer part by truncation, x minus it is exact there, and a zero result
+/// keeps the sign of x.
+inline double RoundBranch(double x) {
+  if (!(std::abs(x) < 0x1.0p52)) return std::round(x);
+  const double t = static_cast<double>(static_cast<int64_t>(x));
+  if (std::abs(x - t) >= 0.5) return t + std::copysign(1.0, x);
+  return t == 0.0 ? std::copysign(0.0, x) : t;
+}
+
 /// Whether angle `phi` lies in the interval `range` taken modulo 2 pi (range width < 2 pi).
 inline bool AngleIn(double phi, const Interval& range) {
   if (range.Empty()) return false;
-  const double x = std::remainder(phi - range.lo, 2.0 * M_PI);  // in [-pi, pi]
+  const double d = phi - range.lo;
+  // in [-pi, pi]; std::remainder returns a |d| <= pi unchanged
+  const double x = std::abs(d) <= M_PI ? d : std::remainder(d, 2.0 * M_PI);
   return (x >= 0.0 && x <= range.Width()) || (x + 2.0 * M_PI <= range.Width());
 }
 

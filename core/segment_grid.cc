@@ -80,23 +80,74 @@ void SegmentGrid::Assign(const std::vector<Segment2>& segments, double cell) {
   // Two passes over the segments' cells (count, then fill): a flat member array per cell.
   entry_cell_.clear();
   entry_cell_.reserve(3 * segments_.size());
+  entry_segment_.clear();
+  entry_segment_.reserve(3 * segments_.size());
   table_.Clear();
-  table_.Reserve(2 * segments_.size() + 1);
-  for (const Segment2& s : segments_) {
-    ForEachCellOf(s, [&](int64_t ix, int64_t iy) {
-      entry_cell_.push_back(table_.Insert(CellTable::Key(ix, iy)));
-    });
+  dense_.clear();
+  if (!segments_.empty()) {
+    // The cells of the bounding box, one cell of margin beyond the slack of ForEachCellOf.
+    Vec2 lo = segments_[0].a, hi = segments_[0].a;
+    for (const Segment2& s : segments_) {
+      lo = lo.cwiseMin(s.a.cwiseMin(s.b));
+      hi = hi.cwiseMax(s.a.cwiseMax(s.b));
+    }
+    const int64_t x0 = CellCoord(lo.x()) - 1, x1 = CellCoord(hi.x()) + 1;
+    const int64_t y0 = CellCoord(lo.y()) - 1, y1 = CellCoord(hi.y()) + 1;
+    const double count = static_cast<double>(x1 - x0 + 1) * static_cast<double>(y1 - y0 + 1);
+    if (count <= 16.0 * static_cast<double>(segments_.size()) + 4096.0) {
+      dense_x0_ = x0;
+      dense_y0_ = y0;
+      dense_nx_ = x1 - x0 + 1;
+      dense_ny_ = y1 - y0 + 1;
+      dense_.assign(static_cast<size_t>(dense_nx_ * dense_ny_), -1);
+    }
   }
-  const int cells = table_.Size();
+  int cells = 0;
+  const auto fill_entries = [&] {
+    bool inside = true;
+    for (int i = 0; i < static_cast<int>(segments_.size()) && inside; ++i) {
+      ForEachCellOf(segments_[i], [&](int64_t ix, int64_t iy) {
+        const int c = InsertCell(ix, iy, &cells);
+        inside = inside && c >= 0;
+        entry_cell_.push_back(c);
+        entry_segment_.push_back(i);
+      });
+    }
+    return inside;
+  };
+  if (dense_.empty() || !fill_entries()) {
+    // The hash table (also when a cell fell outside the dense box: coordinates far from the
+    // origin, whose rounding exceeds the box's margin).
+    dense_.clear();
+    entry_cell_.clear();
+    entry_segment_.clear();
+    cells = 0;
+    table_.Reserve(2 * segments_.size() + 1);
+    fill_entries();
+  }
   start_.assign(static_cast<size_t>(cells) + 1, 0);
   for (const int c : entry_cell_) ++start_[static_cast<size_t>(c) + 1];
   for (int c = 0; c < cells; ++c) start_[c + 1] += start_[c];
   members_.resize(entry_cell_.size());
   fill_.assign(start_.begin(), start_.end() - 1);
-  size_t e = 0;
-  for (int i = 0; i < static_cast<int>(segments_.size()); ++i) {
-    ForEachCellOf(segments_[i], [&](int64_t, int64_t) { members_[fill_[entry_cell_[e++]]++] = i; });
+  for (size_t e = 0; e < entry_cell_.size(); ++e) {
+    members_[fill_[entry_cell_[e]]++] = entry_segment_[e];
   }
+}
+
+int SegmentGrid::InsertCell(int64_t ix, int64_t iy, int* cells) {
+  if (!dense_.empty()) {
+    if (ix < dense_x0_ || ix >= dense_x0_ + dense_nx_ || iy < dense_y0_ ||
+        iy >= dense_y0_ + dense_ny_) {
+      return -1;  // outside the box (Assign falls back to the hash table)
+    }
+    int& slot = dense_[static_cast<size_t>((ix - dense_x0_) * dense_ny_ + (iy - dense_y0_))];
+    if (slot < 0) slot = (*cells)++;
+    return slot;
+  }
+  const int index = table_.Insert(CellTable::Key(ix, iy));
+  *cells = table_.Size();
+  return index;
 }
 
 double SegmentGrid::SuggestCellSize(const std::vector<Segment2>& segments) {
@@ -115,10 +166,6 @@ double SegmentGrid::SuggestCellSize(const std::vector<Segment2>& segments) {
   const double floor_size = std::max(extent.x(), extent.y()) * 0x1.0p-20;
   const double cell = std::max(2.0 * mean, floor_size);
   return cell > 0.0 ? cell : 1.0;
-}
-
-int64_t SegmentGrid::CellCoord(double v) const {
-  return static_cast<int64_t>(std::floor(v / cell_));
 }
 
 }  // namespace binpick::core

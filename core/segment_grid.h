@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -65,7 +66,9 @@ class CellTable {
 
 /// Buckets segments by the grid cells they pass through. Only non-empty cells are stored
 /// (a hash table over a flat member array), so the memory is O(number of segments + total
-/// cells overlapped).
+/// cells overlapped). When the segments' bounding box holds few cells (at most 16 per
+/// segment, plus 4,096), a dense array over it maps cells to the stored ones instead of the
+/// hash table (one read per lookup; the same cells, members and visits).
 class SegmentGrid {
  public:
   /// `cell` > 0 is the cell side in metres.
@@ -87,7 +90,28 @@ class SegmentGrid {
   void ForEachCandidate(const Box2& box, Visit&& visit) const;
 
  private:
-  int64_t CellCoord(double v) const;
+  /// Index of stored cell (ix, iy), or -1.
+  int FindCell(int64_t ix, int64_t iy) const {
+    if (!dense_.empty()) {
+      if (ix < dense_x0_ || ix >= dense_x0_ + dense_nx_ || iy < dense_y0_ ||
+          iy >= dense_y0_ + dense_ny_) {
+        return -1;
+      }
+      return dense_[static_cast<size_t>((ix - dense_x0_) * dense_ny_ + (iy - dense_y0_))];
+    }
+    return table_.Find(CellTable::Key(ix, iy));
+  }
+  /// Index of cell (ix, iy), stored if new (Assign); -1 if outside the dense box.
+  int InsertCell(int64_t ix, int64_t iy, int* cells);
+
+  int64_t CellCoord(double v) const {
+    const double q = v / cell_;
+    if (std::abs(q) < 0x1.0p52) {  // std::floor by truncation (exact in this range)
+      const int64_t i = static_cast<int64_t>(q);
+      return q < static_cast<double>(i) ? i - 1 : i;
+    }
+    return static_cast<int64_t>(std::floor(q));
+  }
   /// Calls f(ix, iy) for every cell the segment passes through (column by column).
   template <typename F>
   void ForEachCellOf(const Segment2& s, F&& f) const;
@@ -95,9 +119,13 @@ class SegmentGrid {
   std::vector<Segment2> segments_;
   double cell_ = 1.0;
   CellTable table_;
-  std::vector<int> start_;              ///< members of cell c: members_[start_[c] .. start_[c + 1])
-  std::vector<int> members_;            ///< segment indices, ascending within a cell
-  std::vector<int> entry_cell_, fill_;  ///< construction scratch (kept for reuse)
+  std::vector<int> start_;    ///< members of cell c: members_[start_[c] .. start_[c + 1])
+  std::vector<int> members_;  ///< segment indices, ascending within a cell
+  std::vector<int> entry_cell_, entry_segment_, fill_;  ///< construction scratch (kept for reuse)
+  // The dense map (empty: the hash table is used): cell (ix, iy) of the box [x0, x0 + nx) x
+  // [y0, y0 + ny) is stored cell dense_[(ix - x0) * ny + (iy - y0)], -1 if none.
+  std::vector<int> dense_;
+  int64_t dense_x0_ = 0, dense_y0_ = 0, dense_nx_ = 0, dense_ny_ = 0;
   mutable std::vector<uint32_t> stamp_;
   mutable uint32_t current_stamp_ = 0;
 };
@@ -112,7 +140,7 @@ void SegmentGrid::ForEachCandidate(const Box2& box, Visit&& visit) const {
   const int64_t y0 = CellCoord(box.lo.y()), y1 = CellCoord(box.hi.y());
   for (int64_t ix = x0; ix <= x1; ++ix) {
     for (int64_t iy = y0; iy <= y1; ++iy) {
-      const int c = table_.Find(CellTable::Key(ix, iy));
+      const int c = FindCell(ix, iy);
       if (c < 0) continue;
       for (int k = start_[c]; k < start_[c + 1]; ++k) {
         const int s = members_[k];
