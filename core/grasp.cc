@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -641,6 +642,11 @@ Bridge BridgeFor(const Context& ctx, int q, double theta, bool second) {
   return BridgeAt(ctx.set.geometry[q], second ? theta + M_PI : theta, ctx.grasper.finger_length);
 }
 
+constexpr double kLean = 1e-9;  // a leg leaning by less is not bridged (as in BridgeAt)
+
+bool BridgeCenterAt(const PrimitiveGeometry& g, double cp, double sp, double finger_length,
+                    double* center);
+
 /// BridgeAt(g, phi, L).center, computed the same way, when the bridge is defined; its
 /// validity (ends within the legs, chain above the jaw) is not checked. Root finding only.
 bool BridgeCenter(const PrimitiveGeometry& g, double phi, double finger_length, double* center) {
@@ -649,12 +655,16 @@ bool BridgeCenter(const PrimitiveGeometry& g, double phi, double finger_length, 
     *center = b.center;
     return b.defined;
   }
-  const double cp = std::cos(phi), sp = std::sin(phi);
+  return BridgeCenterAt(g, std::cos(phi), std::sin(phi), finger_length, center);
+}
+
+/// BridgeCenter with cos phi and sin phi given (legs prepared by BuildPrimitives).
+bool BridgeCenterAt(const PrimitiveGeometry& g, double cp, double sp, double finger_length,
+                    double* center) {
   const Vec2 u(cp, sp), n(-sp, cp);
   const Vec2& b1 = g.unit1;
   const Vec2& b2 = g.unit2;
   const double b1n = b1.dot(n), b1u = b1.dot(u), b2n = b2.dot(n), b2u = b2.dot(u);
-  constexpr double kLean = 1e-9;  // as in BridgeAt
   if (!(b1n > kLean && b1u > kLean && b2n < -kLean && b2u > kLean)) return false;
   const Vec2& a1 = g.leg1.a;
   const Vec2& a2 = g.leg2.a;
@@ -715,7 +725,7 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
   const Interval both = IntersectCircular(wp, {wq.lo - M_PI, wq.hi - M_PI});
   if (both.Empty()) return;
   // `both` in the branch of `common` (both are expressed near orientation[p]).
-  const double branch = kTwoPi * planner::RoundBranch((common.Mid() - both.Mid()) / kTwoPi);
+  const double branch = kTwoPi * planner::Round((common.Mid() - both.Mid()) / kTwoPi);
   const Interval feasible{both.lo + branch, both.hi + branch};
   {
     // Cheap bounds first: both bridge centres lie in their regions' bounding circles; over
@@ -733,7 +743,16 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
   const double L = ctx.grasper.finger_length;
   const PrimitiveGeometry& gp = ctx.set.geometry[p];
   const PrimitiveGeometry& gq = ctx.set.geometry[q];
-  if (gp.len1 > 0.0 && gq.len1 > 0.0) {
+  // Legs prepared by BuildPrimitives: the closed form of f below applies.
+  const bool prepared = gp.len1 > 0.0 && gq.len1 > 0.0;
+  struct Terms {
+    Vec2 apex = Vec2::Zero(), r = Vec2::Zero();
+    double scale = 0.0;
+  };
+  Terms tp, tq;
+  Vec2 closed_v = Vec2::Zero(), closed_r = Vec2::Zero();
+  double closed_margin = 0.0;
+  if (prepared) {
     // Exact sign test. In exact arithmetic a primitive's bridge centre at phi is
     // A.u(phi) - (L / X) (P cos 2 phi + Q sin 2 phi), A the leg lines' intersection, X =
     // Cross(b1, b2), P = (b1x b2y + b1y b2x) / 2, Q = (b1y b2y - b1x b2x) / 2 (whether or not
@@ -741,10 +760,6 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
     // and R the sum of both (L / X) (P, Q). The solver evaluates f only within the sample
     // brackets that meet `feasible` (samples are at most 0.098 of the width apart): if f
     // keeps one sign there by more than a bound of the rounding, no bracket changes sign.
-    struct Terms {
-      Vec2 apex, r;
-      double scale;
-    };
     const auto terms = [L](const PrimitiveGeometry& g) {
       const Vec2& b1 = g.unit1;
       const Vec2& b2 = g.unit2;
@@ -758,7 +773,11 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
            lx * 0.5 * (b1.y() * b2.y() - b1.x() * b2.x())},
           g.leg1.a.norm() + g.leg2.a.norm() + L + (std::abs(k1) + std::abs(k2) + L) / std::abs(x)};
     };
-    const Terms tp = terms(gp), tq = terms(gq);
+    tp = terms(gp);
+    tq = terms(gq);
+    closed_v = tp.apex - tq.apex;
+    closed_r = tp.r + tq.r;
+    closed_margin = 1e-9 * (tp.scale + tq.scale + closed_v.norm() + closed_r.norm());
     const double gap = 0.1 * common.Width();
     const double lo = std::max(common.lo, feasible.lo - gap);
     const double hi = std::min(common.hi, feasible.hi + gap);
@@ -766,7 +785,8 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
     if (lo <= hi && h < 0.25 * M_PI) {
       const Frame m = FrameAt(0.5 * (lo + hi));
       const double ch = std::cos(h), sh = std::sin(h);
-      const Vec2 v = tp.apex - tq.apex, r = tp.r + tq.r;
+      const Vec2& v = closed_v;
+      const Vec2& r = closed_r;
       // The range of X cos d + Y sin d = |(X, Y)| cos(d - psi) over |d| <= w (w < pi/2).
       const auto range = [](double x, double y, double c, double s, double* mn, double* mx) {
         const double side = std::abs(y) * c;
@@ -778,7 +798,7 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
       const Vec2 e(m.u.x() * m.u.x() - m.u.y() * m.u.y(), 2.0 * m.u.x() * m.u.y());
       const Vec2 e_n(-e.y(), e.x());
       range(r.dot(e), r.dot(e_n), ch * ch - sh * sh, 2.0 * sh * ch, &r_lo, &r_hi);
-      const double margin = 1e-9 * (tp.scale + tq.scale + v.norm() + r.norm());
+      const double margin = closed_margin;
       if (v_lo - r_hi > margin || v_hi - r_lo < -margin) return;
     }
   }
@@ -805,8 +825,50 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
   const auto bracket_feasible = [&](double a, double c) {
     return c >= feasible.lo && a <= feasible.hi;
   };
+  // A sample's f: `ok` and the value of f(t, &ok), or (exact false) only its sign, from one
+  // sincos instead of two: finger 1's bridge centre as BridgeCenter computes it, finger 2's
+  // (at t + pi) from the closed form above with cos and sin of t, used only where that
+  // decides as f would by far more than the rounding (the closed form, its lean tests at
+  // -u(t), within 1e-12 of the limits, and the sum more than the sign test's margin from
+  // 0); elsewhere f itself.
+  struct SampleValue {
+    bool ok = false, exact = true;
+    double f = 0.0;
+  };
+  const auto sample_value = [&](double t) {
+    SampleValue sv;
+    if (prepared) {
+      const double cp = std::cos(t), sp = std::sin(t);
+      double c1 = 0.0;
+      if (!BridgeCenterAt(gp, cp, sp, L, &c1)) return sv;  // f(t) is not defined either
+      // Finger 2's leg tests at u(t + pi) ~ -u(t), n(t + pi) ~ -n(t).
+      const Vec2& b1 = gq.unit1;
+      const Vec2& b2 = gq.unit2;
+      const double b1n = -(b1.x() * -sp + b1.y() * cp), b1u = -(b1.x() * cp + b1.y() * sp);
+      const double b2n = -(b2.x() * -sp + b2.y() * cp), b2u = -(b2.x() * cp + b2.y() * sp);
+      constexpr double kSure = 1e-12;
+      const bool lean =
+          b1n > kLean + kSure && b1u > kLean + kSure && b2n < -kLean - kSure && b2u > kLean + kSure;
+      const bool no_lean =
+          b1n < kLean - kSure || b1u < kLean - kSure || b2n > -kLean + kSure || b2u < kLean - kSure;
+      if (no_lean) return sv;  // f(t) is not defined
+      if (lean) {
+        const Vec2 e(cp * cp - sp * sp, 2.0 * cp * sp);
+        const double c2 = -tq.apex.x() * cp - tq.apex.y() * sp - tq.r.dot(e);
+        const double closed = c1 + c2;
+        if (std::abs(closed) > closed_margin) {
+          sv.ok = true;
+          sv.exact = false;
+          sv.f = closed;
+          return sv;
+        }
+      }
+    }
+    sv.f = f(t, &sv.ok);
+    return sv;
+  };
   double prev_t = 0.0, prev_f = 0.0;
-  bool prev_ok = false;
+  bool prev_ok = false, prev_exact = true;
   for (int i = 1; i < planner::kButterflySamples; ++i) {
     const double t = sample(i);
     const bool left = i > 1 && bracket_feasible(sample(i - 1), t);
@@ -816,9 +878,16 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
       prev_ok = false;
       continue;
     }
-    bool ok = false;
-    const double v = f(t, &ok);
+    const SampleValue value = sample_value(t);
+    const bool ok = value.ok;
+    double v = value.f;
+    // A sign value is non-zero and has the sign of f, so the bracket test decides as on f;
+    // the root finder starts from f's values.
     if (ok && prev_ok && ((prev_f < 0.0) != (v < 0.0) || v == 0.0) && bracket_feasible(prev_t, t)) {
+      bool exact_ok = true;
+      if (!prev_exact) prev_f = f(prev_t, &exact_ok);
+      if (!value.exact) v = f(t, &exact_ok);
+      assert(exact_ok && ((prev_f < 0.0) != (v < 0.0) || v == 0.0));
       double a = prev_t, fa = prev_f, c = t, fc = v;
       int side = 0;
       for (int it = 0; it < 200; ++it) {
@@ -879,6 +948,7 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
     prev_t = t;
     prev_f = v;
     prev_ok = ok;
+    prev_exact = value.exact;
   }
 }
 

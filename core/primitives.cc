@@ -70,7 +70,7 @@ namespace planner {
 
 Interval IntersectCircular(const Interval& a, const Interval& b) {
   constexpr double kTwoPi = 2.0 * M_PI;
-  const double k = RoundBranch((a.Mid() - b.Mid()) / kTwoPi);
+  const double k = Round((a.Mid() - b.Mid()) / kTwoPi);
   const Interval shifted{b.lo + k * kTwoPi, b.hi + k * kTwoPi};
   return {std::max(a.lo, shifted.lo), std::min(a.hi, shifted.hi)};
 }

@@ -131,7 +131,7 @@ inline double Wrap(double angle) {
 /// std::round(x) (halves away from zero), bit for bit, without the library call where
 /// |x| < 2^52: the integer part by truncation, x minus it is exact there, and a zero result
 /// keeps the sign of x.
-inline double RoundBranch(double x) {
+inline double Round(double x) {
   if (!(std::abs(x) < 0x1.0p52)) return std::round(x);
   const double t = static_cast<double>(static_cast<int64_t>(x));
   if (std::abs(x - t) >= 0.5) return t + std::copysign(1.0, x);
