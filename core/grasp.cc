@@ -677,6 +677,51 @@ bool BridgeCenterAt(const PrimitiveGeometry& g, double cp, double sp, double fin
   return true;
 }
 
+/// BridgeAt(g, phi, L).valid decided from an approximation `u` of u(phi) (within 1e-14), where
+/// every test of BridgeAt is decided by far more than that error: 1 valid, 0 not valid, -1
+/// undecided (then BridgeAt itself decides). Margins: 1e-12 on the lean tests of unit
+/// vectors, and, on the leg parameters and the chain's heights, the slack of EndsWithinLegs
+/// (1e-9 of the lengths over |Cross(b1, b2)|) plus 1e-9 of the coordinates. Legs prepared
+/// by BuildPrimitives.
+int BridgeValidFrom(const PrimitiveGeometry& g, const Vec2& u, double finger_length) {
+  const Vec2 n(-u.y(), u.x());
+  const Vec2& b1 = g.unit1;
+  const Vec2& b2 = g.unit2;
+  const double lean[4] = {b1.dot(n) - kLean, b1.dot(u) - kLean, -kLean - b2.dot(n),
+                          b2.dot(u) - kLean};  // all > 0 in BridgeAt
+  bool sure = true;
+  for (const double d : lean) {
+    if (d < -1e-12) return 0;
+    sure = sure && d > 1e-12;
+  }
+  if (!sure) return -1;
+  const Vec2& a1 = g.leg1.a;
+  const Vec2& a2 = g.leg2.a;
+  const Vec2 w = (a2 - a1) - finger_length * u;
+  const double x = Cross(b1, b2);
+  const double tau1 = Cross(w, b2) / x, tau2 = Cross(w, b1) / x;
+  const double l1 = g.len1, l2 = g.len2;
+  const double size = a1.norm() + a2.norm() + l1 + l2 + finger_length;
+  const double margin =
+      1e-9 * (l1 + l2 + finger_length + (a2 - a1).norm()) / std::abs(x) + 1e-9 * size;
+  const double ends[4] = {tau1, l1 - tau1, tau2, l2 - tau2};  // all >= 0 in BridgeAt
+  for (const double d : ends) {
+    if (d < -margin) return 0;
+    sure = sure && d > margin;
+  }
+  if (!sure) return -1;
+  const Vec2 end1 = a1 + tau1 * b1, end2 = a2 + tau2 * b2;
+  const double t = 0.5 * (end1.dot(n) + end2.dot(n));
+  const double eps = 1e-12 * (l1 + l2);
+  for (const Vec2& v : g.chain) {
+    const double d = v.dot(n) - (t + eps);  // > 0 in BridgeAt
+    const double m = margin + 1e-9 * v.norm();
+    if (d < -m) return 0;
+    sure = sure && d > m;
+  }
+  return sure ? 1 : -1;
+}
+
 void SolveTunnel(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
   const double theta = ctx.set.primitives[p].a;
   const double phi2 = theta + M_PI;
@@ -931,11 +976,34 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
             FingerFree(ctx, fr1, b1.height, delta) && FingerFree(ctx, fr2, b2.height, b2.center)) {
           Pose pose;
           pose.theta = theta;
-          pose.theta_half = SymmetricReach(theta, std::min(theta - common.lo, common.hi - theta),
-                                           [&](double angle) {
-                                             return BridgeFor(ctx, p, angle, false).valid &&
-                                                    BridgeFor(ctx, q, angle, true).valid;
-                                           });
+          // SymmetricReach(theta, h_max, valid) with valid(angle) = both bridges valid at
+          // angle: each decided from u(theta) turned by the step (one sincos per step, not
+          // one per bridge and side) where BridgeValidFrom is sure, else by BridgeAt.
+          const double h_max = std::min(theta - common.lo, common.hi - theta);
+          const auto valid_at = [&](double angle, const Vec2& u) {
+            const int sure_p = prepared ? BridgeValidFrom(gp, u, L) : -1;
+            if (sure_p == 0) return false;
+            if (sure_p < 0 && !BridgeFor(ctx, p, angle, false).valid) return false;
+            const int sure_q = prepared ? BridgeValidFrom(gq, -u, L) : -1;
+            if (sure_q >= 0) return sure_q == 1;
+            return BridgeFor(ctx, q, angle, true).valid;
+          };
+          pose.theta_half = 0.0;
+          if (h_max > 0.0) {
+            constexpr int kSteps = 8;  // as SymmetricReach
+            pose.theta_half = h_max;
+            for (int j = 1; j <= kSteps; ++j) {
+              const double h = h_max * j / kSteps;
+              const double ch = std::cos(h), sh = std::sin(h);
+              const Vec2& u0 = fr1.u;
+              const Vec2 u_minus(u0.x() * ch + u0.y() * sh, u0.y() * ch - u0.x() * sh);
+              const Vec2 u_plus(u0.x() * ch - u0.y() * sh, u0.y() * ch + u0.x() * sh);
+              if (!valid_at(theta - h, u_minus) || !valid_at(theta + h, u_plus)) {
+                pose.theta_half = h_max * (j - 1) / kSteps;
+                break;
+              }
+            }
+          }
           const double r =
               std::min(CaptureHalfWidth(ctx, p, fr1, b1), CaptureHalfWidth(ctx, q, fr2, b2));
           pose.delta = delta;
