@@ -13,6 +13,18 @@
 // work, or the output, linear?) and the speed-up over all pairs (all pairs up to 1e3 vertices only:
 // 1e4 takes minutes). The machine's load average is printed with it. The outlines are
 // tests/support/ jagged_outlines.h's, shared with tests/core/grasp_test.cc.
+//
+// The 100-vertex gear rim is the one outline of the families that is not like the others:
+// a ring of 13 cm root radius (about one grasp reach) whose bore is a 20-gon with edges of
+// 2.7 cm (shorter than the default finger, 3 cm) turning by 18 degrees, while the bores of
+// 1e3..1e5 vertices have edges of 3.9-4.0 cm turning by 1.8 degrees or less. Its 20 grasps
+// are all butterflies (root finding over the orientation, a sampled tolerance), where the
+// larger rims have triangles only, so its time per vertex is the highest of the family and
+// its time / (n log2 n) the outlier of the spread (over 1e3..1e5 the gear is flat within
+// about +-8%). It is kept as it is: a 100-vertex gear of this pitch is necessarily that small
+// and that curved (a bore with edges >= 3 cm, 21 teeth and 16 bore vertices, still gives 18
+// triangles, 2 butterflies and 11 tunnels, and twice the time per n log2 n of the large rims),
+// and the sizes and the metric are the issue's.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
