@@ -31,12 +31,6 @@ if(NOT BINPICK_FUZZ_ASAN)
     endif()
   endforeach()
 endif()
-# Warnings are errors here too, with one exception: clang flags a float initialising a
-# double (-Wdouble-promotion; sim/sensor_raycast.cc reads MuJoCo's float mesh vertices),
-# which gcc accepts. In sim/ that one only warns.
-if(TARGET binpick_sim)
-  target_compile_options(binpick_sim PRIVATE -Wno-error=double-promotion)
-endif()
 set(binpick_fuzz_libs_breakpoint_fuzz binpick_core)
 set(binpick_fuzz_args_breakpoint_fuzz -max_len=300)  # 2 + 2..17 x 2..17 nodes + 7 bytes
 set(binpick_fuzz_libs_scenario_fuzz binpick_sim)

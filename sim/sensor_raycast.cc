@@ -37,7 +37,8 @@ RayScene::MeshBvh RayScene::BuildBvh(const mjModel& model, int mesh) {
   const int n = model.mesh_facenum[mesh];
   auto vertex = [&](int i) {
     const float* v = model.mesh_vert + 3 * (vert + i);
-    return Eigen::Vector3d(v[0], v[1], v[2]);
+    return Eigen::Vector3d(static_cast<double>(v[0]), static_cast<double>(v[1]),
+                           static_cast<double>(v[2]));
   };
   for (int f = 0; f < n; ++f) {
     const int* idx = model.mesh_face + 3 * (face + f);
