@@ -61,6 +61,7 @@ TrialRecord PickTrialResultToRecord(const sim::PickTrialResult& result) {
     d["slip_after_lift_deg"] = OrNull(SlipDeg(e->after_lift));
     d["target_gripped"] = e->target_gripped;
     d["steps"] = e->steps;
+    d["asleep_fraction"] = e->asleep_fraction;
   }
   r.details = std::move(d);
   return r;

@@ -118,11 +118,13 @@ void PartSleep::AfterStep(mjData* d) {
     std::fill(d->qvel + p.dof, d->qvel + p.dof + 6, 0.0);
   }
   // Disturbed: touched by the gripper, or by an awake part that moves.
-  std::vector<bool> moving(parts_.size(), false);
+  std::vector<bool>& moving = moving_;
+  std::vector<bool>& disturbed = disturbed_;
+  moving.assign(parts_.size(), false);
+  disturbed.assign(parts_.size(), false);
   for (size_t i = 0; i < parts_.size(); ++i) {
     moving[i] = !parts_[i].asleep && !AtRest(parts_[i], *d);
   }
-  std::vector<bool> disturbed(parts_.size(), false);
   const auto touch = [&](int body, int other) {
     const int i = part_of_body_[static_cast<size_t>(body)];
     if (i < 0) return;

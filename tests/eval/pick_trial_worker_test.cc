@@ -44,6 +44,7 @@ TEST(PickTrialResultToRecordTest, ExecutedPickFillsEveryField) {
   execution.after_lift = Pose(1.5, 2.5);
   execution.after_transport = Pose(4.25, 8.5);
   execution.steps = 1234;
+  execution.asleep_fraction = 0.75;
   execution.target_gripped = true;
   result.execution = execution;
   result.points = 321;
@@ -70,6 +71,7 @@ TEST(PickTrialResultToRecordTest, ExecutedPickFillsEveryField) {
   EXPECT_EQ(r.details.at("grasps_skipped"), 2);
   EXPECT_EQ(r.details.at("slip_after_lift_mm"), 1.5);
   EXPECT_EQ(r.details.at("steps"), 1234);
+  EXPECT_EQ(r.details.at("asleep_fraction"), 0.75);
   // No wall-clock value hides in the details (they must be byte-identical across runs).
   EXPECT_EQ(StripWallClock(r.details), r.details);
   // The line parses back.
