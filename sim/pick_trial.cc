@@ -115,6 +115,21 @@ Scene BuildPickScene(const Scenario& scenario) {
   return Scene::Build(scenario, extras);
 }
 
+// Hands a trial's pile mjData to the next trial when it goes out of scope.
+class SparePile {
+ public:
+  SparePile(PileResult* pile, DataPtr* spare) : pile_(pile), spare_(spare) {}
+  ~SparePile() {
+    if (pile_->data) *spare_ = std::move(pile_->data);
+  }
+  SparePile(const SparePile&) = delete;
+  SparePile& operator=(const SparePile&) = delete;
+
+ private:
+  PileResult* pile_;
+  DataPtr* spare_;
+};
+
 // A copy of the scene's model with the pick-phase solver settings.
 ModelPtr MakePickModel(const mjModel& scene_model, const PickPhysicsDef& pick) {
   ModelPtr m(mj_copyModel(nullptr, &scene_model));
@@ -479,8 +494,9 @@ std::string PickTrial::Resettle(mjData* pile) {
 
 PileResult PickTrial::SettledPile(std::uint64_t seed, std::int64_t index) {
   std::vector<std::string> discarded;
+  DataPtr recycled = std::move(spare_pile_);
   for (int draw = 0;;) {
-    PileResult pile = GeneratePile(scene_, seed, static_cast<int>(index), draw);
+    PileResult pile = GeneratePile(scene_, seed, static_cast<int>(index), draw, std::move(recycled));
     discarded.insert(discarded.end(), pile.discarded.begin(), pile.discarded.end());
     pile.discarded = discarded;
     if (pile.status == PileStatus::kExploded) return pile;
@@ -493,6 +509,7 @@ PileResult PickTrial::SettledPile(std::uint64_t seed, std::int64_t index) {
       if (pile.draw + 1 >= kMaxPileDraws) return pile;
       discarded.push_back("draw " + std::to_string(pile.draw) + ": " + pile.detail);
       draw = pile.draw + 1;
+      recycled = std::move(pile.data);
       continue;
     }
     mj_forward(pick_model_.get(), pile.data.get());
@@ -525,8 +542,9 @@ std::vector<PickTrialResult> PickTrial::Run(std::uint64_t seed, std::int64_t ind
     return results;
   };
 
-  // 1. The pile.
+  // 1. The pile (its mjData goes back to spare_pile_ however the trial ends).
   PileResult pile = SettledPile(seed, index);
+  const SparePile keep_pile(&pile, &spare_pile_);
   for (PickTrialResult& r : results) {
     r.pile_status = PileStatusName(pile.status);
     r.pile_draws = pile.draw + 1;
@@ -588,6 +606,7 @@ CandidateEvaluation PickTrial::EvaluateAll(std::uint64_t seed, std::int64_t inde
   };
 
   PileResult pile = SettledPile(seed, index);
+  const SparePile keep_pile(&pile, &spare_pile_);
   common.pile_status = PileStatusName(pile.status);
   common.pile_draws = pile.draw + 1;
   common.pile_discarded = pile.discarded;

@@ -255,6 +255,8 @@ class PickTrial {
   ModelPtr pick_model_;
   GripperIds ids_;
   DataPtr work_;
+  /// The last trial's pile mjData, reused by the next SettledPile (GeneratePile's recycled).
+  DataPtr spare_pile_;
   /// Sleeping parts during picks, on pick_model_ (null when physics.pick.sleep_time is 0).
   std::unique_ptr<PartSleep> sleep_;
   PickTrialObserver* observer_ = nullptr;

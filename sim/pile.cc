@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 namespace binpick::sim {
 namespace {
@@ -195,7 +196,8 @@ std::uint64_t PileDrawSeed(std::uint64_t seed, int trial_index, int draw) {
 namespace {
 
 // One drop: draw `draw` of trial `trial_index`.
-PileResult DropPile(const Scene& scene, std::uint64_t seed, int trial_index, int draw) {
+PileResult DropPile(const Scene& scene, std::uint64_t seed, int trial_index, int draw,
+                    DataPtr recycled) {
   const Scenario& sc = scene.scenario();
   const mjModel& m = scene.model();
   PileResult result;
@@ -203,7 +205,12 @@ PileResult DropPile(const Scene& scene, std::uint64_t seed, int trial_index, int
   result.trial_index = trial_index;
   result.draw = draw;
   result.pile_seed = PileDrawSeed(seed, trial_index, draw);
-  result.data = scene.MakeData();
+  if (recycled) {
+    scene.ResetData(recycled.get());
+    result.data = std::move(recycled);
+  } else {
+    result.data = scene.MakeData();
+  }
   mjData* d = result.data.get();
   PlaceParts(scene, result.pile_seed, d);
   mj_forward(&m, d);
@@ -330,15 +337,17 @@ PileResult DropPile(const Scene& scene, std::uint64_t seed, int trial_index, int
 
 }  // namespace
 
-PileResult GeneratePile(const Scene& scene, std::uint64_t seed, int trial_index, int first_draw) {
+PileResult GeneratePile(const Scene& scene, std::uint64_t seed, int trial_index, int first_draw,
+                        DataPtr recycled) {
   std::vector<std::string> discarded;
   for (int draw = first_draw;; ++draw) {
-    PileResult pile = DropPile(scene, seed, trial_index, draw);
+    PileResult pile = DropPile(scene, seed, trial_index, draw, std::move(recycled));
     if (pile.status != PileStatus::kExploded || draw + 1 >= kMaxPileDraws) {
       pile.discarded = std::move(discarded);
       return pile;
     }
     discarded.push_back("draw " + std::to_string(draw) + ": " + pile.detail);
+    recycled = std::move(pile.data);
   }
 }
 

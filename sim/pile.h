@@ -80,9 +80,11 @@ std::uint64_t PileDrawSeed(std::uint64_t seed, int trial_index, int draw);
 /// Drops every part of the scene's scenario and settles them, from draw `first_draw`
 /// on: a drop that explodes is replaced by the next draw, up to kMaxPileDraws in all.
 /// Deterministic: the same (scene, seed, trial_index) gives a bitwise-identical
-/// data->qpos. Thread-safe for one Scene shared by several threads.
+/// data->qpos. Thread-safe for one Scene shared by several threads. `recycled`, if given,
+/// is an mjData of the scene (an earlier PileResult::data) reset and reused instead of
+/// a new one: the same results, without the allocation.
 PileResult GeneratePile(const Scene& scene, std::uint64_t seed, int trial_index,
-                        int first_draw = 0);
+                        int first_draw = 0, DataPtr recycled = nullptr);
 
 /// Ground truth of the state in `data` (mj_kinematics is run on a copy of nothing: it
 /// reads xpos/xquat, so call mj_forward or mj_kinematics first).

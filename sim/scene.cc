@@ -253,6 +253,11 @@ DataPtr Scene::MakeData() const {
   return data;
 }
 
+void Scene::ResetData(mjData* data) const {
+  mj_resetData(model_.get(), data);
+  mj_forward(model_.get(), data);
+}
+
 Vec3 Scene::PartPosition(const mjData& data, int part) const {
   const mjtNum* p = data.xpos + 3 * parts_[part].body_id;
   return Vec3(p[0], p[1], p[2]);

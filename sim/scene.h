@@ -74,6 +74,10 @@ class Scene {
 
   /// A fresh mjData at the model's initial state (parts at their qpos0 poses).
   DataPtr MakeData() const;
+  /// Puts `data` (made by MakeData) back into the state MakeData gives, without
+  /// allocating: a fresh mjData of a heap-sized model costs more to allocate and touch
+  /// than the rest of a trial's own work.
+  void ResetData(mjData* data) const;
 
   /// Pose of part i in `data` (after mj_kinematics/mj_forward): X_WP.
   core::Vec3 PartPosition(const mjData& data, int part) const;
