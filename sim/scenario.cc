@@ -255,7 +255,7 @@ PhysicsDef ParsePhysics(const json& j, const std::string& file) {
 }
 
 core::BreakpointParams ParseSilhouette(const json& j, const std::string& file) {
-  core::BreakpointParams b;
+  core::BreakpointParams b = DefaultSilhouetteParams();
   Section s(j, file, "planner.silhouette",
             {"num_random_points", "max_random_points", "dz", "march_step", "follow_step", "max_distance",
              "bisection_accuracy", "max_unobserved_sector", "min_directions", "max_directions",
@@ -371,6 +371,12 @@ TrialsDef ParseTrials(const json& j, const std::string& file) {
 }
 
 }  // namespace
+
+core::BreakpointParams DefaultSilhouetteParams() {
+  core::BreakpointParams b;
+  b.follow_step = 0.01;
+  return b;
+}
 
 int Scenario::PartCount() const {
   int n = 0;

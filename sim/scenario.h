@@ -100,10 +100,17 @@ struct PhysicsDef {
   PickPhysicsDef pick;  ///< replaces the solver settings above during a pick.
 };
 
+/// A scenario's break-point following unless it says otherwise: core's defaults with a
+/// 1 cm follow step (core's 2 cm loses the contour of parts narrower than it from above,
+/// such as a T-bar on its side, whose flange shows an 8 mm strip; see the README's
+/// "200 trials on scenarios/paper.json").
+core::BreakpointParams DefaultSilhouetteParams();
+
 /// `planner`: grasp ranking and the silhouette search.
 struct PlannerDef {
-  std::string criterion = "paper";    ///< ranking criterion name.
-  core::BreakpointParams silhouette;  ///< `planner.silhouette`: same field names.
+  std::string criterion = "paper";  ///< ranking criterion name.
+  /// `planner.silhouette`: same field names.
+  core::BreakpointParams silhouette = DefaultSilhouetteParams();
 };
 
 /// `depth_camera.noise`: the depth camera's noise, of the kind dense grasp planners are
