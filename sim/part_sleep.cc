@@ -60,8 +60,8 @@ void PartSleep::Begin() {
   // with sleeping geoms, whose conaffinity is the bit alone.
   for (int g = 0; g < m_->ngeom; ++g) {
     const auto body = static_cast<size_t>(m_->geom_bodyid[g]);
-    const bool collides = (saved_contype_[static_cast<size_t>(g)] |
-                           saved_conaffinity_[static_cast<size_t>(g)]) != 0;
+    const bool collides =
+        (saved_contype_[static_cast<size_t>(g)] | saved_conaffinity_[static_cast<size_t>(g)]) != 0;
     if (collides && (part_of_body_[body] >= 0 || wakes_[body])) m_->geom_contype[g] |= bit_;
   }
   for (Part& p : parts_) {
@@ -89,7 +89,8 @@ bool PartSleep::AtRest(const Part& p, const mjData& d) const {
 void PartSleep::Sleep(Part& p, mjData* d) {
   std::copy(d->qpos + p.qpos, d->qpos + p.qpos + 7, p.pose);
   for (int g = m_->body_geomadr[p.body], e = g + m_->body_geomnum[p.body]; g < e; ++g) {
-    if ((saved_contype_[static_cast<size_t>(g)] | saved_conaffinity_[static_cast<size_t>(g)]) == 0) {
+    if ((saved_contype_[static_cast<size_t>(g)] | saved_conaffinity_[static_cast<size_t>(g)]) ==
+        0) {
       continue;
     }
     m_->geom_contype[g] = 0;

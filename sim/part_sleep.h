@@ -66,7 +66,7 @@ class PartSleep {
   std::vector<Part> parts_;
   std::vector<int> part_of_body_;  ///< index into parts_, or -1.
   std::vector<int> saved_contype_, saved_conaffinity_;
-  std::vector<bool> wakes_;  ///< per body: a dynamic non-part body (touching wakes).
+  std::vector<bool> wakes_;               ///< per body: a dynamic non-part body (touching wakes).
   std::vector<bool> moving_, disturbed_;  ///< per part, this step (kept to reuse).
   bool active_ = false;
   long part_steps_ = 0, asleep_steps_ = 0;

@@ -642,8 +642,8 @@ PickResult ExecutePick(const mjModel& model, mjData* data, const GripperIds& ids
     const auto track = [&]() {
       for (size_t i = 0; i < bodies.size(); ++i) {
         moved[i] = std::max(moved[i], (run.BodyCom(bodies[i]) - com0[i]).norm());
-        turned[i] = std::max(turned[i], RotationDegrees(q0[i], run.BodyOrientation(bodies[i])) *
-                                            kPi / 180.0);
+        turned[i] = std::max(turned[i],
+                             RotationDegrees(q0[i], run.BodyOrientation(bodies[i])) * kPi / 180.0);
       }
       return false;
     };
@@ -657,7 +657,8 @@ PickResult ExecutePick(const mjModel& model, mjData* data, const GripperIds& ids
     return true;
   };
   if (run.Idle(std::max(0.0, def.settle_time - kRestWindow)) == MoveEnd::kFailed) return failed();
-  const int extra_windows = static_cast<int>(std::ceil(def.max_extra_settle_time / kRestWindow - 1e-9));
+  const int extra_windows =
+      static_cast<int>(std::ceil(def.max_extra_settle_time / kRestWindow - 1e-9));
   for (int w = 0; w <= extra_windows; ++w) {
     if (!watch_window()) return failed();
     if (still == table_parts()) break;

@@ -496,7 +496,8 @@ PileResult PickTrial::SettledPile(std::uint64_t seed, std::int64_t index) {
   std::vector<std::string> discarded;
   DataPtr recycled = std::move(spare_pile_);
   for (int draw = 0;;) {
-    PileResult pile = GeneratePile(scene_, seed, static_cast<int>(index), draw, std::move(recycled));
+    PileResult pile =
+        GeneratePile(scene_, seed, static_cast<int>(index), draw, std::move(recycled));
     discarded.insert(discarded.end(), pile.discarded.begin(), pile.discarded.end());
     pile.discarded = discarded;
     if (pile.status == PileStatus::kExploded) return pile;

@@ -82,8 +82,7 @@ TEST(PartSleepTest, EndRestoresTheContactBitmasksAndTheContacts) {
   }
   EXPECT_EQ(std::vector<int>(s.model->geom_contype, s.model->geom_contype + s.model->ngeom),
             contype);
-  EXPECT_EQ(std::vector<int>(s.model->geom_conaffinity,
-                             s.model->geom_conaffinity + s.model->ngeom),
+  EXPECT_EQ(std::vector<int>(s.model->geom_conaffinity, s.model->geom_conaffinity + s.model->ngeom),
             conaffinity);
   s.Step(nullptr, 1);
   EXPECT_EQ(s.data->ncon, ncon_awake);
