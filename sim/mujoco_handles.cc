@@ -1,5 +1,8 @@
 #include "sim/mujoco_handles.h"
 
+#include <mujoco/mjxmacro.h>
+
+#include <cstddef>
 #include <cstring>
 #include <mutex>
 
@@ -77,6 +80,36 @@ DataPtr MakeData(const mjModel& model) {
   DataPtr data(mj_makeData(&model));
   if (!data) throw MujocoError("mj_makeData failed (out of memory?)");
   return data;
+}
+
+namespace {
+
+// Rows of an mjData array of `rows_field` rows (a field of the model) that hold values.
+int RowsInUse(const mjModel& m, const mjData& d, const int* rows_field) {
+  if (rows_field == &m.njmax) return d.nefc;
+  if (rows_field == &m.nconmax) return d.ncon;
+  return *rows_field;
+}
+
+template <typename T>
+void CopyRows(T* dst, const T* src, int rows, int columns) {
+  if (rows <= 0 || columns <= 0) return;
+  std::memcpy(dst, src, sizeof(T) * static_cast<size_t>(rows) * static_cast<size_t>(columns));
+}
+
+}  // namespace
+
+void CopyDataInUse(const mjModel& model, const mjData& src, mjData* dst) {
+  if (src.nbuffer != dst->nbuffer || src.nstack != dst->nstack) {
+    throw MujocoError("CopyDataInUse: the two mjData were made for models of different sizes");
+  }
+  // The info header (sizes, counters, warnings, time) precedes the buffer pointers.
+  std::memcpy(static_cast<void*>(dst), &src, offsetof(mjData, buffer));
+  const mjModel* m = &model;
+  MJDATA_POINTERS_PREAMBLE(m)
+#define X(type, name, nr, nc) CopyRows(dst->name, src.name, RowsInUse(model, src, &model.nr), nc);
+  MJDATA_POINTERS
+#undef X
 }
 
 std::string DescribeDataWarnings(const mjData& data) {

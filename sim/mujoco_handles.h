@@ -53,6 +53,15 @@ ModelPtr CompileMjcf(const std::string& xml, const std::vector<VirtualFile>& fil
 /// A fresh mjData for `model` (mj_makeData). Throws MujocoError if allocation fails.
 DataPtr MakeData(const mjModel& model);
 
+/// mj_copyData without the parts of `src` no computation reads: the arrays sized by
+/// njmax or nconmax are copied up to the rows in use (nefc constraints, ncon contacts)
+/// and the solver's scratch stack is not copied. What a step computes from `dst` is
+/// bit-identical to what it computes after mj_copyData; a heap's mjData is mostly the
+/// dual solver's njmax x njmax matrix, which the Newton solver leaves untouched, so this
+/// moves a few hundred kilobytes instead of tens of megabytes. Both were made for
+/// models of equal sizes; throws MujocoError otherwise.
+void CopyDataInUse(const mjModel& model, const mjData& src, mjData* dst);
+
 /// Empty when `data` has recorded no warning (buffer overflow, bad qacc, singular
 /// inertia, ...); otherwise one line describing each kind of warning with its count and
 /// the setting to change.

@@ -477,7 +477,7 @@ void PickTrial::RankCheckExecute(const SensedPart& sensed, int k, const core::Cr
 
 std::string PickTrial::Resettle(mjData* pile) {
   mjData* d = work_.get();
-  mj_copyData(d, pick_model_.get(), pile);
+  CopyDataInUse(*pick_model_, *pile, d);
   const int steps = static_cast<int>(std::ceil(kResettleTime / pick_model_->opt.timestep));
   for (int i = 0; i < steps; ++i) {
     mj_step(pick_model_.get(), d);
@@ -488,7 +488,7 @@ std::string PickTrial::Resettle(mjData* pile) {
       }
     }
   }
-  mj_copyData(pile, pick_model_.get(), d);
+  CopyDataInUse(*pick_model_, *d, pile);
   return "";
 }
 
@@ -575,7 +575,7 @@ std::vector<PickTrialResult> PickTrial::Run(std::uint64_t seed, std::int64_t ind
       return TrialStreamSeed(seed, index,
                              kCheckSensorStream + c + kPartStride * static_cast<std::uint64_t>(k));
     };
-    const auto prepare = [&]() { mj_copyData(work_.get(), pick_model_.get(), pile.data.get()); };
+    const auto prepare = [&]() { CopyDataInUse(*pick_model_, *pile.data, work_.get()); };
     if (sources[c] != nullptr) {
       // The same frame for every source: paired on the sensing as on the pile.
       PickWithSource(*sources[c], *pile.data, stream(kDepthCameraStream), prepare, work_.get(),
@@ -671,7 +671,7 @@ CandidateEvaluation PickTrial::EvaluateAll(std::uint64_t seed, std::int64_t inde
     PickTrialResult& r = candidate.result;
     r = common;
     r.grasp = out.grasps[g];
-    mj_copyData(work_.get(), pick_model_.get(), pile.data.get());
+    CopyDataInUse(*pick_model_, *pile.data, work_.get());
     LaserSensor checks(scene_.model(), *work_, scene_.scenario().sensor,
                        stream(kCandidateCheckStream + g), GripperBodies(ids_));
     const std::optional<Admission> admission = CheckLanding(*chosen, out.grasps[g], &checks);

@@ -67,6 +67,56 @@ TEST_F(NoMujocoWarnings, SameStateGivesBitwiseIdenticalTrajectories) {
   EXPECT_EQ(std::memcmp(a->qpos, b->qpos, sizeof(mjtNum) * model->nq), 0);
 }
 
+// Steps a copy made by CopyDataInUse into an mjData full of NaN garbage, and one made by
+// mj_copyData, from the same mid-fall state with contacts: bit-identical, so no step reads
+// the rows that CopyDataInUse leaves out.
+void ExpectCopyInUseStepsLikeFullCopy(const std::string& xml) {
+  ModelPtr model = CompileMjcf(xml);
+  DataPtr source = MakeData(*model);
+  for (int i = 0; i < 300; ++i) mj_step(model.get(), source.get());
+  ASSERT_GT(source->ncon, 0);
+  ASSERT_GT(source->nefc, 0);
+  DataPtr full = MakeData(*model), in_use = MakeData(*model);
+  std::memset(in_use->buffer, 0xff, static_cast<size_t>(in_use->nbuffer));
+  mj_copyData(full.get(), model.get(), source.get());
+  CopyDataInUse(*model, *source, in_use.get());
+  EXPECT_EQ(in_use->time, source->time);
+  EXPECT_EQ(in_use->ncon, source->ncon);
+  EXPECT_EQ(std::memcmp(in_use->contact, source->contact, sizeof(mjContact) * source->ncon), 0);
+  EXPECT_EQ(std::memcmp(in_use->efc_force, source->efc_force, sizeof(mjtNum) * source->nefc), 0);
+  for (int i = 0; i < 400; ++i) {
+    mj_step(model.get(), full.get());
+    mj_step(model.get(), in_use.get());
+  }
+  EXPECT_EQ(std::memcmp(in_use->qpos, full->qpos, sizeof(mjtNum) * model->nq), 0);
+  EXPECT_EQ(std::memcmp(in_use->qvel, full->qvel, sizeof(mjtNum) * model->nv), 0);
+  EXPECT_EQ(std::memcmp(in_use->qacc_warmstart, full->qacc_warmstart, sizeof(mjtNum) * model->nv),
+            0);
+  EXPECT_EQ(in_use->nefc, full->nefc);
+  EXPECT_EQ(DescribeDataWarnings(*in_use), "");
+}
+
+TEST_F(NoMujocoWarnings, CopyDataInUseStepsLikeMjCopyDataNewton) {
+  ExpectCopyInUseStepsLikeFullCopy(kBoxesOnPlane);
+}
+
+TEST_F(NoMujocoWarnings, CopyDataInUseStepsLikeMjCopyDataPgsElliptic) {
+  // The dual solver builds the njmax x njmax matrix that the copy leaves out.
+  std::string xml = kBoxesOnPlane;
+  xml.replace(xml.find("<option timestep=\"0.002\"/>"), std::strlen("<option timestep=\"0.002\"/>"),
+              "<option timestep=\"0.002\" solver=\"PGS\" cone=\"elliptic\"/>");
+  ExpectCopyInUseStepsLikeFullCopy(xml);
+}
+
+TEST_F(NoMujocoWarnings, CopyDataInUseRefusesDataOfAnotherSize) {
+  ModelPtr model = CompileMjcf(kBoxesOnPlane);
+  std::string xml = kBoxesOnPlane;
+  xml.replace(xml.find("njmax=\"800\""), std::strlen("njmax=\"800\""), "njmax=\"900\"");
+  ModelPtr larger = CompileMjcf(xml);
+  DataPtr a = MakeData(*model), b = MakeData(*larger);
+  EXPECT_THROW(CopyDataInUse(*model, *a, b.get()), MujocoError);
+}
+
 TEST(MujocoHandlesTest, ContactOverflowIsRecordedAndDescribed) {
   InstallMujocoHandlers();
   std::string xml = kBoxesOnPlane;

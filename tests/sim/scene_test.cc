@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -73,6 +74,30 @@ TEST_F(SceneTest, EveryModelRestsStablyOnThePlane) {
     EXPECT_LT(pile.truth.parts[0].top_z, 0.2);
     EXPECT_GT(pile.truth.parts[0].top_z, 0.005);
   }
+}
+
+TEST_F(SceneTest, ResetDataGivesTheStateOfAFreshData) {
+  const Scene scene = Scene::Build(LoadScenario(kSource + "/scenarios/single_part.json"));
+  const mjModel& m = scene.model();
+  DataPtr fresh = scene.MakeData();
+  // A pile's data, used: parts moved, contacts made, warnings counted, then reset.
+  PileResult used = GeneratePile(scene, 3, 0);
+  ASSERT_GT(used.data->time, 0.0);
+  used.data->warning[mjWARN_BADQACC].number = 1;
+  scene.ResetData(used.data.get());
+  mjData* reset = used.data.get();
+  EXPECT_EQ(reset->time, 0.0);
+  EXPECT_EQ(reset->warning[mjWARN_BADQACC].number, 0);
+  EXPECT_EQ(reset->ncon, fresh->ncon);
+  EXPECT_EQ(std::memcmp(reset->qpos, fresh->qpos, sizeof(mjtNum) * m.nq), 0);
+  EXPECT_EQ(std::memcmp(reset->qvel, fresh->qvel, sizeof(mjtNum) * m.nv), 0);
+  EXPECT_EQ(std::memcmp(reset->xpos, fresh->xpos, sizeof(mjtNum) * 3 * m.nbody), 0);
+  // And both fall alike, bit for bit.
+  for (int i = 0; i < 200; ++i) {
+    mj_step(&m, fresh.get());
+    mj_step(&m, reset);
+  }
+  EXPECT_EQ(std::memcmp(reset->qpos, fresh->qpos, sizeof(mjtNum) * m.nq), 0);
 }
 
 TEST_F(SceneTest, ExportedMjcfLoadsFromDiskWithThePileInPlace) {
