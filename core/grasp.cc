@@ -112,7 +112,8 @@ struct Scratch {
   std::vector<uint64_t> sort_keys, sort_keys_tmp;
   std::vector<char> wraps;
   CellTable table;
-  std::vector<Grasp> grasps;  ///< found, before sorting
+  std::vector<int> dense_cells;  ///< cell numbers over the cells' bounding box (-1: unused)
+  std::vector<Grasp> grasps;     ///< found, before sorting
 };
 
 /// The order of the orientation pieces in a list: by lower end, then by tag (each tag occurs
@@ -677,13 +678,32 @@ bool BridgeCenterAt(const PrimitiveGeometry& g, double cp, double sp, double fin
   return true;
 }
 
+/// The margins of BridgeValidFrom for one C primitive (they do not depend on phi).
+struct ValidMargins {
+  double margin = 0.0;            ///< on the leg parameters
+  std::array<double, 2> chain{};  ///< on the chain's heights, per chain vertex
+};
+ValidMargins ValidMarginsOf(const PrimitiveGeometry& g, double finger_length) {
+  ValidMargins m;
+  const Vec2& a1 = g.leg1.a;
+  const Vec2& a2 = g.leg2.a;
+  const double x = Cross(g.unit1, g.unit2);
+  const double l1 = g.len1, l2 = g.len2;
+  const double size = a1.norm() + a2.norm() + l1 + l2 + finger_length;
+  m.margin = 1e-9 * (l1 + l2 + finger_length + (a2 - a1).norm()) / std::abs(x) + 1e-9 * size;
+  size_t k = 0;
+  for (const Vec2& v : g.chain) m.chain[k++] = m.margin + 1e-9 * v.norm();
+  return m;
+}
+
 /// BridgeAt(g, phi, L).valid decided from an approximation `u` of u(phi) (within 1e-14), where
 /// every test of BridgeAt is decided by far more than that error: 1 valid, 0 not valid, -1
-/// undecided (then BridgeAt itself decides). Margins: 1e-12 on the lean tests of unit
-/// vectors, and, on the leg parameters and the chain's heights, the slack of EndsWithinLegs
-/// (1e-9 of the lengths over |Cross(b1, b2)|) plus 1e-9 of the coordinates. Legs prepared
-/// by BuildPrimitives.
-int BridgeValidFrom(const PrimitiveGeometry& g, const Vec2& u, double finger_length) {
+/// undecided (then BridgeAt itself decides). Margins (`margins` = ValidMarginsOf(g, L)):
+/// 1e-12 on the lean tests of unit vectors, and, on the leg parameters and the chain's
+/// heights, the slack of EndsWithinLegs (1e-9 of the lengths over |Cross(b1, b2)|) plus 1e-9
+/// of the coordinates. Legs prepared by BuildPrimitives.
+int BridgeValidFrom(const PrimitiveGeometry& g, const Vec2& u, double finger_length,
+                    const ValidMargins& margins) {
   const Vec2 n(-u.y(), u.x());
   const Vec2& b1 = g.unit1;
   const Vec2& b2 = g.unit2;
@@ -701,9 +721,7 @@ int BridgeValidFrom(const PrimitiveGeometry& g, const Vec2& u, double finger_len
   const double x = Cross(b1, b2);
   const double tau1 = Cross(w, b2) / x, tau2 = Cross(w, b1) / x;
   const double l1 = g.len1, l2 = g.len2;
-  const double size = a1.norm() + a2.norm() + l1 + l2 + finger_length;
-  const double margin =
-      1e-9 * (l1 + l2 + finger_length + (a2 - a1).norm()) / std::abs(x) + 1e-9 * size;
+  const double margin = margins.margin;
   const double ends[4] = {tau1, l1 - tau1, tau2, l2 - tau2};  // all >= 0 in BridgeAt
   for (const double d : ends) {
     if (d < -margin) return 0;
@@ -713,9 +731,10 @@ int BridgeValidFrom(const PrimitiveGeometry& g, const Vec2& u, double finger_len
   const Vec2 end1 = a1 + tau1 * b1, end2 = a2 + tau2 * b2;
   const double t = 0.5 * (end1.dot(n) + end2.dot(n));
   const double eps = 1e-12 * (l1 + l2);
+  size_t k = 0;
   for (const Vec2& v : g.chain) {
     const double d = v.dot(n) - (t + eps);  // > 0 in BridgeAt
-    const double m = margin + 1e-9 * v.norm();
+    const double m = margins.chain[k++];
     if (d < -m) return 0;
     sure = sure && d > m;
   }
@@ -726,7 +745,10 @@ void SolveTunnel(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
   const double theta = ctx.set.primitives[p].a;
   const double phi2 = theta + M_PI;
   if (!planner::AngleIn(phi2, ctx.set.geometry[q].ends_within)) return;  // bridge invalid
-  const Bridge b = BridgeFor(ctx, q, theta, true);
+  const Frame fr2 = FrameAt(phi2);
+  // = BridgeFor(ctx, q, theta, true)
+  const Bridge b =
+      planner::BridgeAtCosSin(ctx.set.geometry[q], fr2.u.x(), fr2.u.y(), ctx.grasper.finger_length);
   if (!b.valid) return;
   const double delta = -b.center;
   const Frame fr1{theta, ctx.frames[p].u, ctx.frames[p].n};  // = FrameAt(theta)
@@ -741,7 +763,6 @@ void SolveTunnel(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
   if (!ProperlyCross({-f1.s_hi, 0.0}, {-f1.s_lo, 0.0}, ga, gb)) return;
   if (!ApertureAdmissible(ctx, -b.height - f1.height)) return;
   if (!FingerFree(ctx, fr1, f1.height, delta)) return;
-  const Frame fr2 = FrameAt(phi2);
   if (!FingerFree(ctx, fr2, b.height, b.center)) return;
   Pose pose;
   pose.theta = theta;
@@ -759,6 +780,45 @@ void SolveTunnel(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
          {b.end1, b.end2}, out);
 }
 
+/// A butterfly's root of f in the bracket [a, c] (f(a), f(c) of opposite signs, or f(c) == 0):
+/// the Illinois variant of regula falsi on f itself (superlinear, bracketing) down to a few
+/// ulps. A value that is only a sign (`exact` false) is evaluated first.
+template <typename F>
+double RootIllinois(const F& f, double a, double fa, bool a_exact, double c, double fc,
+                    bool c_exact) {
+  bool exact_ok = true;
+  if (!a_exact) fa = f(a, &exact_ok);
+  if (!c_exact) fc = f(c, &exact_ok);
+  assert(exact_ok && ((fa < 0.0) != (fc < 0.0) || fc == 0.0));
+  int side = 0;
+  for (int it = 0; it < 200; ++it) {
+    const double tol =
+        4.0 * std::numeric_limits<double>::epsilon() * std::max({1.0, std::abs(a), std::abs(c)});
+    if (!(c - a > tol) || fc == 0.0) break;
+    double m = (fa * c - fc * a) / (fa - fc);
+    if (!(m > a && m < c)) m = 0.5 * (a + c);
+    bool okm = false;
+    const double fm = f(m, &okm);
+    if (!okm) break;
+    if (fm == 0.0) {
+      a = c = m;
+      break;
+    }
+    if ((fa < 0.0) == (fm < 0.0)) {
+      a = m;
+      fa = fm;
+      if (side == -1) fc *= 0.5;
+      side = -1;
+    } else {
+      c = m;
+      fc = fm;
+      if (side == 1) fa *= 0.5;
+      side = 1;
+    }
+  }
+  return fc == 0.0 ? c : 0.5 * (a + c);
+}
+
 void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
   const Interval common = IntersectCircular(
       ctx.orientation[p], {ctx.orientation[q].lo - M_PI, ctx.orientation[q].hi - M_PI});
@@ -772,6 +832,7 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
   // `both` in the branch of `common` (both are expressed near orientation[p]).
   const double branch = kTwoPi * planner::Round((common.Mid() - both.Mid()) / kTwoPi);
   const Interval feasible{both.lo + branch, both.hi + branch};
+  const Frame mid = FrameAt(common.Mid());
   {
     // Cheap bounds first: both bridge centres lie in their regions' bounding circles; over
     // the interval the offset between the circles' centres turns by at most its width. No
@@ -781,7 +842,6 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
     const Vec2 c = 0.5 * (r1.lo + r1.hi) - 0.5 * (r2.lo + r2.hi);
     const double reach = 0.5 * ((r1.hi - r1.lo).norm() + (r2.hi - r2.lo).norm()) +
                          c.norm() * 0.5 * common.Width() + ctx.eps;
-    const Frame mid = FrameAt(common.Mid());
     if (std::abs(c.dot(mid.u)) > reach) return;
     if (std::abs(c.dot(mid.n)) > reach + ctx.grasper.max_opening) return;
   }
@@ -829,7 +889,8 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
     const double h = 0.5 * (hi - lo) * (1.0 + 1e-9) + 1e-12;
     if (lo <= hi && h < 0.25 * M_PI) {
       const Frame m = FrameAt(0.5 * (lo + hi));
-      const double ch = std::cos(h), sh = std::sin(h);
+      double ch = 1.0, sh = 0.0;  // h < pi / 4: within a few ulps, far below the margin
+      planner::CosSinSmall(h, &ch, &sh);
       const Vec2& v = closed_v;
       const Vec2& r = closed_r;
       // The range of X cos d + Y sin d = |(X, Y)| cos(d - psi) over |d| <= w (w < pi/2).
@@ -880,8 +941,52 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
     bool ok = false, exact = true;
     double f = 0.0;
   };
+  constexpr double kSure = 1e-12;
   const auto sample_value = [&](double t) {
     SampleValue sv;
+    const double offset = t - mid.phi;
+    if (prepared && std::abs(offset) <= 0.8) {
+      // First without any library call: u(t) from u(mid) turned by the offset (CosSinSmall,
+      // within 1e-15 of u(t)); both fingers' lean tests and the whole closed form of f from
+      // it, used where every lean test is decided by more than 1e-12 and the closed form is
+      // farther from 0 than the margin (as the sign test on the interval above). Either
+      // finger surely not leaning: f(t) is not defined.
+      double cd = 1.0, sd = 0.0;
+      planner::CosSinSmall(offset, &cd, &sd);
+      const double cp = mid.u.x() * cd - mid.u.y() * sd, sp = mid.u.y() * cd + mid.u.x() * sd;
+      bool sure = true;
+      const auto lean_test = [&](const PrimitiveGeometry& g, double sign) {  // 1, 0, or -1
+        const Vec2& b1 = g.unit1;
+        const Vec2& b2 = g.unit2;
+        const double b1n = sign * (b1.y() * cp - b1.x() * sp);
+        const double b1u = sign * (b1.x() * cp + b1.y() * sp);
+        const double b2n = sign * (b2.y() * cp - b2.x() * sp);
+        const double b2u = sign * (b2.x() * cp + b2.y() * sp);
+        if (b1n < kLean - kSure || b1u < kLean - kSure || b2n > -kLean + kSure ||
+            b2u < kLean - kSure) {
+          return 0;
+        }
+        return b1n > kLean + kSure && b1u > kLean + kSure && b2n < -kLean - kSure &&
+                       b2u > kLean + kSure
+                   ? 1
+                   : -1;
+      };
+      const int lean_p = lean_test(gp, 1.0);
+      if (lean_p == 0) return sv;  // f(t) is not defined
+      const int lean_q = lean_test(gq, -1.0);
+      if (lean_q == 0) return sv;
+      sure = lean_p == 1 && lean_q == 1;
+      if (sure) {
+        const Vec2 e(cp * cp - sp * sp, 2.0 * cp * sp);
+        const double closed = closed_v.x() * cp + closed_v.y() * sp - closed_r.dot(e);
+        if (std::abs(closed) > closed_margin) {
+          sv.ok = true;
+          sv.exact = false;
+          sv.f = closed;
+          return sv;
+        }
+      }
+    }
     if (prepared) {
       const double cp = std::cos(t), sp = std::sin(t);
       double c1 = 0.0;
@@ -891,7 +996,6 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
       const Vec2& b2 = gq.unit2;
       const double b1n = -(b1.x() * -sp + b1.y() * cp), b1u = -(b1.x() * cp + b1.y() * sp);
       const double b2n = -(b2.x() * -sp + b2.y() * cp), b2u = -(b2.x() * cp + b2.y() * sp);
-      constexpr double kSure = 1e-12;
       const bool lean =
           b1n > kLean + kSure && b1u > kLean + kSure && b2n < -kLean - kSure && b2u > kLean + kSure;
       const bool no_lean =
@@ -929,44 +1033,14 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
     // A sign value is non-zero and has the sign of f, so the bracket test decides as on f;
     // the root finder starts from f's values.
     if (ok && prev_ok && ((prev_f < 0.0) != (v < 0.0) || v == 0.0) && bracket_feasible(prev_t, t)) {
-      bool exact_ok = true;
-      if (!prev_exact) prev_f = f(prev_t, &exact_ok);
-      if (!value.exact) v = f(t, &exact_ok);
-      assert(exact_ok && ((prev_f < 0.0) != (v < 0.0) || v == 0.0));
-      double a = prev_t, fa = prev_f, c = t, fc = v;
-      int side = 0;
-      for (int it = 0; it < 200; ++it) {
-        const double tol = 4.0 * std::numeric_limits<double>::epsilon() *
-                           std::max({1.0, std::abs(a), std::abs(c)});
-        if (!(c - a > tol) || fc == 0.0) break;
-        double m = (fa * c - fc * a) / (fa - fc);
-        if (!(m > a && m < c)) m = 0.5 * (a + c);
-        bool okm = false;
-        const double fm = f(m, &okm);
-        if (!okm) break;
-        if (fm == 0.0) {
-          a = c = m;
-          break;
-        }
-        if ((fa < 0.0) == (fm < 0.0)) {
-          a = m;
-          fa = fm;
-          if (side == -1) fc *= 0.5;
-          side = -1;
-        } else {
-          c = m;
-          fc = fm;
-          if (side == 1) fa *= 0.5;
-          side = 1;
-        }
-      }
-      const double theta = fc == 0.0 ? c : 0.5 * (a + c);
-      const Bridge b1 = BridgeFor(ctx, p, theta, false);
-      const Bridge b2 = BridgeFor(ctx, q, theta, true);
+      const double theta = RootIllinois(f, prev_t, prev_f, prev_exact, t, v, value.exact);
+      // BridgeFor(p, theta) and BridgeFor(q, theta, true) from the frames' cosines and sines.
+      const Frame fr1 = FrameAt(theta), fr2 = FrameAt(theta + M_PI);
+      const Bridge b1 = planner::BridgeAtCosSin(gp, fr1.u.x(), fr1.u.y(), L);
+      const Bridge b2 = planner::BridgeAtCosSin(gq, fr2.u.x(), fr2.u.y(), L);
       if (b1.valid && b2.valid) {
         const PrimitiveGeometry& g1 = ctx.set.geometry[p];
         const PrimitiveGeometry& g2 = ctx.set.geometry[q];
-        const Frame fr1 = FrameAt(theta), fr2 = FrameAt(theta + M_PI);
         const Vec2 p1 = Gradient(b1.end1, g1.leg1.b - g1.leg1.a, fr1);
         const Vec2 p2 = Gradient(b1.end2, g1.leg2.b - g1.leg2.a, fr1);
         const Vec2 q1 = Gradient(b2.end1, g2.leg1.b - g2.leg1.a, fr1);
@@ -980,11 +1054,16 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
           // angle: each decided from u(theta) turned by the step (one sincos per step, not
           // one per bridge and side) where BridgeValidFrom is sure, else by BridgeAt.
           const double h_max = std::min(theta - common.lo, common.hi - theta);
+          ValidMargins margins_p, margins_q;
+          if (prepared) {
+            margins_p = ValidMarginsOf(gp, L);
+            margins_q = ValidMarginsOf(gq, L);
+          }
           const auto valid_at = [&](double angle, const Vec2& u) {
-            const int sure_p = prepared ? BridgeValidFrom(gp, u, L) : -1;
+            const int sure_p = prepared ? BridgeValidFrom(gp, u, L, margins_p) : -1;
             if (sure_p == 0) return false;
             if (sure_p < 0 && !BridgeFor(ctx, p, angle, false).valid) return false;
-            const int sure_q = prepared ? BridgeValidFrom(gq, -u, L) : -1;
+            const int sure_q = prepared ? BridgeValidFrom(gq, -u, L, margins_q) : -1;
             if (sure_q >= 0) return sure_q == 1;
             return BridgeFor(ctx, q, angle, true).valid;
           };
@@ -994,7 +1073,15 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
             pose.theta_half = h_max;
             for (int j = 1; j <= kSteps; ++j) {
               const double h = h_max * j / kSteps;
-              const double ch = std::cos(h), sh = std::sin(h);
+              // h <= h_max <= half the width of `common` <= pi / 4: no library call (u within
+              // 1e-15 of u(theta -+ h), as BridgeValidFrom needs).
+              double ch = 1.0, sh = 0.0;
+              if (h <= 0.8) {
+                planner::CosSinSmall(h, &ch, &sh);
+              } else {
+                ch = std::cos(h);
+                sh = std::sin(h);
+              }
               const Vec2& u0 = fr1.u;
               const Vec2 u_minus(u0.x() * ch + u0.y() * sh, u0.y() * ch - u0.x() * sh);
               const Vec2 u_plus(u0.x() * ch - u0.y() * sh, u0.y() * ch + u0.x() * sh);
@@ -1056,12 +1143,22 @@ bool OrientationsMeet(const Context& ctx, int p, int q) {
 }
 
 /// The grasps collected in `found` (a reused buffer), sorted, in a vector of their size.
+/// The indices are sorted rather than the grasps (176 bytes each), then gathered; grasps of
+/// equal keys (same primitives and theta) are equal, so the result is std::sort's.
 std::vector<Grasp> SortedGrasps(std::vector<Grasp>* found) {
-  std::sort(found->begin(), found->end(), [](const Grasp& a, const Grasp& b) {
-    if (a.primitives != b.primitives) return a.primitives < b.primitives;
-    return a.theta < b.theta;
+  thread_local std::vector<uint32_t> order;
+  const std::vector<Grasp>& g = *found;
+  order.resize(g.size());
+  for (size_t i = 0; i < g.size(); ++i) order[i] = static_cast<uint32_t>(i);
+  std::sort(order.begin(), order.end(), [&g](uint32_t a, uint32_t b) {
+    if (g[a].primitives != g[b].primitives) return g[a].primitives < g[b].primitives;
+    if (g[a].theta != g[b].theta) return g[a].theta < g[b].theta;
+    return a < b;
   });
-  return std::vector<Grasp>(found->begin(), found->end());
+  std::vector<Grasp> out;
+  out.reserve(g.size());
+  for (const uint32_t i : order) out.push_back(g[i]);
+  return out;
 }
 
 /// Euclidean distance between two boxes (0 when they overlap).
@@ -1150,15 +1247,19 @@ bool MayPair(const Context& ctx, const std::vector<StraightFrame>& frames, int p
 }  // namespace
 
 void ValidateGrasper(const Grasper& g) {
+  // The messages are built only on failure (a planner call validates its grasper).
   const auto positive = [](double v, const char* name) {
-    ThrowUnless(std::isfinite(v) && v > 0.0,
-                std::string("grasper ") + name + " must be finite and > 0, got " + Number(v));
+    if (!(std::isfinite(v) && v > 0.0)) {
+      throw InputError(std::string("grasper ") + name + " must be finite and > 0, got " +
+                       Number(v));
+    }
   };
   positive(g.finger_length, "finger_length");
   positive(g.finger_thickness, "finger_thickness");
   positive(g.max_opening, "max_opening");
-  ThrowUnless(std::isfinite(g.friction) && g.friction >= 0.0,
-              "grasper friction must be finite and >= 0, got " + Number(g.friction));
+  if (!(std::isfinite(g.friction) && g.friction >= 0.0)) {
+    throw InputError("grasper friction must be finite and >= 0, got " + Number(g.friction));
+  }
 }
 
 const char* GraspTypeName(GraspType type) {
@@ -1245,11 +1346,37 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
     if (total <= 16.0 * n + 1024.0 || cell >= extent) break;
     cell *= 2.0;
   }
+  // Cells are numbered in the order of their first use (a hash table, or a dense array over
+  // the cells' bounding box when that holds at most 16 cells per primitive plus 4,096: the
+  // same numbers).
   CellTable& table = scratch.table;
-  table.Clear();
-  table.Reserve(static_cast<size_t>(n));
-  // The cells of each primitive (CSR), as indices into the table, with the CellEntryFlags
-  // kFirstColumn and kFirstRow of each.
+  std::vector<int>& dense = scratch.dense_cells;
+  int64_t box_x0 = 0, box_y0 = 0, box_ny = 0;
+  bool use_dense = false;
+  if (n > 0) {
+    int64_t x0 = ranges[0].x0, x1 = ranges[0].x1, y0 = ranges[0].y0, y1 = ranges[0].y1;
+    for (int k = 1; k < n; ++k) {
+      x0 = std::min(x0, ranges[k].x0);
+      x1 = std::max(x1, ranges[k].x1);
+      y0 = std::min(y0, ranges[k].y0);
+      y1 = std::max(y1, ranges[k].y1);
+    }
+    const double box_cells = static_cast<double>(x1 - x0 + 1) * static_cast<double>(y1 - y0 + 1);
+    use_dense = box_cells <= 16.0 * n + 4096.0;
+    if (use_dense) {
+      box_x0 = x0;
+      box_y0 = y0;
+      box_ny = y1 - y0 + 1;
+      dense.assign(static_cast<size_t>(box_cells), -1);
+    }
+  }
+  int cells = 0;
+  if (!use_dense) {
+    table.Clear();
+    table.Reserve(static_cast<size_t>(n));
+  }
+  // The cells of each primitive (CSR), as cell numbers, with the CellEntryFlags kFirstColumn
+  // and kFirstRow of each.
   std::vector<int>& prim_cells = scratch.prim_cells;
   std::vector<unsigned char>& prim_cell_flags = scratch.prim_cell_flags;
   std::vector<int>& prim_cells_start = scratch.prim_cells_start;
@@ -1260,14 +1387,22 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
     const CellRange& g = ranges[k];
     for (int64_t ix = g.x0; ix <= g.x1; ++ix) {
       for (int64_t iy = g.y0; iy <= g.y1; ++iy) {
-        prim_cells.push_back(table.Insert(CellTable::Key(ix, iy)));
+        int index = 0;
+        if (use_dense) {
+          int& slot = dense[static_cast<size_t>((ix - box_x0) * box_ny + (iy - box_y0))];
+          if (slot < 0) slot = cells++;
+          index = slot;
+        } else {
+          index = table.Insert(CellTable::Key(ix, iy));
+        }
+        prim_cells.push_back(index);
         prim_cell_flags.push_back(static_cast<unsigned char>((ix == g.x0 ? kFirstColumn : 0u) |
                                                              (iy == g.y0 ? kFirstRow : 0u)));
       }
     }
     prim_cells_start[k + 1] = static_cast<int>(prim_cells.size());
   }
-  const int cells = table.Size();
+  if (!use_dense) cells = table.Size();
 
   // 2. The orientation sets as pieces of [0, 2 pi), one sorted list per role (finger 1:
   //    S or C; finger 2: S, V or C, shifted by pi), so that only admissible type pairs

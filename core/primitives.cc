@@ -103,8 +103,11 @@ StraightContact StraightAt(const Segment2& seg, const Vec2& u, const Vec2& n, do
 }
 
 Bridge BridgeAt(const PrimitiveGeometry& g, double phi, double finger_length) {
+  return BridgeAtCosSin(g, std::cos(phi), std::sin(phi), finger_length);
+}
+
+Bridge BridgeAtCosSin(const PrimitiveGeometry& g, double cp, double sp, double finger_length) {
   Bridge out;
-  const double cp = std::cos(phi), sp = std::sin(phi);
   const Vec2 u(cp, sp), n(-sp, cp);
   Vec2 b1 = g.unit1, b2 = g.unit2;
   double l1 = g.len1, l2 = g.len2;
@@ -169,11 +172,25 @@ Interval EndsWithinLegs(const PrimitiveGeometry& g, double beta2, double spread,
   if (vc <= 0.0) return none;
   const double vd = (k2 + eps * X) / L;
   if (vd >= 1.0) return none;
+  constexpr double kSlack = 1e-9;  // rad: rounding of atan2, asin and of u(phi) in BridgeAt
+  {
+    // Bounds of the result without the arcsines (x <= asin x <= min(pi x / 2, x / sqrt(1 -
+    // x^2)) on [0, 1)): empty when they are apart by more than the slack on both sides plus
+    // far more than the rounding (an asin is within an ulp).
+    const auto asin_above = [](double v) {
+      return std::min(0.5 * M_PI * v, v / std::sqrt((1.0 - v) * (1.0 + v)));
+    };
+    double lo_below = x_lo, hi_above = x_hi;
+    if (va > 0.0) lo_below = std::max(lo_below, va);
+    if (vb < 1.0) hi_above = std::min(hi_above, asin_above(vb));
+    if (vc < 1.0) lo_below = std::max(lo_below, spread - asin_above(vc));
+    if (vd > 0.0) hi_above = std::min(hi_above, spread - vd);
+    if (lo_below - hi_above > 2.0 * kSlack + 1e-12) return none;
+  }
   if (va > 0.0) lo = std::max(lo, std::asin(va));
   if (vb < 1.0) hi = std::min(hi, std::asin(vb));
   if (vc < 1.0) lo = std::max(lo, spread - std::asin(vc));
   if (vd > 0.0) hi = std::min(hi, spread - std::asin(vd));
-  constexpr double kSlack = 1e-9;  // rad: rounding of atan2, asin and of u(phi) in BridgeAt
   lo = std::max(lo - kSlack, x_lo);
   hi = std::min(hi + kSlack, x_hi);
   if (lo > hi) return none;
@@ -361,13 +378,10 @@ void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, Primi
             g.unit2 = edge_vec[j] / g.len2;
             const double lo = beta2 + std::max(spread - 0.5 * M_PI, 0.0);
             const double hi = beta2 + std::min(spread, 0.5 * M_PI);
-            // Where both ends can fall within the legs (closed form): no orientation, no C.
-            const Interval within = EndsWithinLegs(g, beta2, spread, L);
-            if (within.Empty()) continue;
             if (m >= 2) {
               // Each vertex between must be above some jaw X Y (X on leg 1, Y on leg 2):
               // Cross(Y - X, v - X) is bilinear in the two leg parameters, so its largest
-              // value is at a pair of leg end points.
+              // value is at a pair of leg end points. (Tested before the arcsines below.)
               bool possible = true;
               for (int k = i + 2; possible && k < i + m; ++k) {
                 const Vec2& v = at(k);
@@ -379,6 +393,11 @@ void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, Primi
                 g.chain.push_back(v);
               }
               if (!possible) continue;
+            }
+            // Where both ends can fall within the legs (closed form): no orientation, no C.
+            const Interval within = EndsWithinLegs(g, beta2, spread, L);
+            if (within.Empty()) continue;
+            if (m >= 2) {
               // Keep a wide notch only if the bridge exists somewhere (sampled; samples
               // where the ends cannot fall within the legs are invalid without a test).
               static const std::array<double, kNotchSamples + 1> factors = [] {

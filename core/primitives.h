@@ -90,6 +90,43 @@ inline double ChebyshevSample(double lo, double hi, int k, int count) {
 inline double ChebyshevSample(double lo, double hi, double factor) {
   return lo + (hi - lo) * 0.5 * factor;
 }
+/// cos d and sin d for |d| <= 0.8 without the library call: Taylor polynomials to d^18 and
+/// d^17 (truncation below 1e-19 there), evaluated in d^2; within a few ulps of
+/// the true values (not bit-identical to std::cos, std::sin). For tests that only need u(phi)
+/// to within far less than their margins.
+inline void CosSinSmall(double d, double* c, double* s) {
+  const double z = d * d;
+  // 1 / (2k + 1)! and 1 / (2k)!, k = 0 .. 8 (sin), 0 .. 9 (cos).
+  constexpr double kS[] = {1.0,
+                           -1.0 / 6.0,
+                           1.0 / 120.0,
+                           -1.0 / 5040.0,
+                           1.0 / 362880.0,
+                           -1.0 / 39916800.0,
+                           1.0 / 6227020800.0,
+                           -1.0 / 1307674368000.0,
+                           1.0 / 355687428096000.0};
+  constexpr double kC[] = {1.0,
+                           -1.0 / 2.0,
+                           1.0 / 24.0,
+                           -1.0 / 720.0,
+                           1.0 / 40320.0,
+                           -1.0 / 3628800.0,
+                           1.0 / 479001600.0,
+                           -1.0 / 87178291200.0,
+                           1.0 / 20922789888000.0,
+                           -1.0 / 6402373705728000.0};
+  // Estrin's scheme (short dependency chains), the leading terms added last.
+  const double z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
+  const double ts = z * kS[1] + z2 * (kS[2] + kS[3] * z) +
+                    z4 * ((kS[4] + kS[5] * z) + z2 * (kS[6] + kS[7] * z)) + z8 * kS[8];
+  const double tc = z2 * (kC[2] + kC[3] * z) +
+                    z4 * ((kC[4] + kC[5] * z) + z2 * (kC[6] + kC[7] * z)) +
+                    z8 * (kC[8] + kC[9] * z);
+  *s = d + d * ts;
+  *c = 1.0 + (kC[1] * z + tc);
+}
+
 constexpr int kNotchSamples = 12;      ///< existence test of a wide notch's bridge
 constexpr int kButterflySamples = 16;  ///< root bracketing of a butterfly
 
@@ -108,6 +145,8 @@ struct Bridge {
 /// linear in t. Valid when both legs lean outwards (b.u > 0, the lower parts of the legs
 /// outside the window), the ends fall within the legs, and the chain lies above the jaw.
 Bridge BridgeAt(const PrimitiveGeometry& g, double phi, double finger_length);
+/// The same from cos phi and sin phi (bit-identical to BridgeAt with these values).
+Bridge BridgeAtCosSin(const PrimitiveGeometry& g, double cp, double sp, double finger_length);
 
 /// The orientations phi in (beta2 + max(spread - pi/2, 0), beta2 + min(spread, pi/2)) (the
 /// C's orientation set, spread = beta1 - beta2 of its legs) at which both bridge ends fall
