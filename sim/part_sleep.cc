@@ -60,9 +60,7 @@ void PartSleep::Begin() {
   // with sleeping geoms, whose conaffinity is the bit alone.
   for (int g = 0; g < m_->ngeom; ++g) {
     const auto body = static_cast<size_t>(m_->geom_bodyid[g]);
-    const bool collides =
-        (saved_contype_[static_cast<size_t>(g)] | saved_conaffinity_[static_cast<size_t>(g)]) != 0;
-    if (collides && (part_of_body_[body] >= 0 || wakes_[body])) m_->geom_contype[g] |= bit_;
+    if (Collides(g) && (part_of_body_[body] >= 0 || wakes_[body])) m_->geom_contype[g] |= bit_;
   }
   for (Part& p : parts_) {
     p.asleep = false;
@@ -80,6 +78,11 @@ void PartSleep::End() {
   active_ = false;
 }
 
+bool PartSleep::Collides(int g) const {
+  const auto i = static_cast<size_t>(g);
+  return (saved_contype_[i] | saved_conaffinity_[i]) != 0;
+}
+
 bool PartSleep::AtRest(const Part& p, const mjData& d) const {
   const mjtNum* v = d.qvel + p.dof;  // free joint: linear (world), then angular (local).
   return std::hypot(v[0], v[1], v[2]) < def_.rest_speed &&
@@ -89,10 +92,7 @@ bool PartSleep::AtRest(const Part& p, const mjData& d) const {
 void PartSleep::Sleep(Part& p, mjData* d) {
   std::copy(d->qpos + p.qpos, d->qpos + p.qpos + 7, p.pose);
   for (int g = m_->body_geomadr[p.body], e = g + m_->body_geomnum[p.body]; g < e; ++g) {
-    if ((saved_contype_[static_cast<size_t>(g)] | saved_conaffinity_[static_cast<size_t>(g)]) ==
-        0) {
-      continue;
-    }
+    if (!Collides(g)) continue;
     m_->geom_contype[g] = 0;
     m_->geom_conaffinity[g] = bit_;
   }
@@ -101,8 +101,8 @@ void PartSleep::Sleep(Part& p, mjData* d) {
 
 void PartSleep::Wake(Part& p) {
   for (int g = m_->body_geomadr[p.body], e = g + m_->body_geomnum[p.body]; g < e; ++g) {
+    if (!Collides(g)) continue;
     const auto i = static_cast<size_t>(g);
-    if ((saved_contype_[i] | saved_conaffinity_[i]) == 0) continue;
     m_->geom_contype[g] = saved_contype_[i] | bit_;
     m_->geom_conaffinity[g] = saved_conaffinity_[i];
   }

@@ -59,6 +59,8 @@ class PartSleep {
   void Sleep(Part& p, mjData* d);
   void Wake(Part& p);
   bool AtRest(const Part& p, const mjData& d) const;
+  /// Whether geom g collides with anything under its own bitmasks (saved at construction).
+  bool Collides(int g) const;
 
   mjModel* m_;
   PartSleepDef def_;
