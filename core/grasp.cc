@@ -780,9 +780,10 @@ void SolveTunnel(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
          {b.end1, b.end2}, out);
 }
 
-/// A butterfly's root of f in the bracket [a, c] (f(a), f(c) of opposite signs, or f(c) == 0):
-/// the Illinois variant of regula falsi on f itself (superlinear, bracketing) down to a few
-/// ulps. A value that is only a sign (`exact` false) is evaluated first.
+/// A butterfly's root of f in the bracket [a, c] (f(a), f(c) of opposite signs, or f(c) == 0),
+/// legs not prepared: the Illinois variant of regula falsi on f itself (superlinear,
+/// bracketing) down to a few ulps. A value that is only a sign (`exact` false) is evaluated
+/// first.
 template <typename F>
 double RootIllinois(const F& f, double a, double fa, bool a_exact, double c, double fc,
                     bool c_exact) {
@@ -817,6 +818,62 @@ double RootIllinois(const F& f, double a, double fa, bool a_exact, double c, dou
     }
   }
   return fc == 0.0 ? c : 0.5 * (a + c);
+}
+
+/// A butterfly's root in the bracket [a, c] (values fa, fc of f or of its closed form, of
+/// opposite signs, or fc == 0), legs prepared: safeguarded Newton on f(t) = finger 1's bridge
+/// centre at u(t) + finger 2's at -u(t) (BridgeCenterAt, as BridgeAt computes them), u(t)
+/// turned from u(mid.phi) by CosSinSmall (|t - mid.phi| <= pi / 4: within 1e-15 of the
+/// true u(t), no library call), the slope from the closed form V.u(t) - R.(cos 2t, sin 2t);
+/// a step leaving the bracket bisects it. Stops at a step below a few ulps of t, or a bracket
+/// that narrow. Converges in a few evaluations where the regula falsi took about 11 of f with
+/// two library sincos each, and the root is as accurate (tests/core/grasp_test.cc).
+double RootNewton(const PrimitiveGeometry& gp, const PrimitiveGeometry& gq, double L,
+                  const Frame& mid, const Vec2& v, const Vec2& r, double a, double fa, double c,
+                  double fc) {
+  if (fc == 0.0) return c;
+  const auto value = [&](double t, double* slope, bool* ok) {
+    double cd = 1.0, sd = 0.0;
+    planner::CosSinSmall(t - mid.phi, &cd, &sd);
+    const double cp = mid.u.x() * cd - mid.u.y() * sd, sp = mid.u.y() * cd + mid.u.x() * sd;
+    double c1 = 0.0, c2 = 0.0;
+    *ok = BridgeCenterAt(gp, cp, sp, L, &c1) && BridgeCenterAt(gq, -cp, -sp, L, &c2);
+    *slope = -v.x() * sp + v.y() * cp + 2.0 * (2.0 * r.x() * cp * sp - r.y() * (cp * cp - sp * sp));
+    return c1 + c2;
+  };
+  const bool a_negative = fa < 0.0;
+  const auto tolerance = [](double t) {
+    return 4.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t));
+  };
+  double x = (fa * c - fc * a) / (fa - fc);
+  if (!(x > a && x < c)) x = 0.5 * (a + c);
+  for (int it = 0; it < 100; ++it) {
+    double slope = 0.0;
+    bool ok = false;
+    const double fx = value(x, &slope, &ok);
+    if (!ok) return 0.5 * (a + c);
+    if (fx == 0.0) return x;
+    if ((fx < 0.0) == a_negative) {
+      a = x;
+      fa = fx;
+    } else {
+      c = x;
+      fc = fx;
+    }
+    double next = x - fx / slope;
+    if (!(next > a && next < c)) {
+      // Past an end of the bracket: that end is the root when its own Newton step is below
+      // the tolerance (a root at a sample); else bisect.
+      if (!(next > a) && std::abs(fa) <= std::abs(slope) * tolerance(a)) return a;
+      if (!(next < c) && std::abs(fc) <= std::abs(slope) * tolerance(c)) return c;
+      next = 0.5 * (a + c);
+    }
+    const double tol = tolerance(x);
+    if (std::abs(next - x) <= tol) return next;
+    if (!(c - a > tol)) return 0.5 * (a + c);
+    x = next;
+  }
+  return x;
 }
 
 void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
@@ -1033,7 +1090,9 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
     // A sign value is non-zero and has the sign of f, so the bracket test decides as on f;
     // the root finder starts from f's values.
     if (ok && prev_ok && ((prev_f < 0.0) != (v < 0.0) || v == 0.0) && bracket_feasible(prev_t, t)) {
-      const double theta = RootIllinois(f, prev_t, prev_f, prev_exact, t, v, value.exact);
+      const double theta =
+          prepared ? RootNewton(gp, gq, L, mid, closed_v, closed_r, prev_t, prev_f, t, v)
+                   : RootIllinois(f, prev_t, prev_f, prev_exact, t, v, value.exact);
       // BridgeFor(p, theta) and BridgeFor(q, theta, true) from the frames' cosines and sines.
       const Frame fr1 = FrameAt(theta), fr2 = FrameAt(theta + M_PI);
       const Bridge b1 = planner::BridgeAtCosSin(gp, fr1.u.x(), fr1.u.y(), L);

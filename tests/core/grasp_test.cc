@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "core/primitives.h"
 #include "core/silhouette.h"
 #include "tests/support/jagged_outlines.h"
 
@@ -407,6 +408,56 @@ TEST(GraspTest, SortedPairingEqualsAllPairsOnLargeJaggedOutlines) {
   EXPECT_GT(total, 1000);
   EXPECT_GT(tunnels, 100);
   EXPECT_GT(butterflies, 20);
+}
+
+// Butterfly f(t) = finger 1's bridge centre at u(t) + finger 2's at -u(t) (frame t), in long
+// double from the legs as stored (an independent evaluation of the geometry, not the
+// planner's code).
+long double BridgeCenterLong(const planner::PrimitiveGeometry& g, long double c, long double s,
+                             long double L) {
+  const long double b1x = g.unit1.x(), b1y = g.unit1.y(), b2x = g.unit2.x(), b2y = g.unit2.y();
+  const long double wx = (g.leg2.a.x() - static_cast<long double>(g.leg1.a.x())) - L * c;
+  const long double wy = (g.leg2.a.y() - static_cast<long double>(g.leg1.a.y())) - L * s;
+  const long double x = b1x * b2y - b1y * b2x;
+  const long double tau1 = (wx * b2y - wy * b2x) / x, tau2 = (wx * b1y - wy * b1x) / x;
+  const long double e1 = (g.leg1.a.x() + tau1 * b1x) * c + (g.leg1.a.y() + tau1 * b1y) * s;
+  const long double e2 = (g.leg2.a.x() + tau2 * b2x) * c + (g.leg2.a.y() + tau2 * b2y) * s;
+  return 0.5L * (e1 + e2);
+}
+
+TEST(GraspTest, ButterflyOrientationsAreRootsToTheRounding) {
+  // Each butterfly's theta is a root of f (the two bridge centres at one delta): f changes
+  // sign within 1e-13 rad of it, f evaluated in long double (the planner's roots were within
+  // 4.4e-15 rad of long-double roots over 7,700 butterflies of the planner's hash corpus).
+  const std::vector<std::pair<std::string, Silhouette>> shapes = {
+      {"gear rim of 100 vertices", GearRim(20, 20, 0.06)},
+      {"star ring", StarRing(400, 100, 7)},
+      {"random star", RandomStar(11, 300, 0.1, 0.5, false)},
+      {"random star with hole", RandomStar(12, 200, 0.08, 0.3, true)}};
+  int checked = 0;
+  for (const auto& [name, s] : shapes) {
+    for (const double L : {0.03, 0.012}) {
+      const Grasper g = Default(L);
+      const planner::PrimitiveSet set = planner::BuildPrimitives(s, g);
+      for (const Grasp& grasp : FindGrasps(s, g)) {
+        if (grasp.type != GraspType::kButterfly) continue;
+        const auto& gp = set.geometry[static_cast<size_t>(grasp.primitives[0])];
+        const auto& gq = set.geometry[static_cast<size_t>(grasp.primitives[1])];
+        const auto f = [&](long double t) {
+          const long double c = std::cos(t), sn = std::sin(t);
+          return BridgeCenterLong(gp, c, sn, L) + BridgeCenterLong(gq, -c, -sn, L);
+        };
+        const long double lo = f(static_cast<long double>(grasp.theta) - 1e-13L);
+        const long double hi = f(static_cast<long double>(grasp.theta) + 1e-13L);
+        EXPECT_TRUE((lo <= 0.0L && hi >= 0.0L) || (lo >= 0.0L && hi <= 0.0L))
+            << name << " L " << L << " primitives " << grasp.primitives[0] << ", "
+            << grasp.primitives[1] << " theta " << grasp.theta << ": f " << static_cast<double>(lo)
+            << " .. " << static_cast<double>(hi);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 40);
 }
 
 TEST(GraspTest, BucketingStaysBoundedForFarVerticesAndTinyGraspers) {

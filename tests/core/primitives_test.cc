@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace binpick::core {
@@ -143,6 +144,49 @@ TEST(PrimitivesTest, CircularIntersectionHandlesTheWrap) {
   EXPECT_NEAR(c.lo, -3.1 + 2 * M_PI, 1e-12);
   EXPECT_NEAR(c.hi, 3.3, 1e-12);
   EXPECT_TRUE(planner::IntersectCircular({0.0, 0.1}, {0.2, 0.3}).Empty());
+}
+
+TEST(PrimitivesTest, CosSinSmallIsWithinAnUlpOfTheTrueValues) {
+  // Against long-double cos and sin on [-0.8, 0.8] (the planner's use: |d| <= pi / 4).
+  double worst = 0.0;
+  for (int i = -4000; i <= 4000; ++i) {
+    const double d = 0.8 * i / 4000.0;
+    double c = 0.0, s = 0.0;
+    planner::CosSinSmall(d, &c, &s);
+    const long double ld = d;
+    worst = std::max({worst, static_cast<double>(std::abs(c - std::cos(ld))),
+                      static_cast<double>(std::abs(s - std::sin(ld)))});
+  }
+  EXPECT_LT(worst, 2.3e-16);  // one ulp of 1
+}
+
+TEST(PrimitivesTest, BridgeAtCosSinIsBridgeAtBitForBit) {
+  Silhouette s;
+  Contour c;
+  c.points = {{0, 0}, {0.05, 0}, {0.05, 0.04}, {0.03, 0.02}, {0.02, 0.025}, {0, 0.04}};
+  c.closed = true;
+  s.contours.push_back(c);
+  const Grasper g;
+  const planner::PrimitiveSet set = planner::BuildPrimitives(NormalizeSilhouette(s), g);
+  int compared = 0;
+  for (size_t k = 0; k < set.primitives.size(); ++k) {
+    if (set.primitives[k].type != PrimitiveType::kConcave) continue;
+    const auto& geometry = set.geometry[k];
+    for (int i = 0; i <= 200; ++i) {
+      const double phi = geometry.orientation.lo + geometry.orientation.Width() * i / 200.0;
+      const planner::Bridge a = planner::BridgeAt(geometry, phi, g.finger_length);
+      const planner::Bridge b =
+          planner::BridgeAtCosSin(geometry, std::cos(phi), std::sin(phi), g.finger_length);
+      ASSERT_EQ(a.defined, b.defined);
+      ASSERT_EQ(a.valid, b.valid);
+      ASSERT_EQ(std::memcmp(&a.height, &b.height, sizeof a.height), 0);
+      ASSERT_EQ(std::memcmp(&a.center, &b.center, sizeof a.center), 0);
+      ASSERT_EQ(a.end1, b.end1);
+      ASSERT_EQ(a.end2, b.end2);
+      compared += a.valid ? 1 : 0;
+    }
+  }
+  EXPECT_GT(compared, 10);
 }
 
 }  // namespace
