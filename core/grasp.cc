@@ -112,8 +112,7 @@ struct Scratch {
   std::vector<uint64_t> sort_keys, sort_keys_tmp;
   std::vector<char> wraps;
   CellTable table;
-  std::vector<int> dense_cells;  ///< cell numbers over the cells' bounding box (-1: unused)
-  std::vector<Grasp> grasps;     ///< found, before sorting
+  std::vector<Grasp> grasps;  ///< found, before sorting
 };
 
 /// The order of the orientation pieces in a list: by lower end, then by tag (each tag occurs
@@ -1202,22 +1201,12 @@ bool OrientationsMeet(const Context& ctx, int p, int q) {
 }
 
 /// The grasps collected in `found` (a reused buffer), sorted, in a vector of their size.
-/// The indices are sorted rather than the grasps (176 bytes each), then gathered; grasps of
-/// equal keys (same primitives and theta) are equal, so the result is std::sort's.
 std::vector<Grasp> SortedGrasps(std::vector<Grasp>* found) {
-  thread_local std::vector<uint32_t> order;
-  const std::vector<Grasp>& g = *found;
-  order.resize(g.size());
-  for (size_t i = 0; i < g.size(); ++i) order[i] = static_cast<uint32_t>(i);
-  std::sort(order.begin(), order.end(), [&g](uint32_t a, uint32_t b) {
-    if (g[a].primitives != g[b].primitives) return g[a].primitives < g[b].primitives;
-    if (g[a].theta != g[b].theta) return g[a].theta < g[b].theta;
-    return a < b;
+  std::sort(found->begin(), found->end(), [](const Grasp& a, const Grasp& b) {
+    if (a.primitives != b.primitives) return a.primitives < b.primitives;
+    return a.theta < b.theta;
   });
-  std::vector<Grasp> out;
-  out.reserve(g.size());
-  for (const uint32_t i : order) out.push_back(g[i]);
-  return out;
+  return std::vector<Grasp>(found->begin(), found->end());
 }
 
 /// Euclidean distance between two boxes (0 when they overlap).
@@ -1405,37 +1394,11 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
     if (total <= 16.0 * n + 1024.0 || cell >= extent) break;
     cell *= 2.0;
   }
-  // Cells are numbered in the order of their first use (a hash table, or a dense array over
-  // the cells' bounding box when that holds at most 16 cells per primitive plus 4,096: the
-  // same numbers).
   CellTable& table = scratch.table;
-  std::vector<int>& dense = scratch.dense_cells;
-  int64_t box_x0 = 0, box_y0 = 0, box_ny = 0;
-  bool use_dense = false;
-  if (n > 0) {
-    int64_t x0 = ranges[0].x0, x1 = ranges[0].x1, y0 = ranges[0].y0, y1 = ranges[0].y1;
-    for (int k = 1; k < n; ++k) {
-      x0 = std::min(x0, ranges[k].x0);
-      x1 = std::max(x1, ranges[k].x1);
-      y0 = std::min(y0, ranges[k].y0);
-      y1 = std::max(y1, ranges[k].y1);
-    }
-    const double box_cells = static_cast<double>(x1 - x0 + 1) * static_cast<double>(y1 - y0 + 1);
-    use_dense = box_cells <= 16.0 * n + 4096.0;
-    if (use_dense) {
-      box_x0 = x0;
-      box_y0 = y0;
-      box_ny = y1 - y0 + 1;
-      dense.assign(static_cast<size_t>(box_cells), -1);
-    }
-  }
-  int cells = 0;
-  if (!use_dense) {
-    table.Clear();
-    table.Reserve(static_cast<size_t>(n));
-  }
-  // The cells of each primitive (CSR), as cell numbers, with the CellEntryFlags kFirstColumn
-  // and kFirstRow of each.
+  table.Clear();
+  table.Reserve(static_cast<size_t>(n));
+  // The cells of each primitive (CSR), as indices into the table, with the CellEntryFlags
+  // kFirstColumn and kFirstRow of each.
   std::vector<int>& prim_cells = scratch.prim_cells;
   std::vector<unsigned char>& prim_cell_flags = scratch.prim_cell_flags;
   std::vector<int>& prim_cells_start = scratch.prim_cells_start;
@@ -1446,22 +1409,14 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
     const CellRange& g = ranges[k];
     for (int64_t ix = g.x0; ix <= g.x1; ++ix) {
       for (int64_t iy = g.y0; iy <= g.y1; ++iy) {
-        int index = 0;
-        if (use_dense) {
-          int& slot = dense[static_cast<size_t>((ix - box_x0) * box_ny + (iy - box_y0))];
-          if (slot < 0) slot = cells++;
-          index = slot;
-        } else {
-          index = table.Insert(CellTable::Key(ix, iy));
-        }
-        prim_cells.push_back(index);
+        prim_cells.push_back(table.Insert(CellTable::Key(ix, iy)));
         prim_cell_flags.push_back(static_cast<unsigned char>((ix == g.x0 ? kFirstColumn : 0u) |
                                                              (iy == g.y0 ? kFirstRow : 0u)));
       }
     }
     prim_cells_start[k + 1] = static_cast<int>(prim_cells.size());
   }
-  if (!use_dense) cells = table.Size();
+  const int cells = table.Size();
 
   // 2. The orientation sets as pieces of [0, 2 pi), one sorted list per role (finger 1:
   //    S or C; finger 2: S, V or C, shifted by pi), so that only admissible type pairs

@@ -173,20 +173,6 @@ Interval EndsWithinLegs(const PrimitiveGeometry& g, double beta2, double spread,
   const double vd = (k2 + eps * X) / L;
   if (vd >= 1.0) return none;
   constexpr double kSlack = 1e-9;  // rad: rounding of atan2, asin and of u(phi) in BridgeAt
-  {
-    // Bounds of the result without the arcsines (x <= asin x <= min(pi x / 2, x / sqrt(1 -
-    // x^2)) on [0, 1)): empty when they are apart by more than the slack on both sides plus
-    // far more than the rounding (an asin is within an ulp).
-    const auto asin_above = [](double v) {
-      return std::min(0.5 * M_PI * v, v / std::sqrt((1.0 - v) * (1.0 + v)));
-    };
-    double lo_below = x_lo, hi_above = x_hi;
-    if (va > 0.0) lo_below = std::max(lo_below, va);
-    if (vb < 1.0) hi_above = std::min(hi_above, asin_above(vb));
-    if (vc < 1.0) lo_below = std::max(lo_below, spread - asin_above(vc));
-    if (vd > 0.0) hi_above = std::min(hi_above, spread - vd);
-    if (lo_below - hi_above > 2.0 * kSlack + 1e-12) return none;
-  }
   if (va > 0.0) lo = std::max(lo, std::asin(va));
   if (vb < 1.0) hi = std::min(hi, std::asin(vb));
   if (vc < 1.0) lo = std::max(lo, spread - std::asin(vc));
