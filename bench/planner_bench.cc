@@ -19,12 +19,14 @@
 // 2.7 cm (shorter than the default finger, 3 cm) turning by 18 degrees, while the bores of
 // 1e3..1e5 vertices have edges of 3.9-4.0 cm turning by 1.8 degrees or less. Its 20 grasps
 // are all butterflies (root finding over the orientation, a sampled tolerance), where the
-// larger rims have triangles only, so its time per vertex is the highest of the family and
-// its time / (n log2 n) the outlier of the spread (over 1e3..1e5 the gear is flat within
-// about +-8%). It is kept as it is: a 100-vertex gear of this pitch is necessarily that small
-// and that curved (a bore with edges >= 3 cm, 21 teeth and 16 bore vertices, still gives 18
-// triangles, 2 butterflies and 11 tunnels, and twice the time per n log2 n of the large rims),
-// and the sizes and the metric are the issue's.
+// larger rims have triangles only; the butterflies are about a quarter of its time, and its
+// time / (n log2 n) is the outlier of the spread (over 1e3..1e5 the gear is flat within about
+// +-5%). Its time per vertex is not the highest of the family (the 1e5 rim's is, by its cache
+// misses): time / (n log2 n) of a planner doing the same work per vertex falls by log2(1e5) /
+// log2(1e2) = 2.5 over the range. It is kept as it is: a 100-vertex gear of this pitch is
+// necessarily that small and that curved (a bore with edges >= 3 cm, 21 teeth and 16 bore
+// vertices, still gives 18 triangles, 2 butterflies and 11 tunnels), and the sizes and the
+// metric are the issue's.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
