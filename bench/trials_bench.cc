@@ -16,19 +16,28 @@
 //   the trials recorded (`points`) and the sensors they built (1 + one per criterion).
 // - binpick's overhead = the run's process CPU time - MuJoCo - ray casting.
 //
-// BINPICK_BENCH_TRIALS (default 4) trials per thread count; BINPICK_BENCH_SCENARIO
-// overrides the scenario. Run on an otherwise idle machine for throughput figures.
+// Rows run in BINPICK_BENCH_ROUNDS (default 1) rounds of one 1-thread and one 2-thread row,
+// the order alternating from round to round (1, 2 / 2, 1 / ...), so that a drift of the
+// machine's speed over the minutes of a run (shared VMs drift by up to 1.5x) shifts both
+// thread counts alike; each round's scaling compares its own two rows, and a summary
+// prints every round and the scaling of the rows pooled. BINPICK_BENCH_TRIALS (default 4)
+// trials per row: a row's last trials run with fewer threads busy than the row has (the
+// utilisation printed), so rows of a few trials understate the scaling of a long run.
+// BINPICK_BENCH_SCENARIO overrides the scenario. Run on an otherwise idle machine for
+// throughput figures.
 #include <benchmark/benchmark.h>
 #include <mujoco/mujoco.h>
 #include <sys/resource.h>
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "eval/output_file.h"
 #include "eval/pick_trial_worker.h"
@@ -89,6 +98,11 @@ std::int64_t TrialsPerRun() {
   return env != nullptr ? std::atoll(env) : 4;
 }
 
+int Rounds() {
+  const char* env = std::getenv("BINPICK_BENCH_ROUNDS");
+  return env != nullptr ? std::max(1, std::atoi(env)) : 1;
+}
+
 struct RayCost {
   double per_point_s = 0.0;
   double per_sensor_s = 0.0;
@@ -126,11 +140,24 @@ RayCost CalibrateRays(const binpick::sim::Scenario& scenario) {
   return cost;
 }
 
-double g_one_thread_rate = 0.0;
-double g_one_thread_cpu_per_trial = 0.0;
+// One row's figures, kept for the summary after the rows.
+struct Row {
+  int round = 0;
+  int threads = 0;
+  double trials = 0.0;
+  double wall_s = 0.0;
+  double cpu_s = 0.0;
+};
+std::vector<Row> g_rows;
 
-void BM_Trials(benchmark::State& state) {
-  const int threads = static_cast<int>(state.range(0));
+const Row* FindRow(int round, int threads) {
+  for (const Row& r : g_rows) {
+    if (r.round == round && r.threads == threads) return &r;
+  }
+  return nullptr;
+}
+
+void BM_Trials(benchmark::State& state, int threads, int round) {
   const std::string file = ScenarioPath();
   const nlohmann::json scenario_json = nlohmann::json::parse(binpick::eval::ReadFileOrThrow(file));
   const binpick::sim::Scenario scenario = binpick::eval::ScenarioFromJson(scenario_json, file);
@@ -205,15 +232,14 @@ void BM_Trials(benchmark::State& state) {
     state.counters["us_per_point"] = 1e6 * ray.per_point_s;
     state.counters["success_rate"] =
         c.at("success_rate").is_number() ? c.at("success_rate").get<double>() : -1.0;
-    if (threads == 1) {
-      g_one_thread_rate = rate;
-      g_one_thread_cpu_per_trial = cpu / trials;
-    }
-    if (threads > 1 && g_one_thread_rate > 0.0) {
-      // Wall-clock scaling (depends on the machine's load) and the scaling an idle
-      // machine would give if CPU time per trial is what limits it.
-      state.counters["scaling_wall"] = rate / g_one_thread_rate;
-      state.counters["scaling_cpu"] = threads * g_one_thread_cpu_per_trial / (cpu / trials);
+    g_rows.push_back(Row{round, threads, trials, wall, cpu});
+    const Row* one = FindRow(round, 1);
+    if (threads > 1 && one != nullptr) {
+      // Against this round's 1-thread row: the wall-clock scaling (depends on the
+      // machine's load) and the scaling an idle machine would give if CPU time per trial
+      // is what limits it.
+      state.counters["scaling_wall"] = rate / (3600.0 * one->trials / one->wall_s);
+      state.counters["scaling_cpu"] = threads * (one->cpu_s / one->trials) / (cpu / trials);
     }
     std::string outcomes;
     for (const auto& o : c.at("outcomes").items()) {
@@ -227,8 +253,56 @@ void BM_Trials(benchmark::State& state) {
     fs::remove_all(dir);
   }
 }
-BENCHMARK(BM_Trials)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+// Per round, and pooled over the rounds: trials per wall-clock hour at 1 and 2 threads,
+// the scaling in wall time and in CPU time per trial, and the 2-thread rows' utilisation.
+void PrintScalingSummary() {
+  std::printf("\nthread scaling (%lld trials per row)\n", static_cast<long long>(TrialsPerRun()));
+  std::printf("%-8s %14s %14s %13s %12s %16s\n", "round", "1 thread /h", "2 threads /h",
+              "scaling wall", "scaling cpu", "2-thread util.");
+  Row pooled[2];
+  const auto print = [](const char* name, const Row& one, const Row& two) {
+    std::printf(
+        "%-8s %14.0f %14.0f %13.3f %12.3f %16.3f\n", name, 3600.0 * one.trials / one.wall_s,
+        3600.0 * two.trials / two.wall_s, (two.trials / two.wall_s) / (one.trials / one.wall_s),
+        2.0 * (one.cpu_s / one.trials) / (two.cpu_s / two.trials), two.cpu_s / (2.0 * two.wall_s));
+  };
+  for (int round = 0; round < Rounds(); ++round) {
+    const Row* one = FindRow(round, 1);
+    const Row* two = FindRow(round, 2);
+    if (one == nullptr || two == nullptr) continue;
+    print(std::to_string(round).c_str(), *one, *two);
+    for (int k = 0; k < 2; ++k) {
+      const Row& r = k == 0 ? *one : *two;
+      pooled[k].trials += r.trials;
+      pooled[k].wall_s += r.wall_s;
+      pooled[k].cpu_s += r.cpu_s;
+    }
+  }
+  if (pooled[0].trials > 0 && pooled[1].trials > 0) print("pooled", pooled[0], pooled[1]);
+  double load[3] = {0, 0, 0};
+  if (getloadavg(load, 3) == 3) {
+    std::printf("load average %.2f %.2f %.2f\n", load[0], load[1], load[2]);
+  }
+}
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  for (int round = 0; round < Rounds(); ++round) {
+    const int first = round % 2 == 0 ? 1 : 2;
+    for (const int threads : {first, 3 - first}) {
+      const std::string name =
+          "BM_Trials/round:" + std::to_string(round) + "/threads:" + std::to_string(threads);
+      benchmark::RegisterBenchmark(name.c_str(), BM_Trials, threads, round)
+          ->Iterations(1)
+          ->Unit(benchmark::kSecond)
+          ->UseRealTime();
+    }
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  PrintScalingSummary();
+  return 0;
+}
