@@ -16,11 +16,11 @@
 //   the trials recorded (`points`) and the sensors they built (1 + one per criterion).
 // - binpick's overhead = the run's process CPU time - MuJoCo - ray casting.
 //
-// Rows run in BINPICK_BENCH_ROUNDS (default 1) rounds of one 1-thread and one 2-thread row,
+// Rows run in BINPICK_BENCH_ROUNDS (default 2) rounds of one 1-thread and one 2-thread row,
 // the order alternating from round to round (1, 2 / 2, 1 / ...), so that a drift of the
 // machine's speed over the minutes of a run (shared VMs drift by up to 1.5x) shifts both
 // thread counts alike; each round's scaling compares its own two rows, and a summary
-// prints every round and the scaling of the rows pooled. BINPICK_BENCH_TRIALS (default 4)
+// prints every round and the scaling of the rows pooled. BINPICK_BENCH_TRIALS (default 48)
 // trials per row: a row's last trials run with fewer threads busy than the row has (the
 // utilisation printed), so rows of a few trials understate the scaling of a long run.
 // BINPICK_BENCH_SCENARIO overrides the scenario. Run on an otherwise idle machine for
@@ -95,12 +95,12 @@ std::string ScenarioPath() {
 
 std::int64_t TrialsPerRun() {
   const char* env = std::getenv("BINPICK_BENCH_TRIALS");
-  return env != nullptr ? std::atoll(env) : 4;
+  return env != nullptr ? std::atoll(env) : 48;
 }
 
 int Rounds() {
   const char* env = std::getenv("BINPICK_BENCH_ROUNDS");
-  return env != nullptr ? std::max(1, std::atoi(env)) : 1;
+  return env != nullptr ? std::max(1, std::atoi(env)) : 2;
 }
 
 struct RayCost {
