@@ -7,7 +7,8 @@
 // grasps grows like n and the O(n log n) claim is tested on comparable outlines: the
 // radius grows with n. n counts the vertices of all contours (outer + hole), exactly.
 // After the Google Benchmark runs, a summary prints, per shape and n, the median (and the
-// fastest) process CPU time of FindGrasps (sizes timed in interleaved rounds), time / (n log2 n)
+// fastest) process CPU time of FindGrasps (sizes timed in interleaved rounds, each size warmed
+// up in every round; its cold first call printed apart), time / (n log2 n)
 // and that ratio normalised by the mean over the sizes, the spread against the +-30% target, the
 // time at 1,000 vertices against the 1 ms target, the spreads of time / n and grasps / n (is the
 // work, or the output, linear?) and the speed-up over all pairs (all pairs up to 1e3 vertices only:
@@ -131,17 +132,24 @@ void Summary() {
       "\nplanner summary (process CPU time of FindGrasps, one thread: median and fastest call; "
       "load average %.2f %.2f %.2f)\n",
       load[0], load[1], load[2]);
-  std::printf("%-5s %8s %8s %12s %12s %14s %11s %11s %12s %9s\n", "shape", "n", "grasps", "median",
-              "fastest", "per n log2 n", "normalised", "per vertex", "all pairs", "speed-up");
+  std::printf("%-5s %8s %8s %12s %12s %12s %14s %11s %11s %12s %9s\n", "shape", "n", "grasps",
+              "median", "fastest", "cold", "per n log2 n", "normalised", "per vertex", "all pairs",
+              "speed-up");
   for (const bool gear : {false, true}) {
     // The sizes are timed in interleaved rounds (9 calls per round at n <= 1e3, 2 at 1e4, 1
     // at 1e5; 7 rounds; all pairs once in each of the first 3 rounds, n <= 1e3), so that a
-    // change of the machine's load during the summary shifts every size alike.
+    // change of the machine's load during the summary shifts every size alike. In each round
+    // a size is first warmed up: the calls right after another size's (or the all-pairs
+    // version's) run slower, for up to about 5 ms of calls (the other size's data in the
+    // caches and branch predictors; a 1,000-vertex star 1.3-2x slower on its first call after
+    // a 1e5 call). Warm-up calls run for at least 5 ms and 3 calls; the first of them is
+    // timed and reported apart ("cold": the median over the rounds) and the others are not
+    // counted, as in a steady run of Google Benchmark.
     struct Case {
       Silhouette s;
       double vertices = 0.0;
       size_t count = 0;
-      std::vector<double> fast, slow;
+      std::vector<double> fast, slow, cold;
     };
     std::vector<Case> cases;
     for (const int n : kSizes) {
@@ -152,8 +160,14 @@ void Summary() {
     }
     const Grasper g;
     constexpr int kRounds = 7;
+    constexpr double kWarmUp = 5e-3;  // s of untimed calls per size and round
     for (int round = 0; round < kRounds; ++round) {
       for (Case& c : cases) {
+        c.cold.push_back(CpuTime([&] { FindGrasps(c.s, g); }));
+        double warm = c.cold.back();
+        for (int i = 1; i < 3 || warm < kWarmUp; ++i) {
+          warm += CpuTime([&] { FindGrasps(c.s, g); });
+        }
         const int calls = c.vertices <= 1e3 ? 9 : (c.vertices <= 1e4 ? 2 : 1);
         for (int i = 0; i < calls; ++i) {
           c.fast.push_back(CpuTime([&] { c.count = FindGrasps(c.s, g).size(); }));
@@ -163,7 +177,7 @@ void Summary() {
         }
       }
     }
-    std::vector<double> ratios, times, fastest, counts, sizes, slows;
+    std::vector<double> ratios, times, fastest, counts, sizes, slows, colds;
     for (const Case& c : cases) {
       const double t = Median(c.fast);
       ratios.push_back(t / (c.vertices * std::log2(c.vertices)));
@@ -172,6 +186,7 @@ void Summary() {
       counts.push_back(static_cast<double>(c.count));
       sizes.push_back(c.vertices);
       slows.push_back(c.slow.empty() ? 0.0 : Median(c.slow));
+      colds.push_back(Median(c.cold));
     }
     double mean = 0.0;
     for (const double r : ratios) mean += r / static_cast<double>(ratios.size());
@@ -181,10 +196,11 @@ void Summary() {
         std::snprintf(slow_text, sizeof slow_text, "%.3f ms", slows[i] * 1e3);
         std::snprintf(speed_text, sizeof speed_text, "%.1fx", slows[i] / times[i]);
       }
-      std::printf("%-5s %8.0f %8.0f %9.3f ms %9.3f ms %11.2f ns %11.3f %8.0f ns %12s %9s\n",
-                  gear ? "gear" : "star", sizes[i], counts[i], times[i] * 1e3, fastest[i] * 1e3,
-                  ratios[i] * 1e9, ratios[i] / mean, times[i] / sizes[i] * 1e9, slow_text,
-                  speed_text);
+      std::printf(
+          "%-5s %8.0f %8.0f %9.3f ms %9.3f ms %9.3f ms %11.2f ns %11.3f %8.0f ns %12s %9s\n",
+          gear ? "gear" : "star", sizes[i], counts[i], times[i] * 1e3, fastest[i] * 1e3,
+          colds[i] * 1e3, ratios[i] * 1e9, ratios[i] / mean, times[i] / sizes[i] * 1e9, slow_text,
+          speed_text);
     }
     const double lo = *std::min_element(ratios.begin(), ratios.end());
     const double hi = *std::max_element(ratios.begin(), ratios.end());
@@ -220,9 +236,9 @@ void Summary() {
                 gear ? "gear" : "star", spread(fastest_ratios));
     std::printf(
         "%-5s 1,000 vertices: median %.3f ms, fastest %.3f ms (target < 1 ms: %s by the median, "
-        "%s by the fastest call)\n",
+        "%s by the fastest call); cold first call %.3f ms\n",
         gear ? "gear" : "star", times[1] * 1e3, fastest[1] * 1e3,
-        times[1] < 1e-3 ? "met" : "MISSED", fastest[1] < 1e-3 ? "met" : "missed");
+        times[1] < 1e-3 ? "met" : "MISSED", fastest[1] < 1e-3 ? "met" : "missed", colds[1] * 1e3);
   }
 }
 
