@@ -46,6 +46,7 @@
 
 namespace {
 
+using binpick::core::Contour;
 using binpick::core::FindGrasps;
 using binpick::core::FindGraspsAllPairs;
 using binpick::core::Grasper;
@@ -75,6 +76,20 @@ size_t Vertices(const Silhouette& s) {
 
 Silhouette Shape(bool gear, int n) { return gear ? Gear(n) : Star(n, 0x5eed0000ULL + n); }
 
+/// A regular n-gon of 5 cm radius: a finely sampled outline (edges of 0.3 mm at n = 1e3,
+/// 0.03 mm at 1e4) whose local feature size shrinks as n grows, unlike the families above.
+/// Every finger query meets about L / edge segments, so the time grows faster than n.
+Silhouette FineCircle(int n) {
+  Contour c;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * M_PI * i / n;
+    c.points.push_back({0.05 * std::cos(a), 0.05 * std::sin(a)});
+  }
+  Silhouette s;
+  s.contours.push_back(c);
+  return NormalizeSilhouette(s);
+}
+
 void BM_FindGrasps(benchmark::State& state) {
   const bool gear = state.range(1) != 0;
   const Silhouette s = Shape(gear, static_cast<int>(state.range(0)));
@@ -96,6 +111,23 @@ BENCHMARK(BM_FindGrasps)
     ->ArgsProduct({{100, 1000, 10000, 100000}, {0, 1}})
     ->ArgNames({"n", "gear"})
     ->Unit(benchmark::kMicrosecond);
+
+void BM_FindGraspsFineCircle(benchmark::State& state) {
+  const Silhouette s = FineCircle(static_cast<int>(state.range(0)));
+  const Grasper g;
+  size_t count = 0;
+  for (auto _ : state) {
+    auto grasps = FindGrasps(s, g);
+    count = grasps.size();
+    benchmark::DoNotOptimize(grasps.data());
+  }
+  state.counters["grasps"] = static_cast<double>(count);
+}
+BENCHMARK(BM_FindGraspsFineCircle)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->ArgName("n")
+    ->Unit(benchmark::kMillisecond);
 
 void BM_FindGraspsAllPairs(benchmark::State& state) {
   const bool gear = state.range(1) != 0;
@@ -239,6 +271,22 @@ void Summary() {
         "%s by the fastest call); cold first call %.3f ms\n",
         gear ? "gear" : "star", times[1] * 1e3, fastest[1] * 1e3,
         times[1] < 1e-3 ? "met" : "MISSED", fastest[1] < 1e-3 ? "met" : "missed", colds[1] * 1e3);
+  }
+  // The finely sampled circle (no target of its own: its time per vertex grows with the
+  // sampling density), warmed up as above.
+  for (const int n : {1000, 10000}) {
+    const Silhouette s = FineCircle(n);
+    const Grasper g;
+    size_t count = 0;
+    double warm = 0.0;
+    for (int i = 0; i < 3 || warm < 5e-3; ++i) warm += CpuTime([&] { FindGrasps(s, g); });
+    std::vector<double> t;
+    for (int i = 0; i < (n <= 1000 ? 21 : 5); ++i) {
+      t.push_back(CpuTime([&] { count = FindGrasps(s, g).size(); }));
+    }
+    std::printf(
+        "fine circle (5 cm radius) %d vertices: %zu grasps, median %.3f ms, fastest %.3f ms\n", n,
+        count, Median(t) * 1e3, *std::min_element(t.begin(), t.end()) * 1e3);
   }
 }
 

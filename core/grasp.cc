@@ -212,6 +212,12 @@ struct Context {
   double eps = 0.0;  ///< length tolerance, m
 };
 
+/// Smallest cell of the finger-collision grid, in finger lengths. On circles of 5 cm radius
+/// and 1,000..10,000 vertices, 0.25 to 1 were alike within the machine's noise and 2 was
+/// slower; 0.5 leaves the grid as it was wherever the mean edge is at least a quarter of the
+/// finger length (the benchmark's outlines).
+constexpr double kMinCellFingerLengths = 0.5;
+
 void AllEdges(const Silhouette& silhouette, std::vector<Segment2>* edges) {
   edges->clear();
   size_t count = 0;
@@ -234,7 +240,13 @@ Context::Context(const Silhouette& s, const Grasper& g, Scratch* scratch)
       grid(scratch->grid) {
   planner::BuildPrimitives(s, g, &set, /*vertex_parameters=*/false);
   AllEdges(s, &scratch->edges);
-  grid.Assign(scratch->edges, SegmentGrid::SuggestCellSize(scratch->edges));
+  // The grid answers finger-rectangle queries (ForEachForbidden), whose boxes are at least
+  // a finger length wide: cells much smaller than that (a finely sampled outline, edges of
+  // 0.1 mm against a 3 cm finger) would make each query walk thousands of empty cells, so the
+  // cell is at least half a finger length. Any cell size gives the same grasps (the grid
+  // only narrows the candidates; the exact test decides).
+  grid.Assign(scratch->edges, std::max(SegmentGrid::SuggestCellSize(scratch->edges),
+                                       kMinCellFingerLengths * g.finger_length));
   orientation.clear();
   join_orientation.clear();
   double scale = g.finger_length + g.finger_thickness;

@@ -482,6 +482,28 @@ TEST(GraspTest, BucketingStaysBoundedForFarVerticesAndTinyGraspers) {
   EXPECT_EQ(Count(FindGrasps(shapes[2], tiny), GraspType::kTrapezoid), 1);
 }
 
+TEST(GraspTest, FinelySampledCircleHasOneTrapezoidPerPairOfOppositeEdges) {
+  // A regular 4,000-gon of 5 cm radius: edges of 0.08 mm against a 3 cm finger (the finger
+  // collision grid must not shrink to the edges: 0.16 mm cells made every finger query walk
+  // thousands of cells, 1.3 s per call in Release). Opposite edges are parallel, 2 r cos(pi / n)
+  // apart, within the 12 cm opening; no vertex is opposite an edge, so the grasps are the
+  // 2,000 trapezoids, each between edges i and i + 2,000 (primitives 0..n-1 are the edges).
+  constexpr int kN = 4000;
+  constexpr double kR = 0.05;
+  std::vector<Vec2> points;
+  for (int i = 0; i < kN; ++i) {
+    const double a = 2.0 * M_PI * i / kN;
+    points.push_back({kR * std::cos(a), kR * std::sin(a)});
+  }
+  const auto grasps = FindGrasps(Polygon(points), Default());
+  ASSERT_EQ(grasps.size(), static_cast<size_t>(kN / 2));
+  for (const Grasp& g : grasps) {
+    EXPECT_EQ(g.type, GraspType::kTrapezoid);
+    EXPECT_NEAR(g.aperture, 2.0 * kR * std::cos(M_PI / kN), 1e-12);
+    EXPECT_EQ(std::abs(g.primitives[0] - g.primitives[1]), kN / 2);
+  }
+}
+
 TEST(GraspTest, FrictionWidensTheOrientationToleranceByTheCone) {
   // Rectangle: with mu the trapezoids' theta range becomes [theta - atan mu, theta + atan mu]
   // (parallel edges), mu = 0 gives exactly the frictionless result.
