@@ -586,21 +586,31 @@ void SolveValley(const Context& ctx, GraspType type, int p, int q, double theta,
   WindowBuffers& buffers = Buffers();
   std::vector<Interval>& pieces = buffers.pieces;
   pieces.assign(1, range);
+  // Pieces narrower than the minimum stay narrower after any intersection: they are dropped
+  // after each finger, so a pair that finger 1 already rules out costs no query of finger 2,
+  // and finger 2 queries only the span of the pieces left (the windows outside it cannot
+  // meet them; the grid query shrinks with it).
+  const auto drop_narrow = [&] {
+    pieces.erase(
+        std::remove_if(pieces.begin(), pieces.end(),
+                       [&](const Interval& piece) { return piece.Width() < MinValleyWidth(ctx); }),
+        pieces.end());
+  };
   if (flush1) {
     FreeWindows(ctx, fr1, f1.height, range.lo, range.hi, &buffers.free, &buffers.forbidden1);
     IntersectPieces(pieces, buffers.free, &buffers.next);
     pieces.swap(buffers.next);
+    drop_narrow();
+    if (pieces.empty()) return;
   }
   if (flush2) {
-    FreeWindows(ctx, fr2, f2.height, -range.hi, -range.lo, &buffers.free, &buffers.forbidden2);
+    FreeWindows(ctx, fr2, f2.height, -pieces.back().hi, -pieces.front().lo, &buffers.free,
+                &buffers.forbidden2);
     Negated(buffers.free, &buffers.negated);
     IntersectPieces(pieces, buffers.negated, &buffers.next);
     pieces.swap(buffers.next);
   }
-  pieces.erase(
-      std::remove_if(pieces.begin(), pieces.end(),
-                     [&](const Interval& piece) { return piece.Width() < MinValleyWidth(ctx); }),
-      pieces.end());
+  drop_narrow();
   if (pieces.empty()) return;
   const Interval best =
       *std::max_element(pieces.begin(), pieces.end(),
