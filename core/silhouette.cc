@@ -113,9 +113,12 @@ bool SegmentsIntersect(const Segment2& s, const Segment2& t) {
 }  // namespace
 
 double SignedArea(const Contour& contour) {
+  // Relative to the first point: the cross products of absolute coordinates cancel
+  // catastrophically far from the origin (a 1 cm triangle at 1e6 m got the wrong sign).
   const auto& p = contour.points;
+  if (p.empty()) return 0.0;
   double twice = 0.0;
-  for (size_t i = 0, n = p.size(); i < n; ++i) twice += Cross(p[i], p[(i + 1) % n]);
+  for (size_t i = 1, n = p.size(); i + 1 < n; ++i) twice += Cross(p[i] - p[0], p[i + 1] - p[0]);
   return 0.5 * twice;
 }
 

@@ -38,6 +38,26 @@ TEST(SilhouetteTest, OrientsOuterCounterClockwiseAndHolesClockwise) {
   EXPECT_NEAR(ComputeAreaMoments(n).area, 1.0 - 0.36 + 0.04, 1e-12);
 }
 
+TEST(SilhouetteTest, OrientationHoldsFarFromTheOrigin) {
+  // A counter-clockwise 1 cm triangle at (1e6, -7e5) m (true area +5.4e-5 m^2): the cross
+  // products of its absolute coordinates cancel to -6.1e-5, which reversed it; and a 7 mm
+  // square hole there in a 5 cm plate, which came out with zero area.
+  const Vec2 o(1e6, -7e5);
+  const Silhouette tri = NormalizeSilhouette(
+      One({o + Vec2(0.01961, 0.0689), o + Vec2(0.02961, 0.0729), o + Vec2(0.02261, 0.0809)}));
+  EXPECT_GT(SignedArea(tri.contours[0]), 0.0);
+  EXPECT_NEAR(SignedArea(tri.contours[0]), 5.4e-5, 1e-6);
+  EXPECT_EQ(tri.contours[0].points[1], o + Vec2(0.02961, 0.0729));  // not reversed
+  Silhouette plate;
+  plate.contours.push_back({{o, o + Vec2(0.05, 0), o + Vec2(0.05, 0.05), o + Vec2(0, 0.05)}, true});
+  plate.contours.push_back(
+      {{o + Vec2(0.02, 0.02), o + Vec2(0.027, 0.02), o + Vec2(0.027, 0.027), o + Vec2(0.02, 0.027)},
+       true});
+  const Silhouette n = NormalizeSilhouette(plate);
+  EXPECT_GT(SignedArea(n.contours[0]), 0.0);
+  EXPECT_NEAR(SignedArea(n.contours[1]), -4.9e-5, 1e-9);
+}
+
 TEST(SilhouetteTest, RemovesDuplicatesAndCollinearPoints) {
   const Silhouette n = NormalizeSilhouette(
       One({{0, 0}, {0.5, 0}, {0.5, 0}, {1, 0}, {1, 1}, {0.5, 1}, {0, 1}, {0, 0}}));
