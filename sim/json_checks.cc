@@ -1,6 +1,9 @@
 #include "sim/json_checks.h"
 
 #include <cmath>
+#include <set>
+#include <utility>
+#include <vector>
 
 #include "core/errors.h"
 
@@ -11,13 +14,59 @@ void ThrowJsonError(const std::string& file, const std::string& path, const std:
   std::string shown = value.dump();
   constexpr size_t kMaxShown = 80;
   if (shown.size() > kMaxShown) shown = shown.substr(0, kMaxShown) + "...";
-  throw core::InputError(file + ": " + (path.empty() ? std::string("(root)") : path) + ": " +
-                         what + ", got " + shown);
+  throw core::InputError(file + ": " + (path.empty() ? std::string("(root)") : path) + ": " + what +
+                         ", got " + shown);
 }
 
 nlohmann::json ParseJsonOrThrow(const std::string& text, const std::string& file) {
+  // nlohmann::json keeps the last of repeated keys silently; a repeated key is a mistake in
+  // the file (which of the two did the author mean?), so the parser's callback rejects it,
+  // naming its path. One entry per open object or array.
+  struct Open {
+    bool array = false;
+    std::string path, key;  ///< the container's path; an object's current key
+    size_t next_index = 0;  ///< an array's next element
+    std::set<std::string> keys;
+  };
+  std::vector<Open> open;
+  const auto child_path = [&open] {
+    if (open.empty()) return std::string();
+    Open& top = open.back();
+    return top.array ? JsonPath(top.path, top.next_index++) : JsonPath(top.path, top.key);
+  };
+  const nlohmann::json::parser_callback_t check = [&](int, nlohmann::json::parse_event_t event,
+                                                      nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start: {
+        Open next;
+        next.array = event == Event::array_start;
+        next.path = child_path();
+        open.push_back(std::move(next));
+        break;
+      }
+      case Event::object_end:
+      case Event::array_end:
+        if (!open.empty()) open.pop_back();
+        break;
+      case Event::key: {
+        Open& top = open.back();
+        top.key = parsed.get<std::string>();
+        if (!top.keys.insert(top.key).second) {
+          throw core::InputError(file + ": " + JsonPath(top.path, top.key) +
+                                 ": duplicate key (a key may appear once in an object)");
+        }
+        break;
+      }
+      case Event::value:
+        if (!open.empty() && open.back().array) ++open.back().next_index;
+        break;
+    }
+    return true;
+  };
   try {
-    return nlohmann::json::parse(text);
+    return nlohmann::json::parse(text, check);
   } catch (const nlohmann::json::parse_error& e) {
     throw core::InputError(file + ": malformed JSON at byte " + std::to_string(e.byte) + ": " +
                            e.what());
