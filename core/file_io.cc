@@ -1,6 +1,7 @@
 #include "core/file_io.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -28,6 +29,12 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
 }
 
 std::string ReadFileOrThrow(const std::string& path) {
+  // A folder opens as a stream that reads nothing, which the caller would report as an
+  // empty or malformed file.
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    throw InputError("cannot read '" + path + "': it is a folder, not a file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot read '" + path + "'");
   std::ostringstream buffer;

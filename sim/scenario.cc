@@ -1,12 +1,11 @@
 #include "sim/scenario.h"
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "core/errors.h"
 #include "sim/json_checks.h"
@@ -256,10 +255,11 @@ PhysicsDef ParsePhysics(const json& j, const std::string& file) {
 
 core::BreakpointParams ParseSilhouette(const json& j, const std::string& file) {
   core::BreakpointParams b = DefaultSilhouetteParams();
-  Section s(j, file, "planner.silhouette",
-            {"num_random_points", "max_random_points", "dz", "march_step", "follow_step", "max_distance",
-             "bisection_accuracy", "max_unobserved_sector", "min_directions", "max_directions",
-             "max_turn", "turn_step", "polyline_tolerance", "max_restarts", "max_measurements"});
+  Section s(
+      j, file, "planner.silhouette",
+      {"num_random_points", "max_random_points", "dz", "march_step", "follow_step", "max_distance",
+       "bisection_accuracy", "max_unobserved_sector", "min_directions", "max_directions",
+       "max_turn", "turn_step", "polyline_tolerance", "max_restarts", "max_measurements"});
   const double kPi = 3.14159265358979323846;
   s.Integer("num_random_points", &b.num_random_points, 1, 1000000);
   s.Integer("max_random_points", &b.max_random_points, 1, 1000000);
@@ -297,8 +297,8 @@ DepthCameraDef ParseDepthCamera(const json& j, const std::string& file, const Bi
   DepthCameraDef c;
   c.position = {0.0, 0.0, bin.height + 1.25};
   Section s(j, file, "depth_camera",
-            {"width", "height", "fx", "fy", "cx", "cy", "position", "look_at", "right",
-             "min_range", "max_range", "frame_time", "noise"});
+            {"width", "height", "fx", "fy", "cx", "cy", "position", "look_at", "right", "min_range",
+             "max_range", "frame_time", "noise"});
   s.Integer("width", &c.width, 1, 8192);
   s.Integer("height", &c.height, 1, 8192);
   // Intrinsics that are not given follow the resolution (1000 pixels at 640 wide).
@@ -406,13 +406,16 @@ Scenario ParseScenario(const json& j, const std::string& file) {
   sc.gripper =
       ParseGripperDef(s.Has("gripper") ? s.At("gripper") : json::object(), file, "gripper");
   if (s.Has("planner")) sc.planner = ParsePlanner(s.At("planner"), file);
-  sc.depth_camera = ParseDepthCamera(
-      s.Has("depth_camera") ? s.At("depth_camera") : json::object(), file, sc.bin);
+  sc.depth_camera =
+      ParseDepthCamera(s.Has("depth_camera") ? s.At("depth_camera") : json::object(), file, sc.bin);
   if (s.Has("trials")) sc.trials = ParseTrials(s.At("trials"), file);
   return sc;
 }
 
 Scenario LoadScenario(const std::string& path) {
+  std::error_code error;
+  core::ThrowUnless(!std::filesystem::is_directory(path, error),
+                    path + ": cannot read scenario file: it is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
   core::ThrowUnless(static_cast<bool>(in), path + ": cannot read scenario file");
   std::stringstream buffer;
