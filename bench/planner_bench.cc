@@ -90,9 +90,8 @@ Silhouette FineCircle(int n) {
   return NormalizeSilhouette(s);
 }
 
-void BM_FindGrasps(benchmark::State& state) {
-  const bool gear = state.range(1) != 0;
-  const Silhouette s = Shape(gear, static_cast<int>(state.range(0)));
+/// Runs the benchmark loop of FindGrasps on `s` (default grasper); the number of grasps.
+size_t RunFindGrasps(benchmark::State& state, const Silhouette& s) {
   const Grasper g;
   size_t count = 0;
   for (auto _ : state) {
@@ -100,6 +99,13 @@ void BM_FindGrasps(benchmark::State& state) {
     count = grasps.size();
     benchmark::DoNotOptimize(grasps.data());
   }
+  return count;
+}
+
+void BM_FindGrasps(benchmark::State& state) {
+  const bool gear = state.range(1) != 0;
+  const Silhouette s = Shape(gear, static_cast<int>(state.range(0)));
+  const size_t count = RunFindGrasps(state, s);
   const double n = static_cast<double>(Vertices(s));
   state.counters["vertices"] = n;
   state.counters["grasps"] = static_cast<double>(count);
@@ -114,14 +120,7 @@ BENCHMARK(BM_FindGrasps)
 
 void BM_FindGraspsFineCircle(benchmark::State& state) {
   const Silhouette s = FineCircle(static_cast<int>(state.range(0)));
-  const Grasper g;
-  size_t count = 0;
-  for (auto _ : state) {
-    auto grasps = FindGrasps(s, g);
-    count = grasps.size();
-    benchmark::DoNotOptimize(grasps.data());
-  }
-  state.counters["grasps"] = static_cast<double>(count);
+  state.counters["grasps"] = static_cast<double>(RunFindGrasps(state, s));
 }
 BENCHMARK(BM_FindGraspsFineCircle)
     ->Arg(1000)
