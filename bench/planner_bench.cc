@@ -150,6 +150,16 @@ double CpuTime(F&& f) {
   return static_cast<double>(std::clock() - a) / CLOCKS_PER_SEC;
 }
 
+/// Warms FindGrasps up on `s`: calls for at least 5 ms and 3 calls (see Summary). Returns the
+/// CPU time of the first, cold, call.
+double WarmUp(const Silhouette& s, const Grasper& g) {
+  constexpr double kWarmUp = 5e-3;  // s of untimed calls
+  const double cold = CpuTime([&] { FindGrasps(s, g); });
+  double warm = cold;
+  for (int i = 1; i < 3 || warm < kWarmUp; ++i) warm += CpuTime([&] { FindGrasps(s, g); });
+  return cold;
+}
+
 double Median(std::vector<double> t) {
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
@@ -191,14 +201,9 @@ void Summary() {
     }
     const Grasper g;
     constexpr int kRounds = 7;
-    constexpr double kWarmUp = 5e-3;  // s of untimed calls per size and round
     for (int round = 0; round < kRounds; ++round) {
       for (Case& c : cases) {
-        c.cold.push_back(CpuTime([&] { FindGrasps(c.s, g); }));
-        double warm = c.cold.back();
-        for (int i = 1; i < 3 || warm < kWarmUp; ++i) {
-          warm += CpuTime([&] { FindGrasps(c.s, g); });
-        }
+        c.cold.push_back(WarmUp(c.s, g));
         const int calls = c.vertices <= 1e3 ? 9 : (c.vertices <= 1e4 ? 2 : 1);
         for (int i = 0; i < calls; ++i) {
           c.fast.push_back(CpuTime([&] { c.count = FindGrasps(c.s, g).size(); }));
@@ -277,8 +282,7 @@ void Summary() {
     const Silhouette s = FineCircle(n);
     const Grasper g;
     size_t count = 0;
-    double warm = 0.0;
-    for (int i = 0; i < 3 || warm < 5e-3; ++i) warm += CpuTime([&] { FindGrasps(s, g); });
+    WarmUp(s, g);
     std::vector<double> t;
     for (int i = 0; i < (n <= 1000 ? 21 : 5); ++i) {
       t.push_back(CpuTime([&] { count = FindGrasps(s, g).size(); }));
