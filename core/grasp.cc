@@ -500,16 +500,35 @@ double CaptureHalfWidth(const Context& ctx, int k, const Frame& frame, const Bri
   return std::max(0.0, std::min(bridge.center - lo, hi - bridge.center));
 }
 
-/// Largest h <= h_max (in steps of h_max / 8) with valid(theta +- j h_max / 8) for all steps.
-template <typename Valid>
-double SymmetricReach(double theta, double h_max, Valid&& valid) {
+/// Resolution of an orientation tolerance where its limit falls short of the search range.
+constexpr double kReachResolution = 1e-7;  // rad
+
+/// The reach h <= h_max of an orientation tolerance: valid_both(h) (the grasp holds at theta
+/// - h and theta + h) at h_max j / 8 for j = 1..8 in turn; at the first step that fails,
+/// bisection between it and the step before, to kReachResolution (a limit inside the range,
+/// a chain vertex or a leg's end, would otherwise be understated by up to h_max / 8). With
+/// `interval` (the orientations where the grasp holds are known to form one interval, which
+/// contains theta), valid_both(h_max) alone decides the whole range.
+template <typename ValidBoth>
+double Reach(double h_max, ValidBoth&& valid_both, bool interval = false) {
   if (!(h_max > 0.0)) return 0.0;
   constexpr int kSteps = 8;
-  for (int j = 1; j <= kSteps; ++j) {
-    const double h = h_max * j / kSteps;
-    if (!valid(theta - h) || !valid(theta + h)) return h_max * (j - 1) / kSteps;
+  for (int j = interval ? kSteps : 1; j <= kSteps; ++j) {
+    if (valid_both(h_max * j / kSteps)) continue;
+    double lo = interval ? 0.0 : h_max * (j - 1) / kSteps, hi = h_max * j / kSteps;
+    while (hi - lo > kReachResolution) {
+      const double mid = 0.5 * (lo + hi);
+      (valid_both(mid) ? lo : hi) = mid;
+    }
+    return lo;
   }
   return h_max;
+}
+
+/// Reach with valid_both(h) = valid(theta - h) && valid(theta + h).
+template <typename Valid>
+double SymmetricReach(double theta, double h_max, Valid&& valid) {
+  return Reach(h_max, [&](double h) { return valid(theta - h) && valid(theta + h); });
 }
 
 // ----------------------------------------------------------------------------------------
@@ -1130,10 +1149,16 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
             FingerFree(ctx, fr1, b1.height, delta) && FingerFree(ctx, fr2, b2.height, b2.center)) {
           Pose pose;
           pose.theta = theta;
-          // SymmetricReach(theta, h_max, valid) with valid(angle) = both bridges valid at
-          // angle: each decided from u(theta) turned by the step (one sincos per step, not
-          // one per bridge and side) where BridgeValidFrom is sure, else by BridgeAt.
-          const double h_max = std::min(theta - common.lo, common.hi - theta);
+          // The reach (as SymmetricReach) of both bridges valid at theta -+ h, each decided
+          // from u(theta) turned by h (one sincos per step, not per bridge and side) where
+          // BridgeValidFrom is sure, else by BridgeAt. It is searched within what is left of
+          // `feasible` (where both bridges can be valid, often far narrower than `common`) on
+          // the nearer side, less kReachMargin beyond the slack of its ends: in eighths of
+          // `common`, the 20 butterflies of a 100-vertex gear rim had a tolerance of 0 where
+          // their bridges hold over 4.7 mrad.
+          constexpr double kReachMargin = 1e-7;  // rad
+          const double h_max = std::min(theta - std::max(common.lo, feasible.lo + kReachMargin),
+                                        std::min(common.hi, feasible.hi - kReachMargin) - theta);
           ValidMargins margins_p, margins_q;
           if (prepared) {
             margins_p = ValidMarginsOf(gp, L);
@@ -1147,30 +1172,28 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
             if (sure_q >= 0) return sure_q == 1;
             return BridgeFor(ctx, q, angle, true).valid;
           };
-          pose.theta_half = 0.0;
-          if (h_max > 0.0) {
-            constexpr int kSteps = 8;  // as SymmetricReach
-            pose.theta_half = h_max;
-            for (int j = 1; j <= kSteps; ++j) {
-              const double h = h_max * j / kSteps;
-              // h <= h_max <= half the width of `common` <= pi / 4: no library call (u within
-              // 1e-15 of u(theta -+ h), as BridgeValidFrom needs).
-              double ch = 1.0, sh = 0.0;
-              if (h <= 0.8) {
-                planner::CosSinSmall(h, &ch, &sh);
-              } else {
-                ch = std::cos(h);
-                sh = std::sin(h);
-              }
-              const Vec2& u0 = fr1.u;
-              const Vec2 u_minus(u0.x() * ch + u0.y() * sh, u0.y() * ch - u0.x() * sh);
-              const Vec2 u_plus(u0.x() * ch - u0.y() * sh, u0.y() * ch + u0.x() * sh);
-              if (!valid_at(theta - h, u_minus) || !valid_at(theta + h, u_plus)) {
-                pose.theta_half = h_max * (j - 1) / kSteps;
-                break;
-              }
-            }
-          }
+          // Without chain vertices a bridge holds on one interval of orientations (each lean
+          // test holds on a half circle, each end's bound on its leg on one interval within
+          // it: EndsWithinLegs), and so do both bridges together.
+          const bool chainless = gp.chain.empty() && gq.chain.empty();
+          pose.theta_half = Reach(
+              h_max,
+              [&](double h) {
+                // h <= h_max <= half the width of `common` <= pi / 4: no library call (u within
+                // 1e-15 of u(theta -+ h), as BridgeValidFrom needs).
+                double ch = 1.0, sh = 0.0;
+                if (h <= 0.8) {
+                  planner::CosSinSmall(h, &ch, &sh);
+                } else {
+                  ch = std::cos(h);
+                  sh = std::sin(h);
+                }
+                const Vec2& u0 = fr1.u;
+                const Vec2 u_minus(u0.x() * ch + u0.y() * sh, u0.y() * ch - u0.x() * sh);
+                const Vec2 u_plus(u0.x() * ch - u0.y() * sh, u0.y() * ch + u0.x() * sh);
+                return valid_at(theta - h, u_minus) && valid_at(theta + h, u_plus);
+              },
+              chainless);
           const double r =
               std::min(CaptureHalfWidth(ctx, p, fr1, b1), CaptureHalfWidth(ctx, q, fr2, b2));
           pose.delta = delta;

@@ -297,6 +297,10 @@ TEST(GraspTest, ButterflyBetweenTwoVNotches) {
       0.0, 0.5);
   EXPECT_NEAR(b->center.x(), 0.03, 1e-9);
   EXPECT_NEAR(b->center.y(), 0.025, 1e-9);
+  // Turned by h, both jaws still bridge their notches until they are parallel to a leg
+  // (slope 2/3; the legs, 3.6 cm, are longer than the jaw's reach along them): Delta theta
+  // = 2 atan(2/3), less the planner's 1e-7 rad margin at each end.
+  EXPECT_NEAR(b->theta_range.Width(), 2.0 * std::atan(2.0 / 3.0), 3e-7) << Describe(grasps);
 }
 
 }  // namespace
@@ -458,6 +462,52 @@ TEST(GraspTest, ButterflyOrientationsAreRootsToTheRounding) {
     }
   }
   EXPECT_GT(checked, 40);
+}
+
+TEST(GraspTest, ButterflyToleranceIsWhereBothBridgesHold) {
+  // Delta theta of a butterfly: theta_range is symmetric about theta, both bridges are valid
+  // (BridgeAt) at its ends, and it reaches to within 1.2e-6 rad of where a scan in steps of
+  // 1e-6 rad first finds either invalid (the planner's resolution is 1e-7 rad). The 100-vertex
+  // gear's notches hold over +-2.3 mrad only: a tolerance resolved in eighths of the C's
+  // whole orientation sets (pi / 2 wide) was 0 for all its 20 butterflies.
+  const std::vector<std::pair<std::string, Silhouette>> shapes = {
+      {"gear rim of 100 vertices", GearRim(20, 20, 0.06)},
+      {"star ring", StarRing(400, 100, 7)},
+      {"random star", RandomStar(11, 300, 0.1, 0.5, false)},
+      {"random star with hole", RandomStar(12, 200, 0.08, 0.3, true)}};
+  int checked = 0, chained = 0;
+  for (const auto& [name, s] : shapes) {
+    for (const double L : {0.03, 0.012}) {
+      const Grasper g = Default(L);
+      const planner::PrimitiveSet set = planner::BuildPrimitives(s, g);
+      for (const Grasp& grasp : FindGrasps(s, g)) {
+        if (grasp.type != GraspType::kButterfly) continue;
+        const auto& gp = set.geometry[static_cast<size_t>(grasp.primitives[0])];
+        const auto& gq = set.geometry[static_cast<size_t>(grasp.primitives[1])];
+        const auto valid = [&](double t) {
+          return planner::BridgeAt(gp, t, L).valid && planner::BridgeAt(gq, t + M_PI, L).valid;
+        };
+        const std::string what =
+            name + " L " + std::to_string(L) + " theta " + std::to_string(grasp.theta);
+        const double half = 0.5 * grasp.theta_range.Width();
+        EXPECT_NEAR(grasp.theta_range.Mid(), grasp.theta, 1e-12) << what;
+        double reach = 0.0;  // the scan: valid at theta -+ (reach + 1e-6)
+        while (reach < M_PI && valid(grasp.theta - reach - 1e-6) &&
+               valid(grasp.theta + reach + 1e-6)) {
+          reach += 1e-6;
+        }
+        EXPECT_LE(half, reach + 1e-6) << what;
+        for (const double t : {grasp.theta_range.lo, grasp.theta_range.hi}) {
+          EXPECT_TRUE(valid(t)) << what << ": a bridge is invalid at " << t;
+        }
+        EXPECT_GE(half, reach - 1.2e-6) << what;
+        chained += !gp.chain.empty() || !gq.chain.empty();
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 40);
+  EXPECT_GT(chained, 5);  // notches whose chain vertex may limit a bridge
 }
 
 TEST(GraspTest, BucketingStaysBoundedForFarVerticesAndTinyGraspers) {
