@@ -464,50 +464,66 @@ TEST(GraspTest, ButterflyOrientationsAreRootsToTheRounding) {
   EXPECT_GT(checked, 40);
 }
 
-TEST(GraspTest, ButterflyToleranceIsWhereBothBridgesHold) {
-  // Delta theta of a butterfly: theta_range is symmetric about theta, both bridges are valid
-  // (BridgeAt) at its ends, and it reaches to within 1.2e-6 rad of where a scan in steps of
-  // 1e-6 rad first finds either invalid (the planner's resolution is 1e-7 rad). The 100-vertex
-  // gear's notches hold over +-2.3 mrad only: a tolerance resolved in eighths of the C's
-  // whole orientation sets (pi / 2 wide) was 0 for all its 20 butterflies.
+// The orientation tolerance of a butterfly (both bridges) or of a tunnel with friction (its
+// C's bridge, within the friction cone): theta_range is symmetric about theta, the bridges
+// are valid (BridgeAt) at its ends, and it reaches to within 1.2e-6 rad of where a scan in
+// steps of 1e-6 rad first finds one invalid (the planner's resolution is 1e-7 rad), or of
+// the cone. In eighths of the search range, the 100-vertex gear's 20 butterflies (bridges
+// that hold over +-2.3 mrad, in C sets pi / 2 wide) had a tolerance of 0, and so had 33 of
+// the 57 tunnels of five star rings at mu = 0.3.
+void ExpectToleranceWhereBridgesHold(GraspType type, double mu, int min_limited, int min_chained) {
   const std::vector<std::pair<std::string, Silhouette>> shapes = {
       {"gear rim of 100 vertices", GearRim(20, 20, 0.06)},
       {"star ring", StarRing(400, 100, 7)},
       {"random star", RandomStar(11, 300, 0.1, 0.5, false)},
       {"random star with hole", RandomStar(12, 200, 0.08, 0.3, true)}};
-  int checked = 0, chained = 0;
+  const double cone = std::atan(mu);
+  int limited = 0, chained = 0;
   for (const auto& [name, s] : shapes) {
     for (const double L : {0.03, 0.012}) {
-      const Grasper g = Default(L);
+      Grasper g = Default(L);
+      g.friction = mu;
       const planner::PrimitiveSet set = planner::BuildPrimitives(s, g);
       for (const Grasp& grasp : FindGrasps(s, g)) {
-        if (grasp.type != GraspType::kButterfly) continue;
+        if (grasp.type != type) continue;
         const auto& gp = set.geometry[static_cast<size_t>(grasp.primitives[0])];
         const auto& gq = set.geometry[static_cast<size_t>(grasp.primitives[1])];
+        const bool butterfly = type == GraspType::kButterfly;
         const auto valid = [&](double t) {
-          return planner::BridgeAt(gp, t, L).valid && planner::BridgeAt(gq, t + M_PI, L).valid;
+          return (!butterfly || planner::BridgeAt(gp, t, L).valid) &&
+                 planner::BridgeAt(gq, t + M_PI, L).valid;
         };
+        const double limit = butterfly ? M_PI : cone;
         const std::string what =
             name + " L " + std::to_string(L) + " theta " + std::to_string(grasp.theta);
         const double half = 0.5 * grasp.theta_range.Width();
         EXPECT_NEAR(grasp.theta_range.Mid(), grasp.theta, 1e-12) << what;
         double reach = 0.0;  // the scan: valid at theta -+ (reach + 1e-6)
-        while (reach < M_PI && valid(grasp.theta - reach - 1e-6) &&
+        while (reach + 1e-6 <= limit && valid(grasp.theta - reach - 1e-6) &&
                valid(grasp.theta + reach + 1e-6)) {
           reach += 1e-6;
         }
-        EXPECT_LE(half, reach + 1e-6) << what;
+        EXPECT_LE(half, std::min(reach + 1e-6, limit)) << what;
         for (const double t : {grasp.theta_range.lo, grasp.theta_range.hi}) {
           EXPECT_TRUE(valid(t)) << what << ": a bridge is invalid at " << t;
         }
         EXPECT_GE(half, reach - 1.2e-6) << what;
-        chained += !gp.chain.empty() || !gq.chain.empty();
-        ++checked;
+        chained += (butterfly && !gp.chain.empty()) || !gq.chain.empty();
+        limited += reach + 1e-6 < limit;
       }
     }
   }
-  EXPECT_GT(checked, 40);
-  EXPECT_GT(chained, 5);  // notches whose chain vertex may limit a bridge
+  EXPECT_GE(limited, min_limited);  // a bridge ends short of the search range
+  EXPECT_GE(chained, min_chained);  // notches whose chain vertex may limit a bridge
+}
+
+TEST(GraspTest, ButterflyToleranceIsWhereBothBridgesHold) {
+  ExpectToleranceWhereBridgesHold(GraspType::kButterfly, 0.0, 40, 5);
+  // The bow tie's (ButterflyBetweenTwoVNotches) is 2 atan(2/3), by hand.
+}
+
+TEST(GraspTest, TunnelToleranceWithFrictionIsWhereTheBridgeHolds) {
+  ExpectToleranceWhereBridgesHold(GraspType::kTunnel, 0.3, 40, 1);
 }
 
 TEST(GraspTest, BucketingStaysBoundedForFarVerticesAndTinyGraspers) {
