@@ -10,6 +10,7 @@
 #include "core/ranking.h"
 #include "core/silhouette.h"
 #include "eval/cli/command_registry.h"
+#include "eval/cli/number_option.h"
 #include "eval/grasp_json.h"
 #include "eval/output_file.h"
 #include "eval/silhouette_io.h"
@@ -30,13 +31,10 @@ struct GraspsOptions {
 };
 
 double ParseNumber(const std::string& option, const std::string& text, bool allow_zero) {
-  errno = 0;
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  const bool number = !text.empty() && end && *end == '\0' && errno == 0 && std::isfinite(v);
-  const bool in_range = allow_zero ? v >= 0.0 : v > 0.0;
-  core::ThrowUnless(number && in_range, "option " + option + ": expected a finite number " +
-                                            (allow_zero ? ">= 0" : "> 0") + ", got '" + text + "'");
+  const double v = ParseNumberOption(option, text);
+  core::ThrowUnless(allow_zero ? v >= 0.0 : v > 0.0, "option " + option + ": expected a number " +
+                                                         (allow_zero ? ">= 0" : "> 0") + ", got '" +
+                                                         text + "'");
   return v;
 }
 

@@ -20,6 +20,7 @@
 #include "core/errors.h"
 #include "core/heightmap.h"
 #include "eval/cli/command_registry.h"
+#include "eval/cli/number_option.h"
 #include "eval/heightmap_io.h"
 #include "eval/output_file.h"
 #include "eval/ply_writer.h"
@@ -58,23 +59,14 @@ struct SilhouetteOptions {
   std::string ply_format = "binary";
 };
 
-double ParseNumber(const std::string& option, const std::string& text) {
-  errno = 0;
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  core::ThrowUnless(!text.empty() && end && *end == '\0' && errno == 0 && std::isfinite(v),
-                    "option " + option + ": expected a finite number, got '" + text + "'");
-  return v;
-}
-
 double ParseNonNegative(const std::string& option, const std::string& text) {
-  const double v = ParseNumber(option, text);
+  const double v = ParseNumberOption(option, text);
   core::ThrowUnless(v >= 0.0, "option " + option + ": expected a number >= 0, got '" + text + "'");
   return v;
 }
 
 double ParsePositive(const std::string& option, const std::string& text) {
-  const double v = ParseNumber(option, text);
+  const double v = ParseNumberOption(option, text);
   core::ThrowUnless(v > 0.0, "option " + option + ": expected a number > 0, got '" + text + "'");
   return v;
 }
@@ -84,7 +76,7 @@ std::vector<double> ParseList(const std::string& option, const std::string& text
   std::vector<double> out;
   std::stringstream in(text);
   std::string item;
-  while (std::getline(in, item, ',')) out.push_back(ParseNumber(option, item));
+  while (std::getline(in, item, ',')) out.push_back(ParseNumberOption(option, item));
   core::ThrowUnless(out.size() == count && !text.empty() && text.back() != ',',
                     "option " + option + ": expected " + form + ", got '" + text + "'");
   return out;
@@ -108,7 +100,7 @@ void ApplySetting(const std::string& setting, core::BreakpointParams* p) {
   const std::string value = setting.substr(eq + 1);
   const std::string option = "--set " + name;
   auto as_int = [&](int* field) {
-    const double v = ParseNumber(option, value);
+    const double v = ParseNumberOption(option, value);
     core::ThrowUnless(v == std::floor(v) && std::abs(v) < 1e9,
                       "option " + option + ": expected an integer, got '" + value + "'");
     *field = static_cast<int>(v);
@@ -129,7 +121,7 @@ void ApplySetting(const std::string& setting, core::BreakpointParams* p) {
                         {"corner_min_turn", &p->corner_min_turn}};
   for (const Real& r : reals) {
     if (name == r.name) {
-      *r.field = ParseNumber(option, value);
+      *r.field = ParseNumberOption(option, value);
       return;
     }
   }
@@ -179,7 +171,7 @@ Input MakeInput(const SilhouetteOptions& o, std::uint64_t seed) {
     DepthPngOptions d;
     d.depth_scale = ParsePositive("--depth-scale", o.depth_scale);
     d.cell = ParsePositive("--cell", o.cell);
-    d.sensor_height = ParseNumber("--sensor-height", o.sensor_height);
+    d.sensor_height = ParseNumberOption("--sensor-height", o.sensor_height);
     if (!o.origin.empty()) {
       const auto xy = ParseList("--origin", o.origin, 2, "X,Y");
       d.origin_W = core::Vec2(xy[0], xy[1]);
@@ -212,7 +204,7 @@ Input MakeInput(const SilhouetteOptions& o, std::uint64_t seed) {
     input.region.min_W = core::Vec2(r[0], r[1]);
     input.region.max_W = core::Vec2(r[2], r[3]);
   }
-  if (!o.floor_z.empty()) input.region.floor_z = ParseNumber("--floor-z", o.floor_z);
+  if (!o.floor_z.empty()) input.region.floor_z = ParseNumberOption("--floor-z", o.floor_z);
   if (!o.interior.empty()) {
     const auto r = ParseList("--interior", o.interior, 4, "X0,Y0,X1,Y1");
     core::ThrowUnless(r[0] < r[2] && r[1] < r[3],
@@ -376,7 +368,7 @@ void RunScenario(const SilhouetteOptions& o, std::uint64_t seed, const PlyFormat
   }
   std::int64_t index = 0;
   if (!o.index.empty()) {
-    const double v = ParseNumber("--index", o.index);
+    const double v = ParseNumberOption("--index", o.index);
     core::ThrowUnless(v >= 0.0 && v == std::floor(v) && v < 2147483647.0,
                       "option --index: expected a trial index >= 0, got '" + o.index + "'");
     index = static_cast<std::int64_t>(v);

@@ -66,6 +66,8 @@ expect_error "--finger-length" "$bin" grasps --silhouette "$L" --finger-length -
 expect_error "'nan'" "$bin" grasps --silhouette "$L" --max-opening nan --svg "$tmp/bad.svg"
 expect_error "--friction" "$bin" grasps --silhouette "$L" --friction -0.5 --svg "$tmp/bad.svg"
 expect_error "--finger-thickness" "$bin" grasps --silhouette "$L" --finger-thickness 0 --svg "$tmp/bad.svg"
+expect_error "'1e-310' is out of the range of a normal double" "$bin" grasps --silhouette "$L" --finger-length 1e-310 --svg "$tmp/bad.svg"
+expect_error "'1e400' is out of the range" "$bin" grasps --silhouette "$L" --max-opening 1e400 --svg "$tmp/bad.svg"
 expect_error "'abc'" "$bin" grasps --silhouette "$L" --top abc --svg "$tmp/bad.svg"
 expect_error "unknown criterion 'best'" "$bin" grasps --silhouette "$L" --criterion best --svg "$tmp/bad.svg"
 echo "grasps_cli_test: ok"
