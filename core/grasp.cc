@@ -303,7 +303,8 @@ WindowBuffers& Buffers() {
 
 /// The finger rectangle over the whole window range [c_lo - L/2, c_hi + L/2] x (y -
 /// thickness, y) at orientation phi: calls forbid(f) for each boundary segment crossing it,
-/// f the open interval of windows c whose rectangle that segment enters.
+/// f the open interval of windows c whose rectangle that segment enters, until forbid
+/// returns false.
 template <typename Forbid>
 void ForEachForbidden(const Context& ctx, const Frame& frame, double y, double c_lo, double c_hi,
                       Forbid&& forbid) {
@@ -321,14 +322,14 @@ void ForEachForbidden(const Context& ctx, const Frame& frame, double y, double c
       box.hi = box.hi.cwiseMax(p);
     }
   }
-  ctx.grid.ForEachCandidate(box, [&](int k) {
+  ctx.grid.ForEachCandidate(box, [&](int k) -> bool {
     const Segment2& e = ctx.grid.segments()[k];
     const double s0 = e.a.dot(u), s1 = e.b.dot(u), y0 = e.a.dot(n), y1 = e.b.dot(n);
     // Clear of the slab or of the window range by more than eps (far more than the rounding
     // of the exact test below, which would reject the segment too): skip the divisions.
     if (std::max(y0, y1) < y_lo - eps || std::min(y0, y1) > y_hi + eps ||
         std::max(s0, s1) < s_lo - eps || std::min(s0, s1) > s_hi + eps) {
-      return;
+      return true;
     }
     double ta = 0.0, tb = 1.0;
     if (y1 != y0) {
@@ -336,32 +337,41 @@ void ForEachForbidden(const Context& ctx, const Frame& frame, double y, double c
       if (t_lo > t_hi) std::swap(t_lo, t_hi);
       ta = std::max(ta, t_lo);
       tb = std::min(tb, t_hi);
-      if (ta > tb) return;
+      if (ta > tb) return true;
     } else if (!(y0 > y_lo && y0 < y_hi)) {
-      return;
+      return true;
     }
     const double sa = s0 + ta * (s1 - s0), sb = s0 + tb * (s1 - s0);
     const double m = std::min(sa, sb), M = std::max(sa, sb);
     const Interval f{m - 0.5 * L + eps, M + 0.5 * L - eps};  // open: touching is fine
-    if (f.lo < f.hi && f.hi > c_lo && f.lo < c_hi) forbid(f);
+    return !(f.lo < f.hi && f.hi > c_lo && f.lo < c_hi) || forbid(f);
   });
 }
 
 /// The windows c in [c_lo, c_hi] (frame phi) for which the finger rectangle
 /// [c - L/2, c + L/2] x (y - thickness, y) meets no boundary segment (touching is allowed).
 /// Written to `free_out` as closed, sorted, disjoint intervals; the open forbidden intervals
-/// meeting [c_lo, c_hi] are left in `forbidden_out` (a scratch list if null).
+/// meeting [c_lo, c_hi] are left in `forbidden_out` (a scratch list if null), all of them
+/// whenever a window is free. (With none free, the walk stops at the first interval that
+/// forbids the whole range: every forbidden interval is at least L wide, and a triangle's
+/// range at most L, so on dense outlines most queries that fail end there.)
 void FreeWindows(const Context& ctx, const Frame& frame, double y, double c_lo, double c_hi,
                  std::vector<Interval>* free_out, std::vector<Interval>* forbidden_out = nullptr) {
   std::vector<Interval>& forbidden =
       forbidden_out != nullptr ? *forbidden_out : Buffers().forbidden;
   forbidden.clear();
-  ForEachForbidden(ctx, frame, y, c_lo, c_hi, [&](const Interval& f) { forbidden.push_back(f); });
+  std::vector<Interval>& free = *free_out;
+  free.clear();
+  bool all_forbidden = false;
+  ForEachForbidden(ctx, frame, y, c_lo, c_hi, [&](const Interval& f) {
+    forbidden.push_back(f);
+    all_forbidden = f.lo < c_lo && f.hi > c_hi;
+    return !all_forbidden;
+  });
+  if (all_forbidden) return;
   // Allowed = [c_lo, c_hi] minus the union of the open forbidden intervals.
   std::sort(forbidden.begin(), forbidden.end(),
             [](const Interval& a, const Interval& b) { return a.lo < b.lo; });
-  std::vector<Interval>& free = *free_out;
-  free.clear();
   double cursor = c_lo;
   for (const Interval& f : forbidden) {
     if (cursor > c_hi) break;
@@ -376,7 +386,7 @@ void FreeWindows(const Context& ctx, const Frame& frame, double y, double c_lo, 
 /// free unless an open forbidden interval contains it.
 bool FingerFree(const Context& ctx, const Frame& frame, double y, double c) {
   bool free = true;
-  ForEachForbidden(ctx, frame, y, c, c, [&](const Interval&) { free = false; });
+  ForEachForbidden(ctx, frame, y, c, c, [&](const Interval&) { return free = false; });
   return free;
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "core/geometry.h"
@@ -85,7 +86,8 @@ class SegmentGrid {
   double cell() const { return cell_; }
 
   /// Calls visit(index) once for every segment whose cells meet `box` (a superset of the
-  /// segments meeting the box). Not thread-safe (uses an internal visit stamp).
+  /// segments meeting the box). A visit that returns bool stops the walk by returning false.
+  /// Not thread-safe (uses an internal visit stamp).
   template <typename Visit>
   void ForEachCandidate(const Box2& box, Visit&& visit) const;
 
@@ -146,7 +148,11 @@ void SegmentGrid::ForEachCandidate(const Box2& box, Visit&& visit) const {
         const int s = members_[k];
         if (stamp_[s] == current_stamp_) continue;
         stamp_[s] = current_stamp_;
-        visit(s);
+        if constexpr (std::is_same_v<decltype(visit(s)), bool>) {
+          if (!visit(s)) return;
+        } else {
+          visit(s);
+        }
       }
     }
   }
