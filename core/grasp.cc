@@ -102,6 +102,7 @@ struct Scratch {
   SegmentGrid grid;
   // FindGrasps
   std::vector<StraightFrame> frames;
+  std::vector<signed char> valley_state;
   std::vector<Box2> regions;
   std::vector<CellRange> ranges;
   std::vector<unsigned char> prim_cell_flags;
@@ -208,6 +209,9 @@ struct Context {
   std::vector<Interval>& join_orientation;
   /// Per S primitive, its frame at its own orientation a (u(a), n(a) as FrameAt(a) has them).
   std::vector<StraightFrame>& frames;
+  /// Per S primitive, as finger 1 of a triangle (ValleyBlocked): the number of its pairs
+  /// whose finger 1 found no window so far, or kValleyFree / kValleyBlocked once checked.
+  std::vector<signed char>& valley_state;
   SegmentGrid& grid;
   double eps = 0.0;  ///< length tolerance, m
 };
@@ -237,6 +241,7 @@ Context::Context(const Silhouette& s, const Grasper& g, Scratch* scratch)
       orientation(scratch->orientation),
       join_orientation(scratch->join_orientation),
       frames(scratch->frames),
+      valley_state(scratch->valley_state),
       grid(scratch->grid) {
   planner::BuildPrimitives(s, g, &set, /*vertex_parameters=*/false);
   AllEdges(s, &scratch->edges);
@@ -257,6 +262,7 @@ Context::Context(const Silhouette& s, const Grasper& g, Scratch* scratch)
   orientation.reserve(set.primitives.size());
   join_orientation.reserve(set.primitives.size());
   frames.resize(set.primitives.size());
+  valley_state.assign(set.primitives.size(), 0);
   for (size_t i = 0; i < set.primitives.size(); ++i) {
     if (set.primitives[i].type == PrimitiveType::kStraight) {
       frames[i] = FrameOf(set.primitives[i], set.geometry[i]);
@@ -290,7 +296,7 @@ Frame FrameAt(double phi) { return {phi, Direction(phi), LeftNormal(phi)}; }
 
 /// Interval lists the grasp solvers reuse from one pair to the next on the same thread.
 struct WindowBuffers {
-  std::vector<Interval> forbidden, forbidden1, forbidden2, free, negated, pieces, next;
+  std::vector<Interval> forbidden, forbidden1, forbidden2, free, negated, pieces, next, valley;
 };
 WindowBuffers& Buffers() {
   thread_local WindowBuffers buffers;
@@ -304,16 +310,19 @@ WindowBuffers& Buffers() {
 /// The finger rectangle over the whole window range [c_lo - L/2, c_hi + L/2] x (y -
 /// thickness, y) at orientation phi: calls forbid(f) for each boundary segment crossing it,
 /// f the open interval of windows c whose rectangle that segment enters, until forbid
-/// returns false.
+/// returns false. A `margin` > 0 shrinks the rectangle by that much on every side (its
+/// forbidden intervals are then within those of the rectangle at any height within
+/// `margin` of y).
 template <typename Forbid>
 void ForEachForbidden(const Context& ctx, const Frame& frame, double y, double c_lo, double c_hi,
-                      Forbid&& forbid) {
+                      Forbid&& forbid, double margin = 0.0) {
   const double L = ctx.grasper.finger_length, thick = ctx.grasper.finger_thickness;
   const double eps = ctx.eps;
+  const double inset = eps + margin;
   const Vec2& u = frame.u;
   const Vec2& n = frame.n;
   const double s_lo = c_lo - 0.5 * L, s_hi = c_hi + 0.5 * L;
-  const double y_lo = y - thick + eps, y_hi = y - eps;
+  const double y_lo = y - thick + inset, y_hi = y - inset;
   Box2 box{Vec2::Constant(1e300), Vec2::Constant(-1e300)};
   for (const double s : {s_lo, s_hi}) {
     for (const double h : {y - thick, y}) {
@@ -343,7 +352,7 @@ void ForEachForbidden(const Context& ctx, const Frame& frame, double y, double c
     }
     const double sa = s0 + ta * (s1 - s0), sb = s0 + tb * (s1 - s0);
     const double m = std::min(sa, sb), M = std::max(sa, sb);
-    const Interval f{m - 0.5 * L + eps, M + 0.5 * L - eps};  // open: touching is fine
+    const Interval f{m - 0.5 * L + inset, M + 0.5 * L - inset};  // open: touching is fine
     return !(f.lo < f.hi && f.hi > c_lo && f.lo < c_hi) || forbid(f);
   });
 }
@@ -478,6 +487,64 @@ bool Flush(const Context& ctx, int k, double phi) {
   const Primitive& p = ctx.set.primitives[k];
   if (p.type == PrimitiveType::kConvex) return true;
   return std::abs(planner::Wrap(phi - p.a)) <= kAngleTolerance;
+}
+
+// A triangle's finger 1 lies flush on its S at the S's own orientation and height: its free
+// windows are the S's alone, whatever the V. On spiky outlines most S primitives have none
+// (another spike enters the finger body wherever it lies), and each met some 20 V's that a
+// query per pair ruled out one by one. After kValleyFailuresBeforeCheck such pairs, the S's
+// whole valley is checked once; a blocked S then ends each of its later triangles at once.
+constexpr signed char kValleyFree = -1;     ///< checked: some window may be free
+constexpr signed char kValleyBlocked = -2;  ///< checked: no window at all
+constexpr signed char kValleyFailuresBeforeCheck = 2;
+
+/// Whether finger 1 on S primitive k, flush at its own orientation, has no free window
+/// as wide as MinValleyWidth anywhere in its valley: the windows of the finger rectangle
+/// shrunk by eps, whose forbidden intervals lie within those of every triangle's finger 1
+/// on k (the same frame, a height within the rounding of this one, a range within this
+/// one), so that "blocked" here means no free piece in any of them.
+bool WholeValleyBlocked(const Context& ctx, int k) {
+  const Frame frame{ctx.set.primitives[k].a, ctx.frames[k].u, ctx.frames[k].n};
+  const Interval range = ValleyRange(ctx, k, frame);
+  if (range.Empty()) return true;
+  const FingerContact contact = ContactAt(ctx, k, frame, range.Mid());
+  if (!contact.valid) return false;
+  std::vector<Interval>& forbidden = Buffers().valley;
+  forbidden.clear();
+  bool whole = false;
+  ForEachForbidden(
+      ctx, frame, contact.height, range.lo, range.hi,
+      [&](const Interval& f) {
+        forbidden.push_back(f);
+        whole = f.lo < range.lo && f.hi > range.hi;
+        return !whole;
+      },
+      ctx.eps);
+  if (whole) return true;
+  std::sort(forbidden.begin(), forbidden.end(),
+            [](const Interval& a, const Interval& b) { return a.lo < b.lo; });
+  double cursor = range.lo;
+  for (const Interval& f : forbidden) {
+    if (f.lo >= cursor && std::min(f.lo, range.hi) - cursor >= MinValleyWidth(ctx)) return false;
+    cursor = std::max(cursor, f.hi);
+    if (cursor > range.hi) return true;
+  }
+  return !(range.hi - cursor >= MinValleyWidth(ctx));
+}
+
+/// ValleyBlocked's state of S primitive k: true once it is known blocked; checked after
+/// kValleyFailuresBeforeCheck failures (NoteValleyFailure).
+bool ValleyBlocked(const Context& ctx, int k) {
+  signed char& state = ctx.valley_state[static_cast<size_t>(k)];
+  if (state == kValleyFailuresBeforeCheck) {
+    state = WholeValleyBlocked(ctx, k) ? kValleyBlocked : kValleyFree;
+  }
+  return state == kValleyBlocked;
+}
+
+void NoteValleyFailure(const Context& ctx, int k) {
+  signed char& state = ctx.valley_state[static_cast<size_t>(k)];
+  if (state >= 0 && state < kValleyFailuresBeforeCheck) ++state;
 }
 
 /// Gradient point (d/dtheta, d/ddelta) of a contact point at world `x` on a line of
@@ -625,12 +692,17 @@ void SolveValley(const Context& ctx, GraspType type, int p, int q, double theta,
                        [&](const Interval& piece) { return piece.Width() < MinValleyWidth(ctx); }),
         pieces.end());
   };
+  const bool triangle = type == GraspType::kTriangle;  // finger 1 on S at its own frame
   if (flush1) {
+    if (triangle && ValleyBlocked(ctx, p)) return;
     FreeWindows(ctx, fr1, f1.height, range.lo, range.hi, &buffers.free, &buffers.forbidden1);
     IntersectPieces(pieces, buffers.free, &buffers.next);
     pieces.swap(buffers.next);
     drop_narrow();
-    if (pieces.empty()) return;
+    if (pieces.empty()) {
+      if (triangle) NoteValleyFailure(ctx, p);
+      return;
+    }
   }
   if (flush2) {
     FreeWindows(ctx, fr2, f2.height, -pieces.back().hi, -pieces.front().lo, &buffers.free,
