@@ -128,6 +128,21 @@ BENCHMARK(BM_FindGraspsFineCircle)
     ->ArgName("n")
     ->Unit(benchmark::kMillisecond);
 
+/// A spiky random star polygon of 10-20 cm radius (radius uniform per vertex): every
+/// primitive within reach of most others, long edges packed ever more densely as n grows,
+/// most S-V pairs ruled out by a finger body (no target of its own).
+Silhouette Spiky(int n) { return binpick::test_support::SpikyStar(n, 0.1, 0.2, 0x5a1e0000ULL + n); }
+
+void BM_FindGraspsSpikyStar(benchmark::State& state) {
+  const Silhouette s = Spiky(static_cast<int>(state.range(0)));
+  state.counters["grasps"] = static_cast<double>(RunFindGrasps(state, s));
+}
+BENCHMARK(BM_FindGraspsSpikyStar)
+    ->Arg(1000)
+    ->Arg(3000)
+    ->ArgName("n")
+    ->Unit(benchmark::kMillisecond);
+
 void BM_FindGraspsAllPairs(benchmark::State& state) {
   const bool gear = state.range(1) != 0;
   const Silhouette s = Shape(gear, static_cast<int>(state.range(0)));
@@ -276,20 +291,22 @@ void Summary() {
         gear ? "gear" : "star", times[1] * 1e3, fastest[1] * 1e3,
         times[1] < 1e-3 ? "met" : "MISSED", fastest[1] < 1e-3 ? "met" : "missed", colds[1] * 1e3);
   }
-  // The finely sampled circle (no target of its own: its time per vertex grows with the
-  // sampling density), warmed up as above.
-  for (const int n : {1000, 10000}) {
-    const Silhouette s = FineCircle(n);
-    const Grasper g;
-    size_t count = 0;
-    WarmUp(s, g);
-    std::vector<double> t;
-    for (int i = 0; i < (n <= 1000 ? 21 : 5); ++i) {
-      t.push_back(CpuTime([&] { count = FindGrasps(s, g).size(); }));
+  // The finely sampled circle and the spiky star (no targets of their own: their time per
+  // vertex grows with the density of the outline), warmed up as above.
+  for (const bool spiky : {false, true}) {
+    for (const int n : spiky ? std::vector<int>{1000, 3000} : std::vector<int>{1000, 10000}) {
+      const Silhouette s = spiky ? Spiky(n) : FineCircle(n);
+      const Grasper g;
+      size_t count = 0;
+      WarmUp(s, g);
+      std::vector<double> t;
+      for (int i = 0; i < (n <= 1000 ? 21 : 5); ++i) {
+        t.push_back(CpuTime([&] { count = FindGrasps(s, g).size(); }));
+      }
+      std::printf("%s %d vertices: %zu grasps, median %.3f ms, fastest %.3f ms\n",
+                  spiky ? "spiky star (10-20 cm radius)" : "fine circle (5 cm radius)", n, count,
+                  Median(t) * 1e3, *std::min_element(t.begin(), t.end()) * 1e3);
     }
-    std::printf(
-        "fine circle (5 cm radius) %d vertices: %zu grasps, median %.3f ms, fastest %.3f ms\n", n,
-        count, Median(t) * 1e3, *std::min_element(t.begin(), t.end()) * 1e3);
   }
 }
 

@@ -391,7 +391,8 @@ TEST(GraspTest, SortedPairingEqualsAllPairsOnLargeJaggedOutlines) {
       {"star ring", StarRing(400, 100, 7)},
       {"gear rim", GearRim(80, 80)},
       {"random star", RandomStar(11, 300, 0.1, 0.5, false)},
-      {"random star with hole", RandomStar(12, 200, 0.08, 0.3, true)}};
+      {"random star with hole", RandomStar(12, 200, 0.08, 0.3, true)},
+      {"spiky star", test_support::SpikyStar(600, 0.05, 0.1, 3)}};
   int total = 0, tunnels = 0, butterflies = 0;
   for (const auto& [name, s] : shapes) {
     for (const double L : {0.03, 0.012}) {

@@ -35,6 +35,19 @@ core::Silhouette StarRing(int outer_vertices, int hole_vertices, uint64_t seed, 
   return core::NormalizeSilhouette(s);
 }
 
+core::Silhouette SpikyStar(int vertices, double r_min, double r_max, uint64_t seed) {
+  uint64_t state = seed;
+  core::Contour c;
+  for (int i = 0; i < vertices; ++i) {
+    const double a = 2.0 * M_PI * (i + Unit(&state)) / vertices;
+    const double r = r_min + (r_max - r_min) * Unit(&state);
+    c.points.push_back({r * std::cos(a), r * std::sin(a)});
+  }
+  core::Silhouette s;
+  s.contours = {c};
+  return core::NormalizeSilhouette(s);
+}
+
 core::Silhouette GearRim(int teeth, int hole_vertices, double min_root) {
   const double root = std::max(min_root, teeth * 0.04 / (2.0 * M_PI));
   core::Contour c, hole;

@@ -19,6 +19,12 @@ namespace binpick::test_support {
 core::Silhouette StarRing(int outer_vertices, int hole_vertices, uint64_t seed,
                           double min_radius = 0.0);
 
+/// A spiky random star polygon: vertex i at angle 2 pi (i + u) / vertices and a radius
+/// uniform in [r_min, r_max] (u, and the radius, from the splitmix64 stream `seed`), the
+/// usual random star-shaped polygon. Unlike the rings, its local feature size shrinks as it
+/// grows: long edges pack its area ever more densely. Normalised; `vertices` vertices.
+core::Silhouette SpikyStar(int vertices, double r_min, double r_max, uint64_t seed);
+
 /// A gear rim: `teeth` trapezoidal teeth 1 cm deep (4 vertices each, pitch 4 cm at the root
 /// radius R = max(min_root, teeth * 0.04 / (2 pi))) and a regular bore of `hole_vertices`
 /// vertices at radius R - 0.04. Normalised; 4 teeth + hole_vertices vertices.
