@@ -1,6 +1,8 @@
 // Planner benchmark: FindGrasps (sorted pairing, O(n log n)) against FindGraspsAllPairs
 // (O(n^2)) on random star polygons and gear outlines of n = 1e2, 1e3, 1e4 and 1e5 vertices
-// (issue #2).
+// (issue #2), and, without targets of their own, on a finely sampled circle and on spiky
+// random star polygons (radius uniform per vertex), whose local feature size shrinks as
+// they grow.
 //
 // The shapes keep their local feature size as n grows (rings 4 cm wide, vertex spacing
 // ~1 cm with 5 mm of radial noise on the star, gear teeth of pitch ~4 cm), so the number of
