@@ -296,7 +296,8 @@ Frame FrameAt(double phi) { return {phi, Direction(phi), LeftNormal(phi)}; }
 
 /// Interval lists the grasp solvers reuse from one pair to the next on the same thread.
 struct WindowBuffers {
-  std::vector<Interval> forbidden, forbidden1, forbidden2, free, negated, pieces, next, valley;
+  std::vector<Interval> forbidden, forbidden1, forbidden2, free, negated, pieces, next;
+  std::vector<Interval> valley_free, valley_forbidden;  ///< WholeValleyBlocked
 };
 WindowBuffers& Buffers() {
   thread_local WindowBuffers buffers;
@@ -363,20 +364,25 @@ void ForEachForbidden(const Context& ctx, const Frame& frame, double y, double c
 /// meeting [c_lo, c_hi] are left in `forbidden_out` (a scratch list if null), all of them
 /// whenever a window is free. (With none free, the walk stops at the first interval that
 /// forbids the whole range: every forbidden interval is at least L wide, and a triangle's
-/// range at most L, so on dense outlines most queries that fail end there.)
+/// range at most L, so on dense outlines most queries that fail end there.) `margin` as in
+/// ForEachForbidden.
 void FreeWindows(const Context& ctx, const Frame& frame, double y, double c_lo, double c_hi,
-                 std::vector<Interval>* free_out, std::vector<Interval>* forbidden_out = nullptr) {
+                 std::vector<Interval>* free_out, std::vector<Interval>* forbidden_out = nullptr,
+                 double margin = 0.0) {
   std::vector<Interval>& forbidden =
       forbidden_out != nullptr ? *forbidden_out : Buffers().forbidden;
   forbidden.clear();
   std::vector<Interval>& free = *free_out;
   free.clear();
   bool all_forbidden = false;
-  ForEachForbidden(ctx, frame, y, c_lo, c_hi, [&](const Interval& f) {
-    forbidden.push_back(f);
-    all_forbidden = f.lo < c_lo && f.hi > c_hi;
-    return !all_forbidden;
-  });
+  ForEachForbidden(
+      ctx, frame, y, c_lo, c_hi,
+      [&](const Interval& f) {
+        forbidden.push_back(f);
+        all_forbidden = f.lo < c_lo && f.hi > c_hi;
+        return !all_forbidden;
+      },
+      margin);
   if (all_forbidden) return;
   // Allowed = [c_lo, c_hi] minus the union of the open forbidden intervals.
   std::sort(forbidden.begin(), forbidden.end(),
@@ -509,27 +515,11 @@ bool WholeValleyBlocked(const Context& ctx, int k) {
   if (range.Empty()) return true;
   const FingerContact contact = ContactAt(ctx, k, frame, range.Mid());
   if (!contact.valid) return false;
-  std::vector<Interval>& forbidden = Buffers().valley;
-  forbidden.clear();
-  bool whole = false;
-  ForEachForbidden(
-      ctx, frame, contact.height, range.lo, range.hi,
-      [&](const Interval& f) {
-        forbidden.push_back(f);
-        whole = f.lo < range.lo && f.hi > range.hi;
-        return !whole;
-      },
-      ctx.eps);
-  if (whole) return true;
-  std::sort(forbidden.begin(), forbidden.end(),
-            [](const Interval& a, const Interval& b) { return a.lo < b.lo; });
-  double cursor = range.lo;
-  for (const Interval& f : forbidden) {
-    if (f.lo >= cursor && std::min(f.lo, range.hi) - cursor >= MinValleyWidth(ctx)) return false;
-    cursor = std::max(cursor, f.hi);
-    if (cursor > range.hi) return true;
-  }
-  return !(range.hi - cursor >= MinValleyWidth(ctx));
+  WindowBuffers& buffers = Buffers();
+  FreeWindows(ctx, frame, contact.height, range.lo, range.hi, &buffers.valley_free,
+              &buffers.valley_forbidden, ctx.eps);
+  return std::none_of(buffers.valley_free.begin(), buffers.valley_free.end(),
+                      [&](const Interval& w) { return w.Width() >= MinValleyWidth(ctx); });
 }
 
 /// ValleyBlocked's state of S primitive k: true once it is known blocked; checked after
