@@ -16,6 +16,7 @@ option(BINPICK_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(BinpickWarnings)
+include(BinpickTesting)
 
 if(BINPICK_SANITIZE OR BINPICK_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -27,20 +28,23 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
+# The layers, each a library that may include only the ones before it:
+# core (Eigen) -> io (JSON) -> sim (MuJoCo, OSMesa, assimp) -> eval (trials, reports, CLI).
 add_subdirectory(core)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
-  add_subdirectory(sim)
-endif()
+add_subdirectory(io)
+add_subdirectory(sim)
 add_subdirectory(eval)
 
+if(BINPICK_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
 # Shapes shared by the tests and the benchmarks.
 if(BINPICK_BUILD_TESTS OR BINPICK_BUILD_BENCH)
   add_subdirectory(tests/support)
 endif()
 if(BINPICK_BUILD_TESTS)
-  enable_testing()
-  find_package(GTest REQUIRED)
-  include(GoogleTest)
   add_subdirectory(tests)
 endif()
 if(BINPICK_BUILD_BENCH)

@@ -15,10 +15,10 @@
 #include <cstdio>
 #include <vector>
 
-#include "core/breakpoint_follower.h"
-#include "core/heightmap.h"
-#include "core/silhouette.h"
-#include "eval/silhouette_score.h"
+#include "core/silhouette/breakpoint_follower.h"
+#include "core/silhouette/heightmap.h"
+#include "core/geometry/silhouette.h"
+#include "eval/stats/silhouette_score.h"
 
 namespace binpick {
 namespace {

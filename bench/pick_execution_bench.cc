@@ -8,8 +8,8 @@
 
 #include <string>
 
-#include "sim/pick_execution.h"
-#include "tests/sim/pick_test_scenes.h"
+#include "sim/pick/execution.h"
+#include "tests/sim/pick/pick_test_scenes.h"
 
 namespace binpick::sim {
 namespace {

@@ -11,8 +11,8 @@
 #include <ctime>
 #include <string>
 
-#include "sim/pile.h"
-#include "sim/scenario.h"
+#include "sim/scene/pile.h"
+#include "sim/scene/scenario.h"
 
 namespace binpick::sim {
 namespace {

@@ -42,8 +42,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/grasp.h"
-#include "core/silhouette.h"
+#include "core/planner/grasp.h"
+#include "core/geometry/silhouette.h"
 #include "tests/support/jagged_outlines.h"
 
 namespace {

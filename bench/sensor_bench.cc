@@ -18,8 +18,8 @@
 #include <sstream>
 #include <string>
 
-#include "sim/laser_sensor.h"
-#include "sim/sensor_scene.h"
+#include "sim/sensor/laser_sensor.h"
+#include "sim/sensor/study_scenes.h"
 
 namespace binpick::sim {
 namespace {

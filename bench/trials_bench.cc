@@ -39,13 +39,13 @@
 #include <string>
 #include <vector>
 
-#include "eval/output_file.h"
-#include "eval/pick_trial_worker.h"
-#include "eval/trial_runner.h"
-#include "sim/laser_sensor.h"
-#include "sim/pile.h"
-#include "sim/scenario.h"
-#include "sim/scene.h"
+#include "eval/io/output_file.h"
+#include "eval/run/pick_trial_worker.h"
+#include "eval/run/trial_runner.h"
+#include "sim/sensor/laser_sensor.h"
+#include "sim/scene/pile.h"
+#include "sim/scene/scenario.h"
+#include "sim/scene/scene.h"
 
 namespace {
 

@@ -1,7 +1,7 @@
 # binpick_core: pure geometry and planning. Links Eigen and nothing else.
-file(GLOB core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+file(GLOB_RECURSE core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(binpick_core STATIC ${core_sources})
 add_library(binpick::core ALIAS binpick_core)
-target_include_directories(binpick_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(binpick_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(binpick_core PUBLIC Eigen3::Eigen)
 binpick_set_warnings(binpick_core)

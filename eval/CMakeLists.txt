@@ -1,12 +1,10 @@
 # binpick_eval: file formats, scoring, trials and reports; the binpick command line.
-file(GLOB eval_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+file(GLOB_RECURSE eval_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+list(FILTER eval_sources EXCLUDE REGEX "/eval/cli/")
 add_library(binpick_eval STATIC ${eval_sources})
 add_library(binpick::eval ALIAS binpick_eval)
-target_include_directories(binpick_eval PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(binpick_eval PUBLIC binpick_core nlohmann_json::nlohmann_json)
-if(TARGET binpick_sim)
-  target_link_libraries(binpick_eval PUBLIC binpick_sim)
-endif()
+target_include_directories(binpick_eval PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(binpick_eval PUBLIC binpick_sim)
 target_compile_definitions(binpick_eval PUBLIC BINPICK_VERSION="${PROJECT_VERSION}")
 binpick_set_warnings(binpick_eval)
 

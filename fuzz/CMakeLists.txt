@@ -3,7 +3,7 @@
 # the lowest layer it needs: the break-point fuzzer builds with binpick_core alone.
 # The libraries get coverage instrumentation too, so that libFuzzer is guided by the code
 # under test and not only by the fuzz target's own lines.
-foreach(lib binpick_core binpick_sim binpick_eval)
+foreach(lib binpick_core binpick_io binpick_sim binpick_eval)
   if(TARGET ${lib})
     target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
   endif()
@@ -25,7 +25,7 @@ function(binpick_fuzz_drop_asan target)
   target_compile_options(${target} PRIVATE -UNDEBUG -D_GLIBCXX_ASSERTIONS)
 endfunction()
 if(NOT BINPICK_FUZZ_ASAN)
-  foreach(lib binpick_core binpick_sim binpick_eval)
+  foreach(lib binpick_core binpick_io binpick_sim binpick_eval)
     if(TARGET ${lib})
       binpick_fuzz_drop_asan(${lib})
     endif()
@@ -35,15 +35,12 @@ set(binpick_fuzz_libs_breakpoint_fuzz binpick_core)
 set(binpick_fuzz_args_breakpoint_fuzz -max_len=300)  # 2 + 2..17 x 2..17 nodes + 7 bytes
 set(binpick_fuzz_libs_scenario_fuzz binpick_sim)
 set(binpick_fuzz_libs_mesh_fuzz binpick_sim)
-# The silhouette reader is the one file of binpick_eval it needs; it is compiled in with
-# the JSON checks it uses (the file helpers are in binpick_core), so that the target needs binpick_core only.
-set(binpick_fuzz_libs_silhouette_fuzz binpick_core nlohmann_json::nlohmann_json)
-set(binpick_fuzz_sources_silhouette_fuzz ${PROJECT_SOURCE_DIR}/eval/silhouette_io.cc
-                                         ${PROJECT_SOURCE_DIR}/sim/json_checks.cc)
+# The silhouette reader lives in binpick_io, which needs no simulator.
+set(binpick_fuzz_libs_silhouette_fuzz binpick_io)
 file(GLOB fuzz_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cc)
 foreach(src ${fuzz_sources})
   get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src} ${binpick_fuzz_sources_${name}})
+  add_executable(${name} ${src})
   binpick_set_warnings(${name})
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)

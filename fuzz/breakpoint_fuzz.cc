@@ -13,10 +13,10 @@
 #include <limits>
 #include <utility>
 
-#include "core/breakpoint_follower.h"
+#include "core/silhouette/breakpoint_follower.h"
 #include "core/errors.h"
-#include "core/heightmap.h"
-#include "core/silhouette.h"
+#include "core/silhouette/heightmap.h"
+#include "core/geometry/silhouette.h"
 
 namespace {
 

@@ -14,7 +14,7 @@
 #include <string>
 
 #include "core/errors.h"
-#include "sim/workpiece.h"
+#include "sim/scene/workpiece.h"
 
 namespace {
 

@@ -8,14 +8,14 @@
 #include <string>
 
 #include "core/errors.h"
-#include "sim/json_checks.h"
-#include "sim/scenario.h"
+#include "io/json_checks.h"
+#include "sim/scene/scenario.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   binpick::sim::Scenario scenario;
   try {
-    scenario = binpick::sim::ParseScenario(binpick::sim::ParseJsonOrThrow(text, "fuzz.json"),
+    scenario = binpick::sim::ParseScenario(binpick::io::ParseJsonOrThrow(text, "fuzz.json"),
                                            "/nonexistent/fuzz.json");
   } catch (const binpick::core::InputError&) {
     return 0;

@@ -5,13 +5,13 @@
 #include <string>
 
 #include "core/errors.h"
-#include "core/grasp.h"
-#include "eval/silhouette_io.h"
+#include "core/planner/grasp.h"
+#include "io/silhouette_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    const binpick::core::Silhouette raw = binpick::eval::ParseSilhouetteJson(text, "fuzz.json");
+    const binpick::core::Silhouette raw = binpick::io::ParseSilhouetteJson(text, "fuzz.json");
     size_t vertices = 0;
     for (const auto& contour : raw.contours) vertices += contour.points.size();
     if (vertices > 200) return 0;  // keeps each run fast; size is not what is fuzzed here

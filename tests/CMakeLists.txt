@@ -1,5 +1,5 @@
+# Tests mirror the source tree; see cmake/BinpickTesting.cmake for the tier labels.
 add_subdirectory(core)
-if(TARGET binpick_sim)
-  add_subdirectory(sim)
-endif()
+add_subdirectory(io)
+add_subdirectory(sim)
 add_subdirectory(eval)

@@ -10,12 +10,12 @@
 
 #include "core/errors.h"
 #include "eval/cli/command_registry.h"
-#include "sim/capture_io.h"
-#include "sim/depth_camera.h"
-#include "sim/pick_trial.h"
-#include "sim/pile.h"
-#include "sim/scenario.h"
-#include "sim/silhouette_trial.h"
+#include "sim/sensor/capture_io.h"
+#include "sim/sensor/depth_camera.h"
+#include "sim/pick/pick_trial.h"
+#include "sim/scene/pile.h"
+#include "sim/scene/scenario.h"
+#include "sim/pick/silhouette_trial.h"
 
 namespace binpick::eval::cli {
 namespace {

@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "core/ranking.h"
+#include "core/planner/ranking.h"
 #include "eval/cli/command_registry.h"
 
 namespace binpick::eval::cli {

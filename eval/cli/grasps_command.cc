@@ -6,15 +6,15 @@
 #include <string>
 
 #include "core/errors.h"
-#include "core/grasp.h"
-#include "core/ranking.h"
-#include "core/silhouette.h"
+#include "core/planner/grasp.h"
+#include "core/planner/ranking.h"
+#include "core/geometry/silhouette.h"
 #include "eval/cli/command_registry.h"
 #include "eval/cli/number_option.h"
-#include "eval/grasp_json.h"
-#include "eval/output_file.h"
-#include "eval/silhouette_io.h"
-#include "eval/svg_grasps.h"
+#include "eval/io/grasp_json.h"
+#include "eval/io/output_file.h"
+#include "io/silhouette_io.h"
+#include "eval/report/svg_grasps.h"
 
 namespace binpick::eval::cli {
 namespace {
@@ -57,7 +57,7 @@ void Run(const GraspsOptions& o) {
   const core::Criterion& criterion = core::FindCriterion(o.criterion);
   const int top = o.top.empty() ? -1 : ParseCount("--top", o.top);
 
-  const core::Silhouette raw = ReadSilhouetteFile(o.silhouette);
+  const core::Silhouette raw = io::ReadSilhouetteFile(o.silhouette);
   core::Silhouette silhouette;
   try {
     silhouette = core::NormalizeSilhouette(raw);

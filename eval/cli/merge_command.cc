@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "eval/cli/command_registry.h"
-#include "eval/merge.h"
-#include "eval/summary.h"
+#include "eval/run/merge.h"
+#include "eval/stats/summary.h"
 
 namespace binpick::eval::cli {
 namespace {

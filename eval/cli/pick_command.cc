@@ -7,11 +7,11 @@
 
 #include "core/errors.h"
 #include "eval/cli/command_registry.h"
-#include "eval/output_file.h"
-#include "eval/pick_trial_worker.h"
-#include "sim/grasp_source.h"
-#include "sim/pick_trial.h"
-#include "sim/scenario.h"
+#include "eval/io/output_file.h"
+#include "eval/run/pick_trial_worker.h"
+#include "sim/pick/grasp_source.h"
+#include "sim/pick/pick_trial.h"
+#include "sim/scene/scenario.h"
 
 namespace binpick::eval::cli {
 namespace {

@@ -6,10 +6,10 @@
 
 #include "core/errors.h"
 #include "eval/cli/command_registry.h"
-#include "eval/offline_ranking.h"
-#include "eval/output_file.h"
-#include "eval/summary.h"
-#include "eval/trial_runner.h"
+#include "eval/stats/offline_ranking.h"
+#include "eval/io/output_file.h"
+#include "eval/stats/summary.h"
+#include "eval/run/trial_runner.h"
 
 namespace binpick::eval::cli {
 namespace {

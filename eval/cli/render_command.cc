@@ -15,11 +15,11 @@
 #include <vector>
 
 #include "core/errors.h"
-#include "core/ranking.h"
+#include "core/planner/ranking.h"
 #include "eval/cli/command_registry.h"
-#include "eval/snapshots.h"
-#include "sim/pick_trial.h"
-#include "sim/scenario.h"
+#include "eval/report/snapshots.h"
+#include "sim/pick/pick_trial.h"
+#include "sim/scene/scenario.h"
 
 namespace binpick::eval::cli {
 namespace {

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "eval/cli/command_registry.h"
-#include "eval/report.h"
+#include "eval/report/report.h"
 
 namespace binpick::eval::cli {
 namespace {

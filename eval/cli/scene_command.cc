@@ -7,9 +7,9 @@
 #include <stdexcept>
 
 #include "eval/cli/command_registry.h"
-#include "eval/output_file.h"
-#include "sim/pile.h"
-#include "sim/scenario.h"
+#include "eval/io/output_file.h"
+#include "sim/scene/pile.h"
+#include "sim/scene/scenario.h"
 
 namespace binpick::eval::cli {
 namespace {

@@ -9,10 +9,10 @@
 
 #include "core/errors.h"
 #include "eval/cli/command_registry.h"
-#include "eval/ply_writer.h"
-#include "sim/scenario.h"
-#include "sim/sensor_def.h"
-#include "sim/sensor_flat_targets.h"
+#include "eval/io/ply_writer.h"
+#include "sim/scene/scenario.h"
+#include "sim/sensor/sensor_def.h"
+#include "sim/sensor/flat_targets.h"
 
 namespace binpick::eval::cli {
 namespace {

@@ -16,23 +16,23 @@
 #include <string>
 #include <vector>
 
-#include "core/breakpoint_follower.h"
+#include "core/silhouette/breakpoint_follower.h"
 #include "core/errors.h"
-#include "core/heightmap.h"
+#include "core/silhouette/heightmap.h"
 #include "eval/cli/command_registry.h"
 #include "eval/cli/number_option.h"
-#include "eval/heightmap_io.h"
-#include "eval/output_file.h"
-#include "eval/ply_writer.h"
-#include "eval/silhouette_io.h"
-#include "eval/silhouette_score.h"
-#include "eval/svg.h"
-#include "sim/gripper_model.h"
-#include "sim/pick_trial.h"
-#include "sim/pile.h"
-#include "sim/scenario.h"
-#include "sim/silhouette_trial.h"
-#include "sim/workpiece.h"
+#include "eval/io/heightmap_io.h"
+#include "eval/io/output_file.h"
+#include "eval/io/ply_writer.h"
+#include "io/silhouette_io.h"
+#include "eval/stats/silhouette_score.h"
+#include "eval/report/svg.h"
+#include "sim/pick/gripper_model.h"
+#include "sim/pick/pick_trial.h"
+#include "sim/scene/pile.h"
+#include "sim/scene/scenario.h"
+#include "sim/pick/silhouette_trial.h"
+#include "sim/scene/workpiece.h"
 
 namespace binpick::eval::cli {
 namespace {
@@ -306,7 +306,7 @@ std::vector<PlyPoint> LaserPoints(const std::vector<sim::RecordedPoint>& recorde
 
 // The silhouette document shared by both modes (what `binpick grasps` reads).
 nlohmann::json ResultJson(const core::BreakpointResult& r) {
-  nlohmann::json out = SilhouetteToJson(r.silhouette);
+  nlohmann::json out = io::SilhouetteToJson(r.silhouette);
   out["measurements"] = r.measurements;
   out["origin"] = {r.origin_W.x(), r.origin_W.y(), r.origin_W.z()};
   out["status"] = core::BreakpointStatusName(r.status);
@@ -391,7 +391,7 @@ void RunScenario(const SilhouetteOptions& o, std::uint64_t seed, const PlyFormat
   const core::Silhouette& truth = pile.truth.topmost_outline;
   if (pile.status == sim::PileStatus::kExploded) {
     // As in a pick trial: nothing is measured on a pile that blew up.
-    out = SilhouetteToJson(core::Silhouette());
+    out = io::SilhouetteToJson(core::Silhouette());
     out["measurements"] = 0;
     out["origin"] = nullptr;
     out["status"] = "no_workpiece";

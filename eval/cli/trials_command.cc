@@ -17,15 +17,15 @@
 
 #include "core/errors.h"
 #include "eval/cli/command_registry.h"
-#include "eval/evaluate_all.h"
-#include "eval/offline_ranking.h"
-#include "eval/output_file.h"
-#include "eval/pick_trial_worker.h"
-#include "eval/snapshots.h"
-#include "eval/summary.h"
-#include "eval/trial_runner.h"
-#include "sim/grasp_source.h"
-#include "sim/scenario.h"
+#include "eval/run/evaluate_all.h"
+#include "eval/stats/offline_ranking.h"
+#include "eval/io/output_file.h"
+#include "eval/run/pick_trial_worker.h"
+#include "eval/report/snapshots.h"
+#include "eval/stats/summary.h"
+#include "eval/run/trial_runner.h"
+#include "sim/pick/grasp_source.h"
+#include "sim/scene/scenario.h"
 
 namespace binpick::eval::cli {
 namespace {

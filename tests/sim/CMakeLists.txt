@@ -1,1 +1,1 @@
-binpick_add_tests_in_dir(LIBS binpick_sim)
+binpick_add_tests_in_dir(LABEL sim LIBS binpick_sim)

@@ -3,3 +3,11 @@
 add_library(binpick_test_shapes STATIC jagged_outlines.cc)
 target_link_libraries(binpick_test_shapes PUBLIC binpick_core)
 binpick_set_warnings(binpick_test_shapes)
+# The numeric grasp oracle and the seeded random polygon generators. They share no code
+# with the analytic planner (core/planner/).
+add_library(binpick_test_support STATIC aperture_oracle.cc random_polygons.cc)
+target_link_libraries(binpick_test_support PUBLIC binpick_core)
+binpick_set_warnings(binpick_test_support)
+if(BINPICK_BUILD_TESTS)
+  binpick_add_tests_in_dir(LABEL unit LIBS binpick_test_support)
+endif()

@@ -8,7 +8,7 @@
 
 #include <cstdint>
 
-#include "core/silhouette.h"
+#include "core/geometry/silhouette.h"
 
 namespace binpick::test_support {
 

@@ -1,0 +1,93 @@
+// Stable two-finger grasps on a silhouette (paper section III and appendix).
+//
+// Frames and conventions (see README "Planner conventions"):
+// - A grasp at orientation theta has finger 1 with contact edge along u = (cos, sin)(theta),
+//   closing along its left normal n = (-sin, cos)(theta); finger 2 faces it (theta + pi)
+//   and closes along -n. The jaws are segments of length finger_length centred on the
+//   line through `center` along n.
+// - delta = center . u(theta): the lateral coordinate of the jaws' midpoints in the frame
+//   turned by theta (the paper's delta_1; delta_2 = -delta_1).
+// - aperture: the distance between the two contact lines, > 0.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/geometry/geometry.h"
+#include "core/geometry/silhouette.h"
+
+namespace binpick::core {
+
+/// The two-finger parallel grasper.
+struct Grasper {
+  double finger_length = 0.03;     ///< L: length of the contact edge, m.
+  double finger_thickness = 0.01;  ///< jaw thickness behind the contact edge, m.
+  double max_opening = 0.12;       ///< largest aperture, m.
+  double friction = 0.0;           ///< Coulomb mu >= 0 between pad and part; 0 = paper.
+};
+
+/// Throws InputError unless every field is finite and finger_length, finger_thickness
+/// and max_opening are > 0 and friction >= 0.
+void ValidateGrasper(const Grasper& grasper);
+
+enum class PrimitiveType { kStraight, kConvex, kConcave };  // S, V, C
+
+/// A primitive of the segmented silhouette with its associated oriented segment and the
+/// paper's parameters (l, a, d, h) of that segment: d = M.u(a), h = M.v(a), M the midpoint.
+///
+/// General case (README "Planner conventions"):
+/// - S: an edge of any length, or a `bridge`: the chord P_i P_j (|P_i P_j| <= L) across a
+///   slot whose vertices between lie strictly on the part side of the chord; a jaw flush on
+///   it rests on the two corners. segment = the edge or the chord.
+/// - V: a convex vertex; segment = length L centred on the vertex along the mean of its
+///   two edge directions (the paper's S'S'' with S_i as its middle).
+/// - C: a notch bridged by the jaw, its two ends resting on two legs of one contour: the
+///   edge ending at `vertex` and the edge starting at `end_vertex` (adjacent legs:
+///   vertex == end_vertex, the concave vertex; otherwise the vertices between lie above
+///   the bridge). segment = from the start of the first leg to the end of the second.
+struct Primitive {
+  PrimitiveType type = PrimitiveType::kStraight;
+  int contour = 0;   ///< index into Silhouette::contours.
+  int vertex = 0;    ///< S: index of the edge's first vertex; V, C: index of the vertex.
+  Segment2 segment;  ///< associated oriented segment.
+  double l = 0.0, a = 0.0, d = 0.0, h = 0.0;
+  int end_vertex = 0;   ///< S: the edge's (or chord's) last vertex; V: = vertex; C: see above.
+  bool bridge = false;  ///< S only: a chord across a slot rather than an edge.
+};
+
+const char* PrimitiveTypeName(PrimitiveType type);  ///< "S", "V" or "C".
+
+/// Segments a normalised silhouette into S, V and C primitives (section III.1).
+std::vector<Primitive> SegmentPrimitives(const Silhouette& silhouette, const Grasper& grasper);
+
+enum class GraspType { kTrapezoid, kTriangle, kButterfly, kTunnel };
+
+const char* GraspTypeName(GraspType type);  ///< "trapezoid", "triangle", ...
+
+struct Grasp {
+  GraspType type = GraspType::kTrapezoid;
+  std::array<int, 2> primitives{};   ///< indices into the primitive list, finger 1 then 2.
+  Interval theta_range;              ///< allowed theta (tolerance Delta theta = width).
+  Interval delta_range;              ///< allowed delta at the representative theta (Delta delta).
+  double theta = 0.0;                ///< representative orientation.
+  double delta = 0.0;                ///< representative lateral offset.
+  Vec2 center = Vec2::Zero();        ///< midpoint between the two contact lines at (theta, delta).
+  double aperture = 0.0;             ///< jaw distance at the representative pose, m.
+  std::array<Segment2, 2> contacts;  ///< contact of finger 1 and finger 2 on the part.
+  double score = 0.0;                ///< filled by a ranking criterion; higher is better.
+};
+
+/// Every stable grasp, each listed once, sorted by (primitives[0], primitives[1], theta). O(n log
+/// n): the primitives are sorted by orientation and only pairs inside the allowed angular window
+/// are tested. Expects a normalised silhouette.
+std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasper);
+
+/// The same grasps by testing all pairs, O(n^2); the reference for tests and benchmarks.
+std::vector<Grasp> FindGraspsAllPairs(const Silhouette& silhouette, const Grasper& grasper);
+
+/// Reach of a grasp: two contacts of one grasp are never farther apart than
+/// hypot(max_opening, finger_length). Used to bucket primitives spatially.
+double GraspReach(const Grasper& grasper);
+
+}  // namespace binpick::core

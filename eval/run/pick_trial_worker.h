@@ -1,0 +1,92 @@
+// The physical pick trial (sim::PickTrial) as the trial runner's worker: one settled
+// pile per trial index, every criterion picking from it (the paired design), each
+// criterion's sim::PickTrialResult mapped onto one eval::TrialRecord.
+//
+// Threads: each thread's worker owns its sim::PickTrial, i.e. its own compiled scene and
+// working mjData. sim::PickTrial compiles the model in its constructor, so a run with T
+// threads compiles it T times (about a second each for the paper's cell, before the first
+// trial); the mjModel is never shared between threads.
+//
+// Outcomes: a pile that explodes or a simulation that becomes unstable is the trial's own
+// `physics_failure`; anything the trial throws is recorded by the runner as `error` with
+// the message (trial_runner.h). Neither stops the run.
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "eval/io/trial_record.h"
+#include "eval/run/trial_runner.h"
+#include "sim/pick/clearing_run.h"
+#include "sim/pick/pick_trial.h"
+#include "sim/scene/scenario.h"
+
+namespace binpick::eval {
+
+/// The record of one criterion's pick. Fills criterion, outcome, slip_mm / slip_deg (the
+/// part in the hand after transport relative to after closing; null unless the part
+/// was carried to the end of the transport), points, sensing_time_s, planning_time_s,
+/// simulated_time_s, wall_time_s, grasp_type and grasp_score (empty / null when no grasp
+/// was executed), and `details` (deterministic extras, never wall-clock): detail,
+/// pile_status, grasps_found, grasps_skipped, target_part, slip per checkpoint
+/// (`slip_after_lift_mm`, ...), and the execution's steps. The runner fills seed, index,
+/// trial_seed, the versions and the scenario hash.
+TrialRecord PickTrialResultToRecord(const sim::PickTrialResult& result);
+
+/// Parses a scenario document (after --set overrides) as sim::LoadScenario would parse
+/// the file `file`: errors name `file`, the JSON path and the value; relative mesh paths
+/// resolve against `file`'s folder.
+sim::Scenario ScenarioFromJson(const nlohmann::json& scenario, const std::string& file);
+
+/// Runs trials on one thread with its own sim::PickTrial.
+class PickTrialWorker : public TrialWorker {
+ public:
+  /// Compiles the scene. Throws core::InputError for a bad scenario, sim::MujocoError if
+  /// MuJoCo rejects the model.
+  /// `planner_timeout_s`: the longest an external planner may take to reply.
+  explicit PickTrialWorker(const sim::Scenario& scenario, double planner_timeout_s = 30.0);
+  std::vector<TrialRecord> Run(const TrialContext& context) override;
+
+ private:
+  sim::PickTrial trial_;
+};
+
+/// The factory for RunTrials / RunSweep: parses each scenario document given
+/// (ScenarioFromJson with `scenario_file`) and makes one PickTrialWorker per thread.
+TrialWorkerFactory PickTrialWorkers(const std::string& scenario_file,
+                                    double planner_timeout_s = 30.0);
+
+/// --clear: the record of one criterion's clearing run. The record's own fields are
+/// those of the run's FIRST pick (so success_rate and the other per-pick statistics keep
+/// their meaning: one pick from a settled pile), its wall_time_s the whole run's; and
+/// details.clear holds the run: `k` (K), `end` ("cleared", "failures",
+/// "physics_failure"), `parts` (in the bin when settled), `picked` (successes),
+/// `parts_left`, `attempts`, `simulated_time_s` and `points` (summed over the attempts),
+/// and `outcomes` (every attempt's outcome, in order).
+TrialRecord ClearingResultToRecord(const sim::ClearingResult& result, int max_failures);
+
+/// Runs clearing runs on one thread with its own sim::ClearingRun.
+class ClearingWorker : public TrialWorker {
+ public:
+  ClearingWorker(const sim::Scenario& scenario, int max_failures);
+  std::vector<TrialRecord> Run(const TrialContext& context) override;
+
+ private:
+  sim::ClearingRun run_;
+  int max_failures_;
+};
+
+/// The factory of --clear K runs (K >= 1; core::InputError otherwise).
+TrialWorkerFactory ClearingWorkers(const std::string& scenario_file, int max_failures);
+
+/// The MuJoCo library's version ("2.2.2"): what records' mujoco_version holds.
+std::string MujocoVersion();
+
+/// Throws core::InputError naming the criterion when one of `criteria` is not a known
+/// ranking criterion (core/ranking.h) or grasp source (sim/grasp_source.h), so a run with a
+/// misspelt name fails before any trial instead of recording every trial as an error.
+void CheckCriteriaExist(const std::vector<std::string>& criteria);
+
+}  // namespace binpick::eval

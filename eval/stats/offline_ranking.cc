@@ -1,0 +1,265 @@
+#include "eval/stats/offline_ranking.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <numeric>
+#include <optional>
+
+#include "core/errors.h"
+#include "core/planner/ranking.h"
+#include "eval/run/evaluate_all.h"
+#include "eval/io/output_file.h"
+#include "io/silhouette_io.h"
+#include "eval/stats/statistics.h"
+
+namespace binpick::eval {
+namespace {
+
+using Json = nlohmann::json;
+using OrderedJson = nlohmann::ordered_json;
+
+// One trial's evaluation, as read back.
+struct Evaluation {
+  std::int64_t index = 0;
+  core::Silhouette silhouette;
+  core::Grasper grasper;
+  std::vector<core::Grasp> grasps;
+  std::vector<bool> feasible;
+  /// Per grasp: -1 not executed, else 0 (failed or inadmissible) / 1 (success); and
+  /// whether it was admissible.
+  std::vector<int> success;
+  std::vector<bool> admissible;
+};
+
+const Json& Field(const Json& j, const char* key, const std::string& where) {
+  const auto it = j.find(key);
+  core::ThrowUnless(it != j.end(), where + "." + key + ": missing");
+  return *it;
+}
+
+Evaluation ReadEvaluation(const TrialRecord& record, const std::string& file) {
+  const std::string where =
+      file + ": trial " + std::to_string(record.index) + ": details.evaluate_all";
+  Evaluation e;
+  e.index = record.index;
+  const Json& j = record.details.at("evaluate_all");
+  const Json& grasper = Field(j, "grasper", where);
+  const auto number = [&](const Json& o, const char* key) {
+    const Json& v = Field(o, key, where + ".grasper");
+    core::ThrowUnless(v.is_number(), where + ".grasper." + key + ": not a number: " + v.dump());
+    return v.get<double>();
+  };
+  e.grasper.finger_length = number(grasper, "finger_length");
+  e.grasper.finger_thickness = number(grasper, "finger_thickness");
+  e.grasper.max_opening = number(grasper, "max_opening");
+  e.grasper.friction = number(grasper, "friction");
+  e.silhouette = io::ParseSilhouetteJson(Field(j, "silhouette", where).dump(), where + ".silhouette");
+  const Json& grasps = Field(j, "grasps", where);
+  core::ThrowUnless(grasps.is_array(), where + ".grasps: not an array");
+  for (size_t g = 0; g < grasps.size(); ++g) {
+    bool feasible = false;
+    e.grasps.push_back(
+        EvaluatedGraspFromJson(grasps[g], where + ".grasps[" + std::to_string(g) + "]", &feasible));
+    e.feasible.push_back(feasible);
+  }
+  e.success.assign(e.grasps.size(), -1);
+  e.admissible.assign(e.grasps.size(), false);
+  const Json& candidates = Field(j, "candidates", where);
+  core::ThrowUnless(candidates.is_array(), where + ".candidates: not an array");
+  for (const Json& c : candidates) {
+    const Json& g = Field(c, "grasp", where + ".candidates");
+    core::ThrowUnless(g.is_number_integer() && g.get<std::int64_t>() >= 0 &&
+                          g.get<std::int64_t>() < static_cast<std::int64_t>(e.grasps.size()),
+                      where + ".candidates.grasp: not a grasp index: " + g.dump());
+    const auto i = g.get<size_t>();
+    e.admissible[i] = Field(c, "admissible", where + ".candidates").get<bool>();
+    e.success[i] = Field(c, "outcome", where + ".candidates") == "success" ? 1 : 0;
+  }
+  return e;
+}
+
+OrderedJson Rate(std::int64_t successes, std::int64_t n) {
+  if (n == 0) return OrderedJson{{"success_rate", nullptr}, {"wilson95", nullptr}};
+  const Interval w = WilsonInterval(successes, n);
+  return OrderedJson{{"success_rate", static_cast<double>(successes) / static_cast<double>(n)},
+                     {"wilson95", {w.lo, w.hi}}};
+}
+
+}  // namespace
+
+OrderedJson RankCandidates(const std::vector<TrialRecord>& records,
+                           const std::vector<std::string>& criteria, const std::string& file) {
+  core::ThrowUnless(!criteria.empty(), "rank: name at least one criterion (--criteria)");
+  std::vector<const core::Criterion*> ranked;
+  for (const std::string& name : criteria) ranked.push_back(&core::FindCriterion(name));
+
+  // Per trial index: the record that carries the evaluation (the run's first criterion).
+  std::map<std::int64_t, const TrialRecord*> carrier;
+  std::map<std::int64_t, bool> seen;
+  int k = 0;
+  for (const TrialRecord& r : records) {
+    seen[r.index] = true;
+    const auto it = r.details.find("evaluate_all");
+    if (it != r.details.end() && it->contains("grasps")) {
+      carrier[r.index] = &r;
+      k = std::max(k, it->value("k", 0));
+    }
+  }
+  for (const auto& [index, unused] : seen) {
+    core::ThrowUnless(carrier.count(index) == 1,
+                      file + ": trial " + std::to_string(index) +
+                          " has no candidate evaluation (details.evaluate_all.grasps): rank "
+                          "needs a run made with binpick trials --evaluate-all K");
+  }
+
+  std::vector<Evaluation> evaluations;
+  for (const auto& [index, record] : carrier) evaluations.push_back(ReadEvaluation(*record, file));
+
+  std::int64_t oracle = 0, with_candidates = 0;
+  for (const Evaluation& e : evaluations) {
+    if (std::count(e.success.begin(), e.success.end(), -1) !=
+        static_cast<std::ptrdiff_t>(e.success.size())) {
+      ++with_candidates;
+    }
+    if (std::count(e.success.begin(), e.success.end(), 1) > 0) ++oracle;
+  }
+  const auto n_trials = static_cast<std::int64_t>(evaluations.size());
+
+  OrderedJson out;
+  out["k"] = k;
+  out["trials"] = n_trials;
+  out["trials_with_candidates"] = with_candidates;
+  OrderedJson o = {{"successes", oracle}};
+  o.update(Rate(oracle, n_trials));
+  out["oracle"] = o;
+  OrderedJson by_criterion = OrderedJson::object();
+  for (size_t c = 0; c < ranked.size(); ++c) {
+    std::int64_t evaluated = 0, unknown = 0, successes = 0;
+    std::vector<std::int64_t> prec_trials(static_cast<size_t>(k), 0);
+    std::vector<double> prec_sum(static_cast<size_t>(k), 0.0);
+    double rho_sum = 0.0;
+    std::int64_t rho_trials = 0;
+    for (const Evaluation& e : evaluations) {
+      const core::RankingContext context(e.silhouette, e.grasper);
+      std::vector<double> scores;
+      for (const core::Grasp& g : e.grasps) scores.push_back(ranked[c]->score(g, context));
+      std::vector<size_t> order(scores.size());
+      std::iota(order.begin(), order.end(), size_t{0});
+      std::stable_sort(order.begin(), order.end(),
+                       [&scores](size_t a, size_t b) { return scores[a] > scores[b]; });
+      // First choice.
+      // Its first choice among its k best feasible grasps, as the run chose it: all k
+      // with occupied landing zones is a known failure (no_grasp).
+      std::optional<int> first;  // 1/0 known, nullopt unknown
+      bool reached_unknown = false;
+      int walked = 0;
+      for (size_t g : order) {
+        if (!e.feasible[g]) continue;
+        if (walked++ == k) break;
+        if (e.success[g] < 0) {
+          reached_unknown = true;
+          break;
+        }
+        if (e.admissible[g]) {
+          first = e.success[g];
+          break;
+        }
+      }
+      if (reached_unknown) {
+        ++unknown;
+      } else {
+        ++evaluated;  // no admissible feasible grasp at all: a known failure (no_grasp).
+        successes += first.value_or(0);
+      }
+      // Precision at k over its k best feasible grasps.
+      std::vector<size_t> best;
+      for (size_t g : order) {
+        if (e.feasible[g]) best.push_back(g);
+        if (static_cast<int>(best.size()) == k) break;
+      }
+      int hits = 0;
+      for (size_t j = 0; j < best.size(); ++j) {
+        if (e.success[best[j]] < 0) break;
+        hits += e.success[best[j]];
+        prec_trials[j] += 1;
+        prec_sum[j] += static_cast<double>(hits) / static_cast<double>(j + 1);
+      }
+      // Rank correlation of score with success over the executed candidates.
+      std::vector<double> x, y;
+      for (size_t g = 0; g < e.grasps.size(); ++g) {
+        if (e.success[g] >= 0 && e.admissible[g]) {
+          x.push_back(scores[g]);
+          y.push_back(e.success[g]);
+        }
+      }
+      if (const auto rho = SpearmanRho(x, y)) {
+        rho_sum += *rho;
+        ++rho_trials;
+      }
+    }
+    OrderedJson first = {{"evaluated", evaluated}, {"unknown", unknown}, {"successes", successes}};
+    first.update(Rate(successes, evaluated));
+    OrderedJson precision = OrderedJson::array();
+    for (int j = 0; j < k; ++j) {
+      const auto t = prec_trials[static_cast<size_t>(j)];
+      precision.push_back({{"k", j + 1},
+                           {"trials", t},
+                           {"precision", t > 0 ? OrderedJson(prec_sum[static_cast<size_t>(j)] /
+                                                             static_cast<double>(t))
+                                               : OrderedJson(nullptr)}});
+    }
+    by_criterion[criteria[c]] = {
+        {"first_choice", first},
+        {"precision_at_k", precision},
+        {"rank_correlation",
+         {{"spearman_mean", rho_trials > 0 ? OrderedJson(rho_sum / static_cast<double>(rho_trials))
+                                           : OrderedJson(nullptr)},
+          {"trials", rho_trials}}}};
+  }
+  out["criteria"] = by_criterion;
+  return out;
+}
+
+OrderedJson RankRunFolder(const std::string& dir, const std::vector<std::string>& criteria) {
+  const std::string path = dir + "/trials.jsonl";
+  const std::vector<TrialRecord> records = ParseTrialRecords(ReadFileOrThrow(path), path);
+  OrderedJson out = {{"dir", dir}};
+  out.update(RankCandidates(records, criteria, path));
+  return out;
+}
+
+std::string FormatRankTable(const OrderedJson& ranking) {
+  std::string text;
+  char line[256];
+  const auto pct = [](const OrderedJson& v) {
+    return v.is_number() ? 100.0 * v.get<double>() : -1.0;
+  };
+  std::snprintf(line, sizeof line, "%lld trials, %lld with candidates, K = %d; oracle %.1f%%\n",
+                static_cast<long long>(ranking.at("trials").get<std::int64_t>()),
+                static_cast<long long>(ranking.at("trials_with_candidates").get<std::int64_t>()),
+                ranking.at("k").get<int>(), pct(ranking.at("oracle").at("success_rate")));
+  text += line;
+  std::snprintf(line, sizeof line, "%-12s %8s %17s %8s %8s %8s\n", "criterion", "first", "wilson95",
+                "unknown", "P@1", "rho");
+  text += line;
+  for (const auto& item : ranking.at("criteria").items()) {
+    const OrderedJson& c = item.value();
+    const OrderedJson& f = c.at("first_choice");
+    const OrderedJson& w = f.at("wilson95");
+    const OrderedJson& p = c.at("precision_at_k");
+    const OrderedJson& rho = c.at("rank_correlation").at("spearman_mean");
+    std::snprintf(line, sizeof line, "%-12s %7.1f%% [%5.1f%%, %5.1f%%] %8lld %7.1f%% %8.3f\n",
+                  item.key().c_str(), pct(f.at("success_rate")),
+                  w.is_array() ? 100.0 * w[0].get<double>() : -1.0,
+                  w.is_array() ? 100.0 * w[1].get<double>() : -1.0,
+                  static_cast<long long>(f.at("unknown").get<std::int64_t>()),
+                  p.empty() ? -1.0 : pct(p[0].at("precision")),
+                  rho.is_number() ? rho.get<double>() : std::nan(""));
+    text += line;
+  }
+  return text;
+}
+
+}  // namespace binpick::eval

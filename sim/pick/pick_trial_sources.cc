@@ -1,0 +1,95 @@
+// sim::PickTrial with grasp sources other than the paper's pipeline (sim/grasp_source.h):
+// the same settled pile, gripper, execution and outcomes; the sensing is the source's.
+#include <chrono>
+#include <cmath>
+
+#include "core/errors.h"
+#include "sim/pick/pick_trial.h"
+
+namespace binpick::sim {
+
+void PickTrial::set_planner_timeout(double seconds) {
+  core::ThrowUnless(std::isfinite(seconds) && seconds > 0.0,
+                    "--planner-timeout: expected seconds > 0, got " + std::to_string(seconds));
+  planner_timeout_s_ = seconds;
+  sources_.clear();
+}
+
+GraspSource* PickTrial::Source(const std::string& name) {
+  if (!IsGraspSourceName(name)) return nullptr;
+  for (auto& [known, source] : sources_) {
+    if (known == name) return source.get();
+  }
+  sources_.emplace_back(name, MakeGraspSource(name, scene_.scenario(), planner_timeout_s_));
+  return sources_.back().second.get();
+}
+
+void PickTrial::PickWithSource(GraspSource& source, const mjData& state, std::uint64_t seed,
+                               const std::function<void()>& prepare, mjData* data,
+                               PickTrialResult* r) {
+  const Scenario& scenario = scene_.scenario();
+  const GripperDef& gripper = scenario.gripper;
+  ++r->parts_tried;
+  const SourcePlan plan = source.Plan(scene_, state, seed);
+  r->points += plan.points;
+  r->sensing_time_s += plan.sensing_time_s;
+  r->simulated_time_s += plan.sensing_time_s;
+  r->planning_time_s += plan.planning_time_s;
+  if (!plan.error.empty()) {
+    r->outcome = PickOutcome::kPlannerError;
+    r->detail = plan.error;
+    return;
+  }
+  r->grasps_found = static_cast<int>(plan.grasps.size());
+  int not_executable = 0, on_no_part = 0;
+  std::string first_reason;
+  for (const PlannedGrasp& grasp : plan.grasps) {
+    std::string why;
+    std::optional<PickRequest> request =
+        ToPickRequest(grasp, gripper, PartTopFromDepth(plan.depth, grasp, gripper), &why);
+    if (!request) {
+      if (first_reason.empty()) first_reason = why;
+      ++not_executable;
+      continue;
+    }
+    const int part = TargetPartAt(scene_, state, grasp);
+    if (part < 0) {
+      ++on_no_part;  // aimed at the floor or the bin: nothing to pick there.
+      continue;
+    }
+    r->grasps_skipped = not_executable + on_no_part;
+    r->target_part = part;
+    const ScenePart& target = scene_.parts()[static_cast<size_t>(part)];
+    r->target_model = scene_.workpieces()[static_cast<size_t>(target.workpiece)].name;
+    r->planned_grasp = grasp;
+    r->part_top_z = request->part_top_z;
+    r->grip_z = request->tip_z;
+    request->target_body = target.body_id;
+    for (const ScenePart& p : scene_.parts()) request->part_bodies.push_back(p.body_id);
+    request->rim_z = scenario.bin.height;
+    request->floor_z = 0.0;
+    request->sleep = sleep_.get();
+    if (observer_ != nullptr) {
+      const std::string criterion = r->criterion;
+      request->on_checkpoint = [this, criterion](PickCheckpoint checkpoint, const mjData& d) {
+        observer_->OnCheckpoint(criterion, checkpoint, d);
+      };
+    }
+    prepare();
+    r->execution = ExecutePick(*pick_model_, data, ids_, gripper, *request);
+    r->outcome = r->execution->outcome;
+    r->detail = r->execution->detail;
+    r->simulated_time_s += r->execution->sim_time;
+    return;
+  }
+  r->grasps_skipped = not_executable + on_no_part;
+  r->outcome = PickOutcome::kNoGrasp;
+  r->detail = plan.grasps.empty()
+                  ? "the planner returned no grasp"
+                  : "no executable grasp among the " + std::to_string(plan.grasps.size()) + ": " +
+                        std::to_string(not_executable) + " not executable" +
+                        (first_reason.empty() ? "" : " (first: " + first_reason + ")") + ", " +
+                        std::to_string(on_no_part) + " aimed at no part";
+}
+
+}  // namespace binpick::sim

@@ -1,0 +1,530 @@
+#include "sim/scene/scenario.h"
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/errors.h"
+#include "io/json_checks.h"
+#include "sim/scene/workpiece.h"
+
+namespace binpick::sim {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+// One object of the scenario being parsed: checks its keys once, then reads members.
+class Section {
+ public:
+  Section(const json& j, const std::string& file, std::string path,
+          std::initializer_list<const char*> keys)
+      : j_(j), file_(file), path_(std::move(path)) {
+    io::RequireObjectWithKeys(j, keys, file, path_);
+  }
+
+  bool Has(const char* key) const { return j_.contains(key); }
+  const json& At(const char* key) const { return j_.at(key); }
+  std::string PathOf(const char* key) const { return io::JsonPath(path_, key); }
+
+  // A number in [lo, hi] (or (lo, hi] when lo_open); `value` keeps its default if absent.
+  void Number(const char* key, double* value, double lo, double hi, bool lo_open = false) const {
+    if (!Has(key)) return;
+    *value = CheckNumber(At(key), PathOf(key), lo, hi, lo_open);
+  }
+  void Integer(const char* key, int* value, long long lo, long long hi) const {
+    if (!Has(key)) return;
+    *value = static_cast<int>(CheckInteger(At(key), PathOf(key), lo, hi));
+  }
+  void String(const char* key, std::string* value) const {
+    if (!Has(key)) return;
+    const json& v = At(key);
+    if (!v.is_string()) io::ThrowJsonError(file_, PathOf(key), "expected a string", v);
+    *value = v.get<std::string>();
+  }
+  void Choice(const char* key, std::string* value,
+              std::initializer_list<const char*> options) const {
+    if (!Has(key)) return;
+    std::string s;
+    String(key, &s);
+    std::string list;
+    for (const char* o : options) {
+      if (s == o) {
+        *value = s;
+        return;
+      }
+      list += std::string(list.empty() ? "" : ", ") + o;
+    }
+    io::ThrowJsonError(file_, PathOf(key), "expected one of " + list, At(key));
+  }
+  void Pair(const char* key, std::array<double, 2>* value, double lo, double hi,
+            bool lo_open) const {
+    if (!Has(key)) return;
+    const json& v = At(key);
+    if (!v.is_array() || v.size() != 2) {
+      io::ThrowJsonError(file_, PathOf(key), "expected an array of two numbers", v);
+    }
+    for (size_t i = 0; i < 2; ++i) {
+      (*value)[i] = CheckNumber(v[i], io::JsonPath(PathOf(key), i), lo, hi, lo_open);
+    }
+  }
+
+  void Triple(const char* key, std::array<double, 3>* value, double lo, double hi) const {
+    if (!Has(key)) return;
+    const json& v = At(key);
+    if (!v.is_array() || v.size() != 3) {
+      io::ThrowJsonError(file_, PathOf(key), "expected an array of three numbers", v);
+    }
+    for (size_t i = 0; i < 3; ++i) {
+      (*value)[i] = CheckNumber(v[i], io::JsonPath(PathOf(key), i), lo, hi, false);
+    }
+  }
+
+  double CheckNumber(const json& v, const std::string& path, double lo, double hi,
+                     bool lo_open) const {
+    const double x = io::RequireFiniteNumber(v, file_, path);
+    if (x < lo || x > hi || (lo_open && x == lo)) {
+      io::ThrowJsonError(file_, path,
+                     "expected a number in " + std::string(lo_open ? "(" : "[") + Format(lo) +
+                         ", " + Format(hi) + "]",
+                     v);
+    }
+    return x;
+  }
+  long long CheckInteger(const json& v, const std::string& path, long long lo, long long hi) const {
+    if (!v.is_number_integer()) io::ThrowJsonError(file_, path, "expected an integer", v);
+    if (v.is_number_unsigned() &&
+        v.get<unsigned long long>() > static_cast<unsigned long long>(hi)) {
+      io::ThrowJsonError(file_, path, "expected an integer in [" + Format(lo) + ", " + Format(hi) + "]",
+                     v);
+    }
+    const long long x = v.get<long long>();
+    if (x < lo || x > hi) {
+      io::ThrowJsonError(file_, path, "expected an integer in [" + Format(lo) + ", " + Format(hi) + "]",
+                     v);
+    }
+    return x;
+  }
+  [[noreturn]] void Fail(const char* key, const std::string& what) const {
+    io::ThrowJsonError(file_, PathOf(key), what, At(key));
+  }
+
+  const std::string& file() const { return file_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  template <typename T>
+  static std::string Format(T x) {
+    std::ostringstream s;
+    s << x;
+    return s.str();
+  }
+  const json& j_;
+  const std::string& file_;
+  std::string path_;
+};
+
+BinDef ParseBin(const json& j, const std::string& file) {
+  BinDef bin;
+  Section s(j, file, "bin", {"inner_size", "height", "wall_thickness", "friction"});
+  s.Pair("inner_size", &bin.inner_size, 0.0, 20.0, true);
+  s.Number("height", &bin.height, 0.0, 20.0, true);
+  s.Number("wall_thickness", &bin.wall_thickness, 0.0, 1.0, true);
+  s.Number("friction", &bin.friction, 0.0, 10.0);
+  return bin;
+}
+
+std::vector<WorkpieceDef> DefaultWorkpieces() {
+  // The paper's cell: about twenty steel parts of up to 20 cm, a mix of the library.
+  std::vector<WorkpieceDef> defs;
+  const std::pair<const char*, int> mix[] = {
+      {"l_bracket", 3}, {"t_bar", 2},          {"u_channel", 2},  {"flange", 2},
+      {"hex_nut", 2},   {"connecting_rod", 2}, {"gear_blank", 2}, {"angle_plate", 2},
+      {"dowel_pin", 2}, {"clevis_pin", 1}};
+  for (const auto& [name, count] : mix) {
+    WorkpieceDef d;
+    d.model = name;
+    d.count = count;
+    defs.push_back(d);
+  }
+  return defs;
+}
+
+std::vector<WorkpieceDef> ParseWorkpieces(const json& j, const std::string& file) {
+  if (!j.is_array()) io::ThrowJsonError(file, "workpieces", "expected an array of workpieces", j);
+  std::vector<WorkpieceDef> defs;
+  const fs::path base = fs::path(file).parent_path();
+  for (size_t i = 0; i < j.size(); ++i) {
+    WorkpieceDef d;
+    Section s(j[i], file, io::JsonPath("workpieces", i),
+              {"model", "mesh", "unit_scale", "count", "density", "friction"});
+    s.String("model", &d.model);
+    s.String("mesh", &d.mesh);
+    if (s.Has("model") == s.Has("mesh")) {
+      io::ThrowJsonError(file, io::JsonPath("workpieces", i),
+                     "expected exactly one of \"model\" or \"mesh\"", j[i]);
+    }
+    if (s.Has("model")) {
+      try {
+        BuiltinModelPath(d.model);
+      } catch (const core::InputError& e) {
+        s.Fail("model", e.what());
+      }
+    } else {
+      if (d.mesh.empty()) s.Fail("mesh", "expected a mesh file path");
+      fs::path mesh(d.mesh);
+      if (mesh.is_relative()) mesh = base / mesh;
+      std::error_code ec;
+      if (!fs::is_regular_file(mesh, ec))
+        s.Fail("mesh", "mesh file not found (" + mesh.string() + ")");
+      d.mesh = fs::absolute(mesh, ec).lexically_normal().string();
+    }
+    s.Number("unit_scale", &d.unit_scale, 0.0, 1e6, true);
+    s.Integer("count", &d.count, 0, 1000);
+    s.Number("density", &d.density, 0.0, 1e5, true);
+    s.Number("friction", &d.friction, 0.0, 10.0);
+    defs.push_back(d);
+  }
+  return defs;
+}
+
+DropDef ParseDrop(const json& j, const std::string& file, const BinDef& bin) {
+  DropDef drop;
+  Section s(j, file, "drop", {"height", "region", "max_speed", "settle"});
+  s.Pair("height", &drop.height, 0.0, 50.0, false);
+  if (drop.height[0] > drop.height[1]) {
+    s.Fail("height", "expected [lo, hi] with lo <= hi");
+  }
+  s.Pair("region", &drop.region, 0.0, 20.0, true);
+  if (drop.region[0] > bin.inner_size[0] || drop.region[1] > bin.inner_size[1]) {
+    if (s.Has("region")) s.Fail("region", "the drop region must fit inside bin.inner_size");
+    drop.region = {std::min(drop.region[0], bin.inner_size[0]),
+                   std::min(drop.region[1], bin.inner_size[1])};
+  }
+  s.Number("max_speed", &drop.max_speed, 0.0, 20.0);
+  if (s.Has("settle")) {
+    Section t(s.At("settle"), file, "drop.settle",
+              {"velocity_threshold", "still_time", "timeout", "creep_damping"});
+    t.Number("velocity_threshold", &drop.settle.velocity_threshold, 0.0, 10.0, true);
+    t.Number("still_time", &drop.settle.still_time, 0.0, 100.0);
+    t.Number("timeout", &drop.settle.timeout, 0.0, 1000.0, true);
+    t.Number("creep_damping", &drop.settle.creep_damping, 0.0, 1000.0);
+  }
+  return drop;
+}
+
+PhysicsDef ParsePhysics(const json& j, const std::string& file) {
+  PhysicsDef p;
+  Section s(j, file, "physics",
+            {"timestep", "integrator", "solver", "iterations", "tolerance", "cone", "impratio",
+             "condim", "noslip_iterations", "nconmax", "njmax", "nstack", "pick"});
+  s.Number("timestep", &p.timestep, 0.0, 0.1, true);
+  s.Choice("integrator", &p.integrator, {"Euler", "RK4", "implicit"});
+  s.Choice("solver", &p.solver, {"PGS", "CG", "Newton"});
+  s.Integer("iterations", &p.iterations, 1, 100000);
+  s.Number("tolerance", &p.tolerance, 0.0, 1.0);
+  s.Choice("cone", &p.cone, {"pyramidal", "elliptic"});
+  s.Number("impratio", &p.impratio, 0.0, 1e4, true);
+  s.Integer("condim", &p.condim, 1, 6);
+  if (p.condim != 1 && p.condim != 3 && p.condim != 4 && p.condim != 6) {
+    s.Fail("condim", "expected 1, 3, 4 or 6");
+  }
+  s.Integer("noslip_iterations", &p.noslip_iterations, 0, 100000);
+  s.Integer("nconmax", &p.nconmax, 0, 10000000);
+  s.Integer("njmax", &p.njmax, 0, 10000000);
+  s.Integer("nstack", &p.nstack, 0, 1000000000);
+  if (s.Has("pick")) {
+    PickPhysicsDef& k = p.pick;
+    Section t(s.At("pick"), file, s.PathOf("pick"),
+              {"timestep", "solver", "iterations", "tolerance", "cone", "impratio",
+               "noslip_iterations", "sleep_time"});
+    t.Number("timestep", &k.timestep, 0.0, 0.1, true);
+    t.Choice("solver", &k.solver, {"PGS", "CG", "Newton"});
+    t.Integer("iterations", &k.iterations, 1, 100000);
+    t.Number("tolerance", &k.tolerance, 0.0, 1.0);
+    t.Choice("cone", &k.cone, {"pyramidal", "elliptic"});
+    t.Number("impratio", &k.impratio, 0.0, 1e4, true);
+    t.Integer("noslip_iterations", &k.noslip_iterations, 0, 100000);
+    t.Number("sleep_time", &k.sleep_time, 0.0, 60.0);
+  }
+  return p;
+}
+
+core::BreakpointParams ParseSilhouette(const json& j, const std::string& file) {
+  core::BreakpointParams b = DefaultSilhouetteParams();
+  Section s(
+      j, file, "planner.silhouette",
+      {"num_random_points", "max_random_points", "dz", "march_step", "follow_step", "max_distance",
+       "bisection_accuracy", "max_unobserved_sector", "min_directions", "max_directions",
+       "max_turn", "turn_step", "polyline_tolerance", "max_restarts", "max_measurements"});
+  const double kPi = 3.14159265358979323846;
+  s.Integer("num_random_points", &b.num_random_points, 1, 1000000);
+  s.Integer("max_random_points", &b.max_random_points, 1, 1000000);
+  s.Number("dz", &b.dz, 0.0, 10.0, true);
+  s.Number("march_step", &b.march_step, 0.0, 10.0, true);
+  s.Number("follow_step", &b.follow_step, 0.0, 10.0, true);
+  s.Number("max_distance", &b.max_distance, 0.0, 100.0, true);
+  s.Number("bisection_accuracy", &b.bisection_accuracy, 0.0, 10.0, true);
+  s.Number("max_unobserved_sector", &b.max_unobserved_sector, 0.0, 2 * kPi, true);
+  s.Integer("min_directions", &b.min_directions, 1, 100000);
+  s.Integer("max_directions", &b.max_directions, 1, 100000);
+  s.Number("max_turn", &b.max_turn, 0.0, kPi, true);
+  s.Number("turn_step", &b.turn_step, 0.0, kPi, true);
+  s.Number("polyline_tolerance", &b.polyline_tolerance, 0.0, 10.0, true);
+  s.Integer("max_restarts", &b.max_restarts, 0, 100000);
+  s.Integer("max_measurements", &b.max_measurements, 1, 100000000);
+  try {
+    core::ValidateBreakpointParams(b);
+  } catch (const core::InputError& e) {
+    throw core::InputError(file + ": planner.silhouette: " + e.what());
+  }
+  return b;
+}
+
+PlannerDef ParsePlanner(const json& j, const std::string& file) {
+  PlannerDef p;
+  Section s(j, file, "planner", {"criterion", "silhouette"});
+  s.String("criterion", &p.criterion);
+  if (p.criterion.empty()) s.Fail("criterion", "expected a criterion name");
+  if (s.Has("silhouette")) p.silhouette = ParseSilhouette(s.At("silhouette"), file);
+  return p;
+}
+
+DepthCameraDef ParseDepthCamera(const json& j, const std::string& file, const BinDef& bin) {
+  DepthCameraDef c;
+  c.position = {0.0, 0.0, bin.height + 1.25};
+  Section s(j, file, "depth_camera",
+            {"width", "height", "fx", "fy", "cx", "cy", "position", "look_at", "right", "min_range",
+             "max_range", "frame_time", "noise"});
+  s.Integer("width", &c.width, 1, 8192);
+  s.Integer("height", &c.height, 1, 8192);
+  // Intrinsics that are not given follow the resolution (1000 pixels at 640 wide).
+  c.fx = 1000.0 * c.width / 640.0;
+  s.Number("fx", &c.fx, 0.0, 1e6, true);
+  c.fy = c.fx;
+  s.Number("fy", &c.fy, 0.0, 1e6, true);
+  c.cx = 0.5 * (c.width - 1);
+  c.cy = 0.5 * (c.height - 1);
+  s.Number("cx", &c.cx, -0.5, c.width - 0.5);
+  s.Number("cy", &c.cy, -0.5, c.height - 0.5);
+  s.Triple("position", &c.position, -100.0, 100.0);
+  s.Triple("look_at", &c.look_at, -100.0, 100.0);
+  s.Triple("right", &c.right, -1e3, 1e3);
+  const Eigen::Vector3d position(c.position[0], c.position[1], c.position[2]);
+  const Eigen::Vector3d axis = Eigen::Vector3d(c.look_at[0], c.look_at[1], c.look_at[2]) - position;
+  if (axis.norm() < 1e-6) {
+    if (s.Has("look_at")) s.Fail("look_at", "expected a point away from depth_camera.position");
+    s.Fail("position", "expected a position away from depth_camera.look_at");
+  }
+  const Eigen::Vector3d right(c.right[0], c.right[1], c.right[2]);
+  if (right.norm() < 1e-9 || right.normalized().cross(axis.normalized()).norm() < 1e-3) {
+    if (s.Has("right")) s.Fail("right", "expected a direction not parallel to the optical axis");
+    io::ThrowJsonError(file, "depth_camera",
+                   "the default image direction \"right\" [1, 0, 0] is parallel to the "
+                   "optical axis: give \"right\"",
+                   j);
+  }
+  s.Number("min_range", &c.min_range, 0.0, 6.5, true);
+  s.Number("max_range", &c.max_range, 0.0, 6.5, true);
+  if (c.min_range >= c.max_range) {
+    s.Fail(s.Has("max_range") ? "max_range" : "min_range",
+           "expected min_range < max_range (" + std::to_string(c.min_range) + " and " +
+               std::to_string(c.max_range) + ")");
+  }
+  s.Number("frame_time", &c.frame_time, 0.0, 1000.0);
+  if (s.Has("noise")) {
+    DepthNoiseDef& n = c.noise;
+    Section t(s.At("noise"), file, s.PathOf("noise"),
+              {"gamma_shape", "gaussian_sigma", "correlated_sigma", "correlated_cell",
+               "max_incidence", "edge_threshold", "edge_dropout"});
+    t.Number("gamma_shape", &n.gamma_shape, 0.0, 1e12);
+    if (n.gamma_shape > 0.0 && n.gamma_shape < 1.0) {
+      t.Fail("gamma_shape", "expected 0 (off) or a shape >= 1");
+    }
+    t.Number("gaussian_sigma", &n.gaussian_sigma, 0.0, 0.1);
+    t.Number("correlated_sigma", &n.correlated_sigma, 0.0, 0.1);
+    t.Integer("correlated_cell", &n.correlated_cell, 1, 4096);
+    t.Number("max_incidence", &n.max_incidence, 0.0, 1.5707963267948966, true);
+    t.Number("edge_threshold", &n.edge_threshold, 0.0, 10.0, true);
+    t.Number("edge_dropout", &n.edge_dropout, 0.0, 1.0);
+  }
+  return c;
+}
+
+TrialsDef ParseTrials(const json& j, const std::string& file) {
+  TrialsDef t;
+  Section s(j, file, "trials", {"count", "seed", "threads"});
+  s.Integer("count", &t.count, 1, 1000000000);
+  if (s.Has("seed")) {
+    const json& v = s.At("seed");
+    if (!v.is_number_integer() ||
+        (v.is_number_integer() && !v.is_number_unsigned() && v.get<long long>() < 0)) {
+      s.Fail("seed", "expected a non-negative integer");
+    }
+    t.seed = v.get<std::uint64_t>();
+  }
+  s.Integer("threads", &t.threads, 0, 4096);
+  return t;
+}
+
+}  // namespace
+
+core::BreakpointParams DefaultSilhouetteParams() {
+  core::BreakpointParams b;
+  b.follow_step = 0.01;
+  return b;
+}
+
+int Scenario::PartCount() const {
+  int n = 0;
+  for (const WorkpieceDef& w : workpieces) n += w.count;
+  return n;
+}
+
+Scenario ParseScenario(const json& j, const std::string& file) {
+  Scenario sc;
+  sc.file = file;
+  Section s(j, file, "",
+            {"description", "bin", "workpieces", "drop", "physics", "sensor", "gripper", "planner",
+             "depth_camera", "trials"});
+  s.String("description", &sc.description);
+  if (s.Has("bin")) sc.bin = ParseBin(s.At("bin"), file);
+  sc.workpieces =
+      s.Has("workpieces") ? ParseWorkpieces(s.At("workpieces"), file) : DefaultWorkpieces();
+  if (sc.PartCount() < 1 || sc.PartCount() > 1000) {
+    io::ThrowJsonError(file, "workpieces",
+                   "expected 1 to 1000 parts in total (sum of counts), got " +
+                       std::to_string(sc.PartCount()) + " in",
+                   s.Has("workpieces") ? s.At("workpieces") : json::array());
+  }
+  sc.drop = ParseDrop(s.Has("drop") ? s.At("drop") : json::object(), file, sc.bin);
+  if (s.Has("physics")) sc.physics = ParsePhysics(s.At("physics"), file);
+  sc.sensor = ParseSensorDef(s.Has("sensor") ? s.At("sensor") : json::object(), file, "sensor");
+  sc.gripper =
+      ParseGripperDef(s.Has("gripper") ? s.At("gripper") : json::object(), file, "gripper");
+  if (s.Has("planner")) sc.planner = ParsePlanner(s.At("planner"), file);
+  sc.depth_camera =
+      ParseDepthCamera(s.Has("depth_camera") ? s.At("depth_camera") : json::object(), file, sc.bin);
+  if (s.Has("trials")) sc.trials = ParseTrials(s.At("trials"), file);
+  return sc;
+}
+
+Scenario LoadScenario(const std::string& path) {
+  std::error_code error;
+  core::ThrowUnless(!std::filesystem::is_directory(path, error),
+                    path + ": cannot read scenario file: it is a folder, not a file");
+  std::ifstream in(path, std::ios::binary);
+  core::ThrowUnless(static_cast<bool>(in), path + ": cannot read scenario file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return ParseScenario(io::ParseJsonOrThrow(buffer.str(), path), path);
+}
+
+json ScenarioToJson(const Scenario& sc) {
+  json j;
+  j["description"] = sc.description;
+  j["bin"] = {{"inner_size", sc.bin.inner_size},
+              {"height", sc.bin.height},
+              {"wall_thickness", sc.bin.wall_thickness},
+              {"friction", sc.bin.friction}};
+  j["workpieces"] = json::array();
+  for (const WorkpieceDef& w : sc.workpieces) {
+    json e;
+    if (!w.model.empty())
+      e["model"] = w.model;
+    else
+      e["mesh"] = w.mesh;
+    e["unit_scale"] = w.unit_scale;
+    e["count"] = w.count;
+    e["density"] = w.density;
+    e["friction"] = w.friction;
+    j["workpieces"].push_back(e);
+  }
+  j["drop"] = {{"height", sc.drop.height},
+               {"region", sc.drop.region},
+               {"max_speed", sc.drop.max_speed},
+               {"settle",
+                {{"velocity_threshold", sc.drop.settle.velocity_threshold},
+                 {"still_time", sc.drop.settle.still_time},
+                 {"timeout", sc.drop.settle.timeout},
+                 {"creep_damping", sc.drop.settle.creep_damping}}}};
+  const PhysicsDef& p = sc.physics;
+  j["physics"] = {{"timestep", p.timestep},
+                  {"integrator", p.integrator},
+                  {"solver", p.solver},
+                  {"iterations", p.iterations},
+                  {"tolerance", p.tolerance},
+                  {"cone", p.cone},
+                  {"impratio", p.impratio},
+                  {"condim", p.condim},
+                  {"noslip_iterations", p.noslip_iterations},
+                  {"nconmax", p.nconmax},
+                  {"njmax", p.njmax},
+                  {"nstack", p.nstack},
+                  {"pick",
+                   {{"timestep", p.pick.timestep},
+                    {"solver", p.pick.solver},
+                    {"iterations", p.pick.iterations},
+                    {"tolerance", p.pick.tolerance},
+                    {"cone", p.pick.cone},
+                    {"impratio", p.pick.impratio},
+                    {"noslip_iterations", p.pick.noslip_iterations},
+                    {"sleep_time", p.pick.sleep_time}}}};
+  j["sensor"] = SensorDefToJson(sc.sensor);
+  j["gripper"] = GripperDefToJson(sc.gripper);
+  const core::BreakpointParams& b = sc.planner.silhouette;
+  j["planner"] = {{"criterion", sc.planner.criterion},
+                  {"silhouette",
+                   {{"num_random_points", b.num_random_points},
+                    {"max_random_points", b.max_random_points},
+                    {"dz", b.dz},
+                    {"march_step", b.march_step},
+                    {"follow_step", b.follow_step},
+                    {"max_distance", b.max_distance},
+                    {"bisection_accuracy", b.bisection_accuracy},
+                    {"max_unobserved_sector", b.max_unobserved_sector},
+                    {"min_directions", b.min_directions},
+                    {"max_directions", b.max_directions},
+                    {"max_turn", b.max_turn},
+                    {"turn_step", b.turn_step},
+                    {"polyline_tolerance", b.polyline_tolerance},
+                    {"max_restarts", b.max_restarts},
+                    {"max_measurements", b.max_measurements}}}};
+  const DepthCameraDef& c = sc.depth_camera;
+  j["depth_camera"] = {{"width", c.width},
+                       {"height", c.height},
+                       {"fx", c.fx},
+                       {"fy", c.fy},
+                       {"cx", c.cx},
+                       {"cy", c.cy},
+                       {"position", c.position},
+                       {"look_at", c.look_at},
+                       {"right", c.right},
+                       {"min_range", c.min_range},
+                       {"max_range", c.max_range},
+                       {"frame_time", c.frame_time},
+                       {"noise",
+                        {{"gamma_shape", c.noise.gamma_shape},
+                         {"gaussian_sigma", c.noise.gaussian_sigma},
+                         {"correlated_sigma", c.noise.correlated_sigma},
+                         {"correlated_cell", c.noise.correlated_cell},
+                         {"max_incidence", c.noise.max_incidence},
+                         {"edge_threshold", c.noise.edge_threshold},
+                         {"edge_dropout", c.noise.edge_dropout}}}};
+  j["trials"] = {
+      {"count", sc.trials.count}, {"seed", sc.trials.seed}, {"threads", sc.trials.threads}};
+  return j;
+}
+
+std::string DefaultScenarioPath() {
+  const std::string dir = FindDataDir("scenarios");
+  core::ThrowUnless(!dir.empty(),
+                    "cannot find scenarios/paper.json: pass --scenario or set BINPICK_SOURCE_DIR "
+                    "to the binpick source tree");
+  return (fs::path(dir) / "paper.json").string();
+}
+
+}  // namespace binpick::sim
