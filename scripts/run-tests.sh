@@ -8,6 +8,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 bash "$root/scripts/setup.sh"
 jobs=$(nproc)
+export BINPICK_WARNINGS_AS_ERRORS=ON
 stage_start=$SECONDS
 stage() {  # name: prints the time since the previous stage
   echo "== $1: $((SECONDS - stage_start)) s"

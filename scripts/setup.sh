@@ -7,7 +7,7 @@ packages=(
   libmujoco-dev libmujoco-samples libosmesa6-dev libassimp-dev
   libstb-dev libtbb-dev libpng-dev python3
   googletest libgtest-dev libgmock-dev libbenchmark-dev
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev ccache
 )
 missing=()
 for p in "${packages[@]}"; do
