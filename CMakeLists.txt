@@ -11,9 +11,10 @@ endif()
 
 option(BINPICK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(BINPICK_BUILD_TESTS "Build the test suite" ON)
-option(BINPICK_BUILD_BENCH "Build the benchmarks" ON)
+option(BINPICK_BUILD_BENCH "Build the benchmarks (when Google Benchmark is found)" ON)
 option(BINPICK_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 
+include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(BinpickWarnings)
 include(BinpickTesting)
@@ -48,9 +49,37 @@ if(BINPICK_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(BINPICK_BUILD_BENCH)
-  find_package(benchmark REQUIRED)
-  add_subdirectory(bench)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  else()
+    message(STATUS "Google Benchmark not found: benchmarks not built")
+  endif()
 endif()
 if(BINPICK_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# Installation: the executable, the four libraries with their headers (under
+# include/binpick/, so that `#include "core/planner/grasp.h"` works as in the tree), the
+# package configuration for find_package(binpick), and the data under share/binpick/.
+include(CMakePackageConfigHelpers)
+set(BINPICK_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/binpick)
+set(BINPICK_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/binpick)
+install(TARGETS binpick_core binpick_io binpick_sim binpick_eval EXPORT binpickTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS binpick RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+foreach(layer core io sim eval)
+  install(DIRECTORY ${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/binpick/${layer}
+          FILES_MATCHING PATTERN "*.h")
+endforeach()
+install(DIRECTORY models scenarios DESTINATION ${BINPICK_INSTALL_DATADIR})
+install(EXPORT binpickTargets NAMESPACE binpick:: DESTINATION ${BINPICK_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/binpickConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/binpickConfig.cmake
+  INSTALL_DESTINATION ${BINPICK_INSTALL_CMAKEDIR} PATH_VARS BINPICK_INSTALL_DATADIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/binpickConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/binpickConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/binpickConfigVersion.cmake
+        DESTINATION ${BINPICK_INSTALL_CMAKEDIR})

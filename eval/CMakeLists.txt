@@ -3,7 +3,8 @@ file(GLOB_RECURSE eval_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c
 list(FILTER eval_sources EXCLUDE REGEX "/eval/cli/")
 add_library(binpick_eval STATIC ${eval_sources})
 add_library(binpick::eval ALIAS binpick_eval)
-target_include_directories(binpick_eval PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_include_directories(binpick_eval PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/binpick>)
 target_link_libraries(binpick_eval PUBLIC binpick_sim)
 target_compile_definitions(binpick_eval PUBLIC BINPICK_VERSION="${PROJECT_VERSION}")
 binpick_set_warnings(binpick_eval)

@@ -9,7 +9,8 @@ find_package(PNG REQUIRED)  # 16-bit depth images (sim/sensor/capture_io.cc)
 file(GLOB_RECURSE sim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(binpick_sim STATIC ${sim_sources})
 add_library(binpick::sim ALIAS binpick_sim)
-target_include_directories(binpick_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_include_directories(binpick_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/binpick>)
 target_include_directories(binpick_sim SYSTEM PUBLIC ${MUJOCO_INCLUDE_DIR})
 target_link_libraries(binpick_sim PUBLIC binpick_io nlohmann_json::nlohmann_json ${MUJOCO_LIBRARY}
                       PRIVATE assimp::assimp Boost::headers PNG::PNG)

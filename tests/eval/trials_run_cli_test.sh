@@ -38,14 +38,15 @@ run() {  # out_dir extra-args...
 run "$tmp/ref" >"$tmp/ref.out" 2>"$tmp/ref.err" || fail "reference run: $(cat "$tmp/ref.err")"
 grep -q "^paper " "$tmp/ref.out" || fail "no summary table: $(cat "$tmp/ref.out")"
 
-# The same run killed with SIGKILL once its first trial is written, then resumed.
-run "$tmp/killed" >/dev/null 2>&1 &
+# The same run killed with SIGKILL once its first trial is written, then resumed. The kill
+# waits for an event, not a delay: the progress line "1/3 ..." that the runner prints to
+# standard error after the first trial's record is flushed.
+mkfifo "$tmp/progress"
+run "$tmp/killed" >/dev/null 2>"$tmp/progress" &
 child=$!
-for _ in $(seq 1 600); do
-  [ -s "$tmp/killed/trials.jsonl" ] && break
-  kill -0 "$child" 2>/dev/null || break
-  sleep 0.1
-done
+while IFS= read -r -d $'\n' line || [ -n "$line" ]; do
+  case "$line" in 1/3*) break ;; esac
+done <"$tmp/progress"
 kill -9 "$child" 2>/dev/null
 wait "$child" 2>/dev/null
 child=""

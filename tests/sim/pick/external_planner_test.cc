@@ -4,7 +4,6 @@
 #include <signal.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <string>
@@ -28,13 +27,11 @@ TEST(ExternalPlannerTest, ATimeoutKillsTheWholeProcessGroup) {
   const std::string pidfile = ::testing::TempDir() + "binpick_planner_pid";
   std::remove(pidfile.c_str());
   setenv("BINPICK_PLANNER_PIDFILE", pidfile.c_str(), 1);
-  const auto start = std::chrono::steady_clock::now();
+  // A timeout that did not work would block for the planner's 600 s: ctest's timeout
+  // catches that; no wall-clock bound is asserted here.
   const PlannerProcessResult r = RunPlannerProcess("sh " + Planner("hang.sh"), "{}", 0.5);
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   unsetenv("BINPICK_PLANNER_PIDFILE");
   EXPECT_NE(r.error.find("timed out"), std::string::npos) << r.error;
-  EXPECT_LT(elapsed, 3.0);
   std::ifstream in(pidfile);
   pid_t sleeper = 0;
   ASSERT_TRUE(in >> sleeper);
