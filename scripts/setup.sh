@@ -8,6 +8,7 @@ packages=(
   libstb-dev libtbb-dev libpng-dev python3
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev ccache
+  slurm-wlm munge
 )
 missing=()
 for p in "${packages[@]}"; do
