@@ -3,6 +3,7 @@ add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(sim)
 add_subdirectory(eval)
+add_subdirectory(cluster)
 # The installed tree and a find_package(binpick) consumer.
 add_test(NAME install.install_cli_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_cli_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
