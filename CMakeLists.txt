@@ -66,6 +66,9 @@ endif()
 include(CMakePackageConfigHelpers)
 set(BINPICK_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/binpick)
 set(BINPICK_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/binpick)
+foreach(layer core io sim eval)
+  set_target_properties(binpick_${layer} PROPERTIES EXPORT_NAME ${layer})  # binpick::${layer}
+endforeach()
 install(TARGETS binpick_core binpick_io binpick_sim binpick_eval EXPORT binpickTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS binpick RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

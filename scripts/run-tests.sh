@@ -44,10 +44,14 @@ fi
 grep -q "runtime error: signed integer overflow" "$probe/err" ||
   { echo "UBSan probe: no report: $(cat "$probe/err")"; exit 1; }
 rm -rf "$probe"
+# The sanitizer stage runs the code's tests; the tests of the packaging around it (the
+# installed tree, the documentation's examples, the Slurm scripts, the browser, Python) run
+# in the Release stage only.
+asan_skip='^(slurm|browser|python|packaging)$'
 LSAN_OPTIONS=suppressions="$root/tests/lsan.supp" \
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:halt_on_error=1 \
 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir "$root/build-asan" --output-on-failure -j "$jobs"
+  ctest --test-dir "$root/build-asan" --output-on-failure -j "$jobs" -LE "$asan_skip"
 stage "ASan + UBSan build and tests"
 
 if [ "${BINPICK_CI_SKIP_FUZZ:-0}" != 1 ]; then

@@ -11,5 +11,5 @@ add_test(NAME cluster.slurm_cli_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cli_test.sh $<TARGET_FILE:binpick>
                  ${PROJECT_SOURCE_DIR})
 # Each wait in it is bounded (600 s), generously for loaded machines.
-set_tests_properties(cluster.slurm_cli_test PROPERTIES LABELS "slurm;cli" SKIP_RETURN_CODE 77
+set_tests_properties(cluster.slurm_cli_test PROPERTIES LABELS "slurm;cli;slow" SKIP_RETURN_CODE 77
                      TIMEOUT 1800)

@@ -42,7 +42,7 @@ bash "$cluster_script" status "$tmp/cluster" | grep -q "slurmd: running" || fail
 
 # The single-machine reference, run while the cluster works on the first case.
 "$binpick" trials --scenario "$scenario" --trials 12 --seed 1 --criteria paper,tolerance \
-  --threads 1 --out "$tmp/single" >"$tmp/single.out" 2>"$tmp/single.err" &
+  --threads 2 --out "$tmp/single" >"$tmp/single.out" 2>"$tmp/single.err" &
 single=$!
 
 submit_run() {  # out_dir extra-options...: prints the array and merge job ids

@@ -14,9 +14,10 @@ mkdir -p "$tmp/got"
 export BINPICK_SOURCE_DIR="$src"
 py=/usr/bin/python3
 
-# Canonical form of JSON text or JSON lines: keys sorted, wall-clock keys removed.
+# Canonical form of JSON text or JSON lines: keys sorted, wall-clock keys removed, the
+# source folder written as SRC.
 canonical() {  # in out
-  "$py" - "$1" "$2" <<'PY'
+  "$py" - "$1" "$2" "$src" <<'PY'
 import json, sys
 WALL = {"wall_time_s", "planning_time_s", "wall_time_per_trial_s", "planning_time_per_trial_s",
         "timing", "planning_cpu_time_s"}
@@ -26,7 +27,8 @@ def strip(v):
     if isinstance(v, list):
         return [strip(x) for x in v]
     return v
-text = open(sys.argv[1]).read()
+# Paths into the source tree are written relative to it (SRC/...), so any checkout agrees.
+text = open(sys.argv[1]).read().replace(sys.argv[3].rstrip("/") + "/", "SRC/")
 try:
     docs = [json.loads(text)]
 except json.JSONDecodeError:
