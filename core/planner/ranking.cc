@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
+#include <map>
+#include <mutex>
 
 #include "core/errors.h"
+#include "core/planner/criteria/criteria.h"
 
 namespace binpick::core {
 namespace {
@@ -45,8 +49,42 @@ std::vector<Criterion>& Registry() {
        "closing direction along the principal axis of greatest inertia (across the long "
        "axis), weighted by anisotropy",
        InertiaScore},
+      {"epsilon",
+       "Ferrari-Canny epsilon: largest wrench ball in the planar grasp wrench space (pad "
+       "friction cones at the contact ends, torque / r_gyration)",
+       EpsilonScore},
+      {"volume", "volume of the planar grasp wrench space (Miller & Allen)", VolumeScore},
+      {"robust_epsilon",
+       "mean epsilon over sampled perturbations of part pose, centroid and silhouette "
+       "(Dex-Net 2.0)",
+       RobustEpsilonScore},
+      {"antipodal",
+       "cos of the angle between the closing direction and the contact line / contact "
+       "normals (Nguyen), 1 = antipodal",
+       AntipodalScore},
+      {"com_distance", "1 - d/r_gyration, d the distance of the grasp axis from the centroid",
+       ComDistanceScore},
   };
   return registry;
+}
+
+// Factories by prefix, and the criteria they made (a deque: references stay valid).
+struct Made {
+  std::mutex mutex;
+  std::map<std::string, CriterionFactory> factories;
+  std::deque<Criterion> criteria;
+};
+Made& Factories() {
+  static Made made;
+  return made;
+}
+
+std::string KnownNames() {
+  const std::lock_guard<std::mutex> lock(Factories().mutex);
+  std::string known;
+  for (const auto& c : Registry()) known += (known.empty() ? "" : ", ") + c.name;
+  for (const auto& [prefix, unused] : Factories().factories) known += ", " + prefix + ":...";
+  return known;
 }
 
 }  // namespace
@@ -75,13 +113,58 @@ void RegisterCriterion(Criterion criterion) {
   Registry().push_back(std::move(criterion));
 }
 
+std::uint64_t RankingSeed(std::uint64_t master_seed, std::int64_t trial_index) {
+  // SplitMix64 of the pair, a stream apart from the pile's and the sensor's.
+  std::uint64_t x = master_seed * 0x9e3779b97f4a7c15ull ^
+                    (static_cast<std::uint64_t>(trial_index) + 0x5249u);
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+void RegisterCriterionFactory(const std::string& prefix, const std::string& description,
+                              CriterionFactory factory) {
+  ThrowUnless(!prefix.empty() && prefix.find(':') == std::string::npos,
+              "criterion factory: bad prefix '" + prefix + "'");
+  {
+    Made& made = Factories();
+    const std::lock_guard<std::mutex> lock(made.mutex);
+    ThrowUnless(made.factories.count(prefix) == 0,
+                "criterion factory '" + prefix + "' already exists");
+    made.factories[prefix] = std::move(factory);
+  }
+  // Listed by Criteria() under the bare prefix; FindCriterion asks for the argument.
+  RegisterCriterion({prefix, description, [prefix](const Grasp&, const RankingContext&) -> double {
+                       throw InputError("criterion '" + prefix + "' needs an argument: " +
+                                        prefix + ":ARGUMENT");
+                     }});
+}
+
 const Criterion& FindCriterion(const std::string& name) {
-  std::string known;
+  {
+    const std::lock_guard<std::mutex> lock(Factories().mutex);
+    ThrowUnless(Factories().factories.count(name) == 0,
+                "criterion '" + name + "' needs an argument: " + name + ":ARGUMENT");
+  }
   for (const auto& c : Registry()) {
     if (c.name == name) return c;
-    known += (known.empty() ? "" : ", ") + c.name;
   }
-  throw InputError("unknown criterion '" + name + "' (known: " + known + ")");
+  const size_t colon = name.find(':');
+  if (colon != std::string::npos) {
+    Made& made = Factories();
+    const std::lock_guard<std::mutex> lock(made.mutex);
+    const auto factory = made.factories.find(name.substr(0, colon));
+    if (factory != made.factories.end()) {
+      for (const auto& c : made.criteria) {
+        if (c.name == name) return c;
+      }
+      Criterion c = factory->second(name.substr(colon + 1));
+      c.name = name;
+      made.criteria.push_back(std::move(c));
+      return made.criteria.back();
+    }
+  }
+  throw InputError("unknown criterion '" + name + "' (known: " + KnownNames() + ")");
 }
 
 void RankGrasps(const Criterion& criterion, const RankingContext& context,
