@@ -105,7 +105,7 @@ std::string TrialRecordToJsonLine(const TrialRecord& r) {
   j["mujoco_version"] = r.mujoco_version;
   j["scenario_hash"] = r.scenario_hash;
   j["error"] = r.error.empty() ? OrderedJson(nullptr) : OrderedJson(r.error);
-  if (!r.details.is_null()) j["details"] = OrderedJson::parse(r.details.dump());
+  if (!r.details.is_null()) j["details"] = OrderedJson(r.details);  // keys stay sorted
   return j.dump();
 }
 

@@ -3,69 +3,9 @@
 #include <mujoco/mujoco.h>
 
 #include "core/errors.h"
-#include "core/planner/grasp.h"
 #include "core/planner/ranking.h"
 
 namespace binpick::eval {
-namespace {
-
-std::optional<double> SlipMm(const std::optional<sim::PartInHand>& pose) {
-  return pose ? std::optional<double>(pose->slip_mm) : std::nullopt;
-}
-std::optional<double> SlipDeg(const std::optional<sim::PartInHand>& pose) {
-  return pose ? std::optional<double>(pose->slip_deg) : std::nullopt;
-}
-nlohmann::json OrNull(const std::optional<double>& value) {
-  return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
-}
-
-}  // namespace
-
-TrialRecord PickTrialResultToRecord(const sim::PickTrialResult& result) {
-  TrialRecord r;
-  r.criterion = result.criterion;
-  r.outcome = sim::PickOutcomeName(result.outcome);
-  const sim::PickResult* e = result.execution ? &*result.execution : nullptr;
-  if (e != nullptr) {
-    r.slip_mm = SlipMm(e->after_transport);
-    r.slip_deg = SlipDeg(e->after_transport);
-  }
-  r.points = result.points;
-  r.sensing_time_s = result.sensing_time_s;
-  r.planning_time_s = result.planning_time_s;
-  r.simulated_time_s = result.simulated_time_s;
-  r.wall_time_s = result.wall_time_s;
-  if (result.grasp) {
-    r.grasp_type = core::GraspTypeName(result.grasp->type);
-    r.grasp_score = result.grasp->score;
-  } else if (result.planned_grasp) {
-    r.grasp_type = "planned";  // a grasp source's (dense-antipodal, exec:...)
-    r.grasp_score = result.planned_grasp->score;
-  }
-
-  // Deterministic extras (no wall-clock value: see trial_record.h).
-  nlohmann::json d;
-  d["detail"] = result.detail;
-  d["pile_status"] = result.pile_status;
-  d["pile_draws"] = result.pile_draws;
-  d["pile_discarded"] = result.pile_discarded;
-  d["grasps_found"] = result.grasps_found;
-  d["grasps_skipped"] = result.grasps_skipped;
-  d["target_part"] = result.target_part;
-  d["target_model"] = result.target_model;
-  d["parts_tried"] = result.parts_tried;
-  d["attempts"] = nlohmann::json::parse(sim::PartAttemptsToJson(result.attempts).dump());
-  if (e != nullptr) {
-    d["slip_after_close_mm"] = OrNull(SlipMm(e->after_close));
-    d["slip_after_lift_mm"] = OrNull(SlipMm(e->after_lift));
-    d["slip_after_lift_deg"] = OrNull(SlipDeg(e->after_lift));
-    d["target_gripped"] = e->target_gripped;
-    d["steps"] = e->steps;
-    d["asleep_fraction"] = e->asleep_fraction;
-  }
-  r.details = std::move(d);
-  return r;
-}
 
 sim::Scenario ScenarioFromJson(const nlohmann::json& scenario, const std::string& file) {
   return sim::ParseScenario(scenario, file);

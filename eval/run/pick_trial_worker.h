@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "eval/io/pick_record.h"
 #include "eval/io/trial_record.h"
 #include "eval/run/trial_runner.h"
 #include "sim/pick/clearing_run.h"
@@ -25,15 +26,7 @@
 
 namespace binpick::eval {
 
-/// The record of one criterion's pick. Fills criterion, outcome, slip_mm / slip_deg (the
-/// part in the hand after transport relative to after closing; null unless the part
-/// was carried to the end of the transport), points, sensing_time_s, planning_time_s,
-/// simulated_time_s, wall_time_s, grasp_type and grasp_score (empty / null when no grasp
-/// was executed), and `details` (deterministic extras, never wall-clock): detail,
-/// pile_status, grasps_found, grasps_skipped, target_part, slip per checkpoint
-/// (`slip_after_lift_mm`, ...), and the execution's steps. The runner fills seed, index,
-/// trial_seed, the versions and the scenario hash.
-TrialRecord PickTrialResultToRecord(const sim::PickTrialResult& result);
+// PickTrialResultToRecord (one criterion's pick as a record): eval/io/pick_record.h.
 
 /// Parses a scenario document (after --set overrides) as sim::LoadScenario would parse
 /// the file `file`: errors name `file`, the JSON path and the value; relative mesh paths
