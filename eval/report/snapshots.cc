@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <mutex>
 #include <set>
@@ -13,6 +14,7 @@
 #include "core/errors.h"
 #include "core/planner/grasp.h"
 #include "eval/io/output_file.h"
+#include "eval/run/run_folder.h"
 #include "eval/stats/summary.h"
 #include "sim/render/gl_context.h"
 #include "sim/pick/gripper_def.h"
@@ -277,49 +279,42 @@ std::vector<sim::PickTrialResult> RenderTrial(sim::PickTrial* trial, TrialSnapsh
   return results;
 }
 
-RunSnapshotsResult WriteRunSnapshots(const std::string& dir, std::int64_t first, int threads,
-                                     const SnapshotOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  const std::string run_file = dir + "/run.json";
-  const RunInfo info = ParseRunInfo(ReadFileOrThrow(run_file), run_file);
-  for (const std::string& o : info.overrides) {
-    if (o.rfind("--clear", 0) == 0 || o.rfind("--evaluate-all", 0) == 0) {
-      throw core::InputError("--snapshots: " + o +
-                             " runs do not pick as plain trials do; snapshots are for plain runs");
-    }
-  }
-  const std::string trials_file = dir + "/trials.jsonl";
-  const std::vector<TrialRecord> records =
-      ParseTrialRecords(ReadFileOrThrow(trials_file), trials_file);
-  RunSnapshotsResult result;
-  result.trials = SelectSnapshotTrials(records, first, kSnapshotFailuresPerOutcome);
-  const sim::Scenario scenario = sim::ParseScenario(info.scenario, info.scenario_file);
+namespace {
 
-  // Worker w renders trials w, w + T, ... of the selection; each trial's files depend on
-  // its replay alone.
-  const int workers = std::max(1, std::min<int>(threads, static_cast<int>(result.trials.size())));
-  std::vector<std::map<std::string, std::string>> outcomes(result.trials.size());
-  std::vector<std::vector<std::string>> files(result.trials.size());
+// What the replays found: per selected trial, each criterion's outcome and the files.
+struct Replays {
+  std::vector<std::map<std::string, std::string>> outcomes;
+  std::vector<std::vector<std::string>> files;
+};
+
+// Replays `trials` into DIR/snapshots/: worker w renders trials w, w + T, ... of the
+// selection (each trial's files depend on its replay alone); adds frames and render
+// time to `result`. Rethrows the first worker's failure after all have ended.
+Replays ReplayTrials(const std::string& dir, const RunInfo& info, const sim::Scenario& scenario,
+                     int threads, const SnapshotOptions& options, RunSnapshotsResult* result) {
+  const std::vector<std::int64_t>& trials = result->trials;
+  const int workers = std::max(1, std::min<int>(threads, static_cast<int>(trials.size())));
+  Replays replays{std::vector<std::map<std::string, std::string>>(trials.size()),
+                  std::vector<std::vector<std::string>>(trials.size())};
   std::mutex mutex;
   std::exception_ptr failure;
   const auto work = [&](int w) {
     try {
       sim::PickTrial trial(scenario);
       TrialSnapshotter snapshotter(trial.scene().model(), trial.scene().scenario(), options);
-      for (size_t i = static_cast<size_t>(w); i < result.trials.size();
-           i += static_cast<size_t>(workers)) {
-        const std::int64_t index = result.trials[i];
+      for (size_t i = static_cast<size_t>(w); i < trials.size(); i += static_cast<size_t>(workers)) {
+        const std::int64_t index = trials[i];
         const auto results =
             RenderTrial(&trial, &snapshotter, dir + "/snapshots/" + SnapshotTrialFolder(index),
                         info.seed, index, info.criteria);
         for (const sim::PickTrialResult& r : results) {
-          outcomes[i][r.criterion] = sim::PickOutcomeName(r.outcome);
+          replays.outcomes[i][r.criterion] = sim::PickOutcomeName(r.outcome);
         }
-        files[i] = snapshotter.files();
+        replays.files[i] = snapshotter.files();
       }
       std::lock_guard<std::mutex> lock(mutex);
-      result.frames += snapshotter.frames();
-      result.render_seconds += snapshotter.render_seconds();
+      result->frames += snapshotter.frames();
+      result->render_seconds += snapshotter.render_seconds();
     } catch (...) {
       std::lock_guard<std::mutex> lock(mutex);
       if (!failure) failure = std::current_exception();
@@ -333,33 +328,69 @@ RunSnapshotsResult WriteRunSnapshots(const std::string& dir, std::int64_t first,
     for (std::thread& t : pool) t.join();
   }
   if (failure) std::rethrow_exception(failure);
+  return replays;
+}
 
-  // The index, and the check that each replay reproduced its record.
+// Whether trial `index`'s replayed outcomes are those of its records (error records,
+// whose trial threw, match anything).
+bool ReplayMatchesRecords(std::int64_t index, const std::map<std::string, std::string>& outcomes,
+                          const std::vector<TrialRecord>& records) {
+  for (const TrialRecord& r : records) {
+    if (r.index != index) continue;
+    const auto it = outcomes.find(r.criterion);
+    if (r.outcome != kErrorOutcome && (it == outcomes.end() || it->second != r.outcome)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// DIR/snapshots/index.json: the trials replayed, and the check that each replay
+// reproduced its record (mismatches also go to result->mismatched).
+nlohmann::ordered_json SnapshotIndex(const RunInfo& info, std::int64_t first,
+                                     const Replays& replays,
+                                     const std::vector<TrialRecord>& records,
+                                     RunSnapshotsResult* result) {
   nlohmann::ordered_json index_json;
   index_json["seed"] = info.seed;
   index_json["criteria"] = info.criteria;
   index_json["first"] = first;
   index_json["failures_per_outcome"] = kSnapshotFailuresPerOutcome;
   index_json["trials"] = nlohmann::ordered_json::array();
-  for (size_t i = 0; i < result.trials.size(); ++i) {
-    const std::int64_t index = result.trials[i];
+  for (size_t i = 0; i < result->trials.size(); ++i) {
+    const std::int64_t index = result->trials[i];
     nlohmann::ordered_json t;
     t["index"] = index;
     t["folder"] = SnapshotTrialFolder(index);
-    t["outcomes"] = outcomes[i];
-    bool matches = true;
-    for (const TrialRecord& r : records) {
-      if (r.index != index) continue;
-      const auto it = outcomes[i].find(r.criterion);
-      if (r.outcome != kErrorOutcome && (it == outcomes[i].end() || it->second != r.outcome)) {
-        matches = false;
-      }
-    }
+    t["outcomes"] = replays.outcomes[i];
+    const bool matches = ReplayMatchesRecords(index, replays.outcomes[i], records);
     t["replay_matches_record"] = matches;
-    if (!matches) result.mismatched.push_back(index);
-    t["files"] = files[i];
+    if (!matches) result->mismatched.push_back(index);
+    t["files"] = replays.files[i];
     index_json["trials"].push_back(t);
   }
+  return index_json;
+}
+
+}  // namespace
+
+RunSnapshotsResult WriteRunSnapshots(const std::string& dir, std::int64_t first, int threads,
+                                     const SnapshotOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const RunFolder folder(dir);
+  const RunInfo info = folder.ReadInfo();
+  for (const std::string& o : info.overrides) {
+    if (o.rfind("--clear", 0) == 0 || o.rfind("--evaluate-all", 0) == 0) {
+      throw core::InputError("--snapshots: " + o +
+                             " runs do not pick as plain trials do; snapshots are for plain runs");
+    }
+  }
+  const std::vector<TrialRecord> records = folder.ReadRecords(RunFolder::CutOff::kError);
+  RunSnapshotsResult result;
+  result.trials = SelectSnapshotTrials(records, first, kSnapshotFailuresPerOutcome);
+  const sim::Scenario scenario = sim::ParseScenario(info.scenario, info.scenario_file);
+  const Replays replays = ReplayTrials(dir, info, scenario, threads, options, &result);
+  const nlohmann::ordered_json index_json = SnapshotIndex(info, first, replays, records, &result);
   if (!result.trials.empty() || std::filesystem::is_directory(dir + "/snapshots")) {
     std::filesystem::create_directories(dir + "/snapshots");
     WriteFileAtomically(dir + "/snapshots/index.json", index_json.dump(2) + "\n");

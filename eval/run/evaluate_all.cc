@@ -107,6 +107,80 @@ core::Grasp EvaluatedGraspFromJson(const Json& j, const std::string& where, bool
   return g;
 }
 
+namespace {
+
+// Criterion c's pick of an --evaluate-all trial: its first choice, the best feasible grasp
+// with free landing zones among its k best feasible ones (all of them candidates), with
+// the measurements of the grasps it passed over; no_grasp if none. Counts those in
+// choice["passed_over"] and sets choice["first_choice"].
+TrialRecord CriterionChoice(const sim::CandidateEvaluation& e, size_t c,
+                            const std::vector<int>& candidate_of, int k, Json* choice) {
+  const sim::CandidateOutcome* first = nullptr;
+  std::int64_t passed_points = 0;
+  double passed_sensing = 0.0;
+  int walked = 0;
+  for (size_t g : RankOrder(e.scores[c])) {
+    if (!e.feasible[g]) continue;
+    if (walked == k) break;
+    ++walked;
+    // Every criterion's k best feasible grasps are candidates (EvaluateAll); a gap
+    // would be an evaluation of other criteria: no choice is known past it.
+    if (candidate_of[g] < 0) break;
+    const sim::CandidateOutcome& candidate = e.candidates[static_cast<size_t>(candidate_of[g])];
+    if (candidate.admissible) {
+      first = &candidate;
+      break;
+    }
+    passed_points += candidate.result.points - e.common.points;
+    passed_sensing += candidate.result.sensing_time_s - e.common.sensing_time_s;
+    (*choice)["passed_over"] = (*choice)["passed_over"].get<int>() + 1;
+  }
+  sim::PickTrialResult result = first != nullptr ? first->result : e.common;
+  if (first != nullptr) {
+    result.grasp->score = e.scores[c][static_cast<size_t>(first->grasp)];
+    (*choice)["first_choice"] = first->grasp;
+  } else {
+    result.outcome = sim::PickOutcome::kNoGrasp;
+    result.detail = "no admissible grasp among its " + std::to_string(k) + " best";
+  }
+  result.points += passed_points;
+  result.sensing_time_s += passed_sensing;
+  result.simulated_time_s += passed_sensing;
+  return PickTrialResultToRecord(result);
+}
+
+// What the first criterion's record also holds, once per trial: k, the part, the
+// grasper, the silhouette, every grasp and every candidate's outcome.
+void AddEvaluation(const sim::CandidateEvaluation& e, const core::Grasper& grasper, int k,
+                   Json* choice) {
+  (*choice)["k"] = k;
+  (*choice)["part"] = e.part;
+  (*choice)["grasper"] = {{"finger_length", grasper.finger_length},
+                          {"finger_thickness", grasper.finger_thickness},
+                          {"max_opening", grasper.max_opening},
+                          {"friction", grasper.friction}};
+  (*choice)["silhouette"] = io::SilhouetteToJson(e.silhouette);
+  Json grasps = Json::array();
+  for (size_t g = 0; g < e.grasps.size(); ++g) {
+    grasps.push_back(EvaluatedGraspToJson(e.grasps[g], e.feasible.empty() || e.feasible[g]));
+  }
+  (*choice)["grasps"] = std::move(grasps);
+  Json candidates = Json::array();
+  for (const sim::CandidateOutcome& candidate : e.candidates) {
+    const TrialRecord cr = PickTrialResultToRecord(candidate.result);
+    candidates.push_back({{"grasp", candidate.grasp},
+                          {"admissible", candidate.admissible},
+                          {"outcome", cr.outcome},
+                          {"detail", candidate.result.detail},
+                          {"slip_mm", cr.slip_mm ? Json(*cr.slip_mm) : Json(nullptr)},
+                          {"slip_deg", cr.slip_deg ? Json(*cr.slip_deg) : Json(nullptr)},
+                          {"points", candidate.result.points}});
+  }
+  (*choice)["candidates"] = std::move(candidates);
+}
+
+}  // namespace
+
 std::vector<TrialRecord> EvaluationToRecords(const sim::CandidateEvaluation& e,
                                              const std::vector<std::string>& criteria,
                                              const core::Grasper& grasper, int k) {
@@ -116,81 +190,13 @@ std::vector<TrialRecord> EvaluationToRecords(const sim::CandidateEvaluation& e,
   }
   std::vector<TrialRecord> records;
   for (size_t c = 0; c < criteria.size(); ++c) {
-    TrialRecord r;
     Json choice = {{"first_choice", nullptr}, {"passed_over", 0}};
-    if (e.part < 0) {
-      r = PickTrialResultToRecord(e.common);
-    } else {
-      // The criterion's first choice: its best feasible grasp with free landing zones,
-      // among its k best feasible ones (all of them candidates).
-      const std::vector<size_t> order = RankOrder(e.scores[c]);
-      const sim::CandidateOutcome* first = nullptr;
-      std::int64_t passed_points = 0;
-      double passed_sensing = 0.0;
-      int walked = 0;
-      for (size_t g : order) {
-        if (!e.feasible[g]) continue;
-        if (walked == k) break;
-        ++walked;
-        // Every criterion's k best feasible grasps are candidates (EvaluateAll); a gap
-        // would be an evaluation of other criteria: no choice is known past it.
-        if (candidate_of[g] < 0) break;
-        const sim::CandidateOutcome& candidate = e.candidates[static_cast<size_t>(candidate_of[g])];
-        if (candidate.admissible) {
-          first = &candidate;
-          break;
-        }
-        passed_points += candidate.result.points - e.common.points;
-        passed_sensing += candidate.result.sensing_time_s - e.common.sensing_time_s;
-        choice["passed_over"] = choice["passed_over"].get<int>() + 1;
-      }
-      if (first != nullptr) {
-        sim::PickTrialResult result = first->result;
-        result.grasp->score = e.scores[c][static_cast<size_t>(first->grasp)];
-        result.points += passed_points;
-        result.sensing_time_s += passed_sensing;
-        result.simulated_time_s += passed_sensing;
-        r = PickTrialResultToRecord(result);
-        choice["first_choice"] = first->grasp;
-      } else {
-        sim::PickTrialResult result = e.common;
-        result.outcome = sim::PickOutcome::kNoGrasp;
-        result.detail = "no admissible grasp among its " + std::to_string(k) + " best";
-        result.points += passed_points;
-        result.sensing_time_s += passed_sensing;
-        result.simulated_time_s += passed_sensing;
-        r = PickTrialResultToRecord(result);
-      }
-    }
+    TrialRecord r = e.part < 0 ? PickTrialResultToRecord(e.common)
+                               : CriterionChoice(e, c, candidate_of, k, &choice);
     r.criterion = criteria[c];
     // The shared part of the trial's wall time, split evenly, plus this choice's own.
     r.wall_time_s = -1.0;
-    if (c == 0) {
-      choice["k"] = k;
-      choice["part"] = e.part;
-      choice["grasper"] = {{"finger_length", grasper.finger_length},
-                           {"finger_thickness", grasper.finger_thickness},
-                           {"max_opening", grasper.max_opening},
-                           {"friction", grasper.friction}};
-      choice["silhouette"] = io::SilhouetteToJson(e.silhouette);
-      Json grasps = Json::array();
-      for (size_t g = 0; g < e.grasps.size(); ++g) {
-        grasps.push_back(EvaluatedGraspToJson(e.grasps[g], e.feasible.empty() || e.feasible[g]));
-      }
-      choice["grasps"] = std::move(grasps);
-      Json candidates = Json::array();
-      for (const sim::CandidateOutcome& candidate : e.candidates) {
-        const TrialRecord cr = PickTrialResultToRecord(candidate.result);
-        candidates.push_back({{"grasp", candidate.grasp},
-                              {"admissible", candidate.admissible},
-                              {"outcome", cr.outcome},
-                              {"detail", candidate.result.detail},
-                              {"slip_mm", cr.slip_mm ? Json(*cr.slip_mm) : Json(nullptr)},
-                              {"slip_deg", cr.slip_deg ? Json(*cr.slip_deg) : Json(nullptr)},
-                              {"points", candidate.result.points}});
-      }
-      choice["candidates"] = std::move(candidates);
-    }
+    if (c == 0) AddEvaluation(e, grasper, k, &choice);
     r.details["evaluate_all"] = std::move(choice);
     records.push_back(std::move(r));
   }

@@ -5,8 +5,9 @@
 
 #include "core/errors.h"
 #include "eval/io/output_file.h"
-#include "eval/stats/summary.h"
 #include "eval/io/trial_record.h"
+#include "eval/run/run_folder.h"
+#include "eval/stats/summary.h"
 
 namespace binpick::eval {
 namespace {
@@ -21,15 +22,15 @@ struct Input {
 };
 
 Input ReadInput(const std::string& dir) {
+  const RunFolder folder(dir);
+  core::ThrowUnless(folder.HasRunInfo(), "merge: '" + dir + "' holds no run.json");
   Input input;
   input.dir = dir;
-  const std::string run_path = dir + "/run.json";
-  const std::string trials_path = dir + "/trials.jsonl";
+  input.info = folder.ReadInfo();
+  input.records = folder.ReadRecords(RunFolder::CutOff::kError);
+  // The inputs' timing is informative: a summary that is not JSON just has none.
+  const std::string summary_path = folder.SummaryFile();
   std::error_code ec;
-  core::ThrowUnless(fs::exists(run_path, ec), "merge: '" + dir + "' holds no run.json");
-  input.info = ParseRunInfo(ReadFileOrThrow(run_path), run_path);
-  input.records = ParseTrialRecords(ReadFileOrThrow(trials_path), trials_path);
-  const std::string summary_path = dir + "/summary.json";
   if (fs::exists(summary_path, ec)) {
     const nlohmann::json summary =
         nlohmann::json::parse(ReadFileOrThrow(summary_path), nullptr, false);
@@ -88,10 +89,10 @@ nlohmann::ordered_json MergeRuns(const std::vector<std::string>& inputs,
   }
 
   // The output folder: new, or empty of runs.
+  RunFolder out(out_dir);
   std::error_code ec;
-  core::ThrowUnless(
-      !fs::exists(out_dir + "/run.json", ec) && !fs::exists(out_dir + "/trials.jsonl", ec),
-      "merge: '" + out_dir + "' already holds a run");
+  core::ThrowUnless(!out.HasRunInfo() && !fs::exists(out.TrialsFile(), ec),
+                    "merge: '" + out_dir + "' already holds a run");
   fs::create_directories(out_dir, ec);
   core::ThrowUnless(!ec, "merge: cannot create '" + out_dir + "': " + ec.message());
 
@@ -99,8 +100,8 @@ nlohmann::ordered_json MergeRuns(const std::vector<std::string>& inputs,
   timing["inputs"] = nlohmann::json::array();
   for (const Input& run : runs)
     timing["inputs"].push_back({{"dir", run.dir}, {"timing", run.timing}});
-  WriteFileAtomically(out_dir + "/run.json", RunInfoToJson(merged).dump(2) + "\n");
-  return WriteRunOutputs(out_dir, merged, std::move(records), timing);
+  out.WriteInfo(merged);
+  return out.Finish(merged, std::move(records), timing);
 }
 
 }  // namespace binpick::eval

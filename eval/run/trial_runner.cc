@@ -18,6 +18,7 @@
 #include "core/errors.h"
 #include "eval/io/output_file.h"
 #include "eval/run/progress.h"
+#include "eval/run/run_folder.h"
 
 namespace binpick::eval {
 namespace {
@@ -50,83 +51,6 @@ void ValidateOptions(const RunOptions& o) {
   core::ThrowUnless(o.shard.count >= 1 && o.shard.index >= 0 && o.shard.index < o.shard.count,
                     "trials: --shard must be I/K with 0 <= I < K, got " +
                         std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count));
-}
-
-// The output folder must be writable now, or creatable: tried for real (permission
-// bits say nothing to root, nor about read-only mounts), leaving nothing behind.
-void CheckWritableFolder(const std::string& dir) {
-  std::error_code ec;
-  const fs::path path = fs::absolute(fs::path(dir), ec);
-  if (fs::exists(path, ec)) {
-    core::ThrowUnless(fs::is_directory(path, ec),
-                      "trials: --out '" + dir + "' exists and is not a folder");
-    const fs::path probe = path / (".binpick-write-probe-" + std::to_string(::getpid()));
-    std::FILE* file = std::fopen(probe.c_str(), "wb");
-    core::ThrowUnless(file != nullptr, "trials: output folder '" + dir +
-                                           "' is not writable: " + std::strerror(errno));
-    std::fclose(file);
-    fs::remove(probe, ec);
-    return;
-  }
-  // Create and remove the first missing folder of the path.
-  fs::path missing = path;
-  while (missing.has_parent_path() && missing.parent_path() != missing &&
-         !fs::exists(missing.parent_path(), ec)) {
-    missing = missing.parent_path();
-  }
-  core::ThrowUnless(fs::is_directory(missing.parent_path(), ec),
-                    "trials: cannot create output folder '" + dir + "': '" +
-                        missing.parent_path().string() + "' is not a folder");
-  core::ThrowUnless(::mkdir(missing.c_str(), 0755) == 0,
-                    "trials: cannot create output folder '" + dir + "': " + std::strerror(errno));
-  ::rmdir(missing.c_str());
-}
-
-struct ExistingTrials {
-  std::vector<TrialRecord> records;  // complete trials of this shard only
-  std::int64_t trials = 0;
-};
-
-// Reads DIR/trials.jsonl of an earlier run: keeps the trials with a complete line for
-// every criterion; a cut-off last line (no newline) is dropped.
-ExistingTrials ReadExistingTrials(const std::string& path, const RunInfo& info) {
-  ExistingTrials existing;
-  std::error_code ec;
-  if (!fs::exists(path, ec)) return existing;
-  const std::string text = ReadFileOrThrow(path);
-  std::map<std::int64_t, std::vector<TrialRecord>> by_index;
-  size_t start = 0;
-  std::int64_t line_number = 0;
-  while (start < text.size()) {
-    const size_t end = text.find('\n', start);
-    if (end == std::string::npos) break;  // the torn tail of a killed run
-    ++line_number;
-    const std::string line = text.substr(start, end - start);
-    start = end + 1;
-    if (line.empty()) continue;
-    TrialRecord r = ParseTrialRecordLine(line, path, line_number);
-    core::ThrowUnless(r.seed == info.seed && r.scenario_hash == info.scenario_hash,
-                      path + ":" + std::to_string(line_number) + ": record of another run (seed " +
-                          std::to_string(r.seed) + ", scenario hash " + r.scenario_hash + ")");
-    if (r.index >= info.trials || !info.InShard(r.index)) continue;
-    if (std::find(info.criteria.begin(), info.criteria.end(), r.criterion) == info.criteria.end()) {
-      continue;
-    }
-    auto& group = by_index[r.index];
-    for (const TrialRecord& other : group) {
-      core::ThrowUnless(other.criterion != r.criterion, path + ":" + std::to_string(line_number) +
-                                                            ": trial " + std::to_string(r.index) +
-                                                            " criterion '" + r.criterion +
-                                                            "' appears twice");
-    }
-    group.push_back(std::move(r));
-  }
-  for (auto& [index, group] : by_index) {
-    if (group.size() != info.criteria.size()) continue;  // cut off mid-trial: redo
-    ++existing.trials;
-    for (TrialRecord& r : group) existing.records.push_back(std::move(r));
-  }
-  return existing;
 }
 
 std::vector<TrialRecord> ErrorRecords(const std::vector<std::string>& criteria,
@@ -178,6 +102,90 @@ std::vector<TrialRecord> RunOneTrial(TrialWorker& worker, const TrialContext& co
     if (r.wall_time_s < 0.0) r.wall_time_s = share;
   }
   return records;
+}
+
+RunInfo MakeRunInfo(const RunOptions& options) {
+  RunInfo info;
+  info.seed = options.seed;
+  info.trials = options.trials;
+  info.criteria = options.criteria;
+  info.shard_index = options.shard.index;
+  info.shard_count = options.shard.count;
+  info.overrides = options.overrides;
+  info.scenario_file = options.scenario_file;
+  info.scenario = options.scenario;
+  info.scenario_hash = ScenarioHash(options.scenario);
+  info.binpick_version = BINPICK_VERSION;
+  info.mujoco_version = options.mujoco_version;
+  return info;
+}
+
+std::vector<std::unique_ptr<TrialWorker>> MakeWorkers(const TrialWorkerFactory& factory,
+                                                      const RunInfo& info, int threads) {
+  std::vector<std::unique_ptr<TrialWorker>> workers;
+  for (int t = 0; t < threads; ++t) {
+    workers.push_back(factory(info.scenario, t));
+    if (!workers.back()) throw std::runtime_error("trials: the trial factory made no worker");
+  }
+  return workers;
+}
+
+// The shard's trial indices that `kept` does not hold, in increasing order.
+std::vector<std::int64_t> PendingTrials(const RunInfo& info, const std::vector<TrialRecord>& kept) {
+  std::set<std::int64_t> done;
+  for (const TrialRecord& r : kept) done.insert(r.index);
+  std::vector<std::int64_t> pending;
+  for (std::int64_t i = info.shard_index; i < info.trials; i += info.shard_count) {
+    if (done.count(i) == 0) pending.push_back(i);
+  }
+  return pending;
+}
+
+// Runs `pending` on workers.size() threads until done, `stop` or a write failure (then
+// rethrown once the running trials end); each trial's lines are appended to `folder` and
+// its records to `records` as it ends. Returns the number of trials run.
+std::int64_t RunPending(const RunInfo& info, const std::vector<std::int64_t>& pending,
+                        const std::vector<std::unique_ptr<TrialWorker>>& workers,
+                        const std::atomic<bool>* stop, RunFolder* folder,
+                        ProgressReporter* progress, std::vector<TrialRecord>* records) {
+  std::mutex mutex;
+  std::atomic<size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::exception_ptr failure;
+  std::int64_t run_count = 0;
+  auto work = [&](int thread) {
+    try {
+      while (!failed.load() && !(stop != nullptr && stop->load())) {
+        const size_t k = next.fetch_add(1);
+        if (k >= pending.size()) break;
+        TrialContext context;
+        context.seed = info.seed;
+        context.index = pending[k];
+        context.trial_seed = TrialSeed(info.seed, pending[k]);
+        context.criteria = &info.criteria;
+        context.scenario = &info.scenario;
+        context.thread = thread;
+        std::vector<TrialRecord> trial =
+            RunOneTrial(*workers[static_cast<size_t>(thread)], context, info);
+        const std::lock_guard<std::mutex> lock(mutex);
+        folder->Append(trial);
+        ++run_count;
+        progress->TrialDone(trial);
+        for (TrialRecord& r : trial) records->push_back(std::move(r));
+      }
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (!failure) failure = std::current_exception();
+      failed.store(true);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < static_cast<int>(workers.size()); ++t) pool.emplace_back(work, t);
+  work(0);
+  for (std::thread& t : pool) t.join();
+  progress->Finish();
+  if (failure) std::rethrow_exception(failure);
+  return run_count;
 }
 
 std::atomic<bool> g_signal_stop{false};
@@ -254,134 +262,41 @@ std::vector<std::string> ParseCriteriaList(const std::string& text) {
 
 RunResult RunTrials(const RunOptions& options, const TrialWorkerFactory& factory) {
   ValidateOptions(options);
-  RunInfo info;
-  info.seed = options.seed;
-  info.trials = options.trials;
-  info.criteria = options.criteria;
-  info.shard_index = options.shard.index;
-  info.shard_count = options.shard.count;
-  info.overrides = options.overrides;
-  info.scenario_file = options.scenario_file;
-  info.scenario = options.scenario;
-  info.scenario_hash = ScenarioHash(options.scenario);
-  info.binpick_version = BINPICK_VERSION;
-  info.mujoco_version = options.mujoco_version;
+  const RunInfo info = MakeRunInfo(options);
 
   // 1. Before any work: the folder, and what an earlier run left in it.
-  const std::string& dir = options.out_dir;
-  const std::string run_path = dir + "/run.json";
-  const std::string trials_path = dir + "/trials.jsonl";
-  CheckWritableFolder(dir);
-  std::error_code ec;
-  const bool has_run = fs::exists(run_path, ec);
-  const bool has_trials = fs::exists(trials_path, ec) && fs::file_size(trials_path, ec) > 0;
-  ExistingTrials existing;
-  if (has_run || has_trials) {
-    core::ThrowUnless(options.resume, "trials: '" + dir +
-                                          "' already holds a run; pass --resume to continue "
-                                          "it, or choose another --out");
-    core::ThrowUnless(has_run, "trials: cannot resume '" + dir + "': run.json is missing");
-    const RunInfo earlier = ParseRunInfo(ReadFileOrThrow(run_path), run_path);
-    const std::string mismatch = DescribeRunMismatch(earlier, info);
-    core::ThrowUnless(mismatch.empty(), "trials: cannot resume '" + dir +
-                                            "': it is a different run (" + mismatch + ")");
-    core::ThrowUnless(
-        earlier.shard_index == info.shard_index && earlier.shard_count == info.shard_count,
-        "trials: cannot resume '" + dir + "': it holds shard " +
-            std::to_string(earlier.shard_index) + "/" + std::to_string(earlier.shard_count));
-    existing = ReadExistingTrials(trials_path, info);
-  }
+  RunFolder folder(options.out_dir);
+  folder.CheckWritable();
+  std::vector<TrialRecord> kept = folder.Resume(info, options.resume);
 
   // 2. One worker per thread (validates the scenario), still before any file is written.
   const int threads = static_cast<int>(
       std::max<std::int64_t>(1, std::min<std::int64_t>(options.threads, info.TrialsInShard())));
-  std::vector<std::unique_ptr<TrialWorker>> workers;
-  for (int t = 0; t < threads; ++t) {
-    workers.push_back(factory(info.scenario, t));
-    if (!workers.back()) throw std::runtime_error("trials: the trial factory made no worker");
-  }
+  std::vector<std::unique_ptr<TrialWorker>> workers = MakeWorkers(factory, info, threads);
 
-  // 3. The files: run.json, the kept trials, then appends.
-  fs::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("trials: cannot create '" + dir + "': " + ec.message());
-  WriteFileAtomically(run_path, RunInfoToJson(info).dump(2) + "\n");
-  SortRecords(existing.records, info.criteria);
-  {
-    std::string kept;
-    for (const TrialRecord& r : existing.records) kept += TrialRecordToJsonLine(r) + "\n";
-    WriteFileAtomically(trials_path, kept);
-  }
-  std::FILE* out = std::fopen(trials_path.c_str(), "ab");
-  if (out == nullptr) throw std::runtime_error("trials: cannot append to '" + trials_path + "'");
-
-  std::set<std::int64_t> done_indices;
-  for (const TrialRecord& r : existing.records) done_indices.insert(r.index);
-  std::vector<std::int64_t> pending;
-  for (std::int64_t i = info.shard_index; i < info.trials; i += info.shard_count) {
-    if (done_indices.count(i) == 0) pending.push_back(i);
-  }
-
-  // 4. The trials, `threads` at a time; lines appended and flushed as each one ends.
+  // 3. The files: run.json, the kept trials; then the pending trials, appended as each
+  // one ends.
+  folder.Start(info, &kept);
+  RunResult result;
+  result.trials_resumed = static_cast<std::int64_t>(kept.size() / info.criteria.size());
+  const std::vector<std::int64_t> pending = PendingTrials(info, kept);
   ProgressReporter progress(options.progress, options.progress_is_terminal,
                             options.progress_line_interval_s, info.TrialsInShard(), info.criteria);
-  progress.AddResumed(existing.records);
-  std::vector<TrialRecord> records = std::move(existing.records);
-  std::mutex mutex;
-  std::atomic<size_t> next{0};
-  std::atomic<bool> failed{false};
-  std::exception_ptr failure;
-  std::int64_t run_count = 0;
+  progress.AddResumed(kept);
+  std::vector<TrialRecord> records = std::move(kept);
   const double start = NowSeconds();
-  auto work = [&](int thread) {
-    try {
-      while (!failed.load() && !(options.stop != nullptr && options.stop->load())) {
-        const size_t k = next.fetch_add(1);
-        if (k >= pending.size()) break;
-        TrialContext context;
-        context.seed = info.seed;
-        context.index = pending[k];
-        context.trial_seed = TrialSeed(info.seed, pending[k]);
-        context.criteria = &info.criteria;
-        context.scenario = &info.scenario;
-        context.thread = thread;
-        std::vector<TrialRecord> trial =
-            RunOneTrial(*workers[static_cast<size_t>(thread)], context, info);
-        std::string block;
-        for (const TrialRecord& r : trial) block += TrialRecordToJsonLine(r) + "\n";
-        const std::lock_guard<std::mutex> lock(mutex);
-        if (std::fwrite(block.data(), 1, block.size(), out) != block.size() ||
-            std::fflush(out) != 0) {
-          throw std::runtime_error("trials: writing '" + trials_path + "' failed (disk full?)");
-        }
-        ++run_count;
-        progress.TrialDone(trial);
-        for (TrialRecord& r : trial) records.push_back(std::move(r));
-      }
-    } catch (...) {
-      const std::lock_guard<std::mutex> lock(mutex);
-      if (!failure) failure = std::current_exception();
-      failed.store(true);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
-  work(0);
-  for (std::thread& t : pool) t.join();
-  std::fclose(out);
-  progress.Finish();
-  if (failure) std::rethrow_exception(failure);
+  result.trials_run =
+      RunPending(info, pending, workers, options.stop, &folder, &progress, &records);
 
-  // 5. The final files: trials.jsonl sorted, summary.json, summary.csv.
+  // 4. The final files: trials.jsonl sorted, summary.json, summary.csv.
   const double wall = NowSeconds() - start;
   nlohmann::json timing;
   timing["threads"] = threads;
   timing["wall_time_s"] = wall;
-  timing["trials_run"] = run_count;
-  timing["trials_per_hour"] = wall > 0.0 ? 3600.0 * static_cast<double>(run_count) / wall : 0.0;
-  RunResult result;
-  result.trials_run = run_count;
-  result.trials_resumed = static_cast<std::int64_t>(done_indices.size());
-  result.summary = WriteRunOutputs(dir, info, std::move(records), timing);
+  timing["trials_run"] = result.trials_run;
+  timing["trials_per_hour"] =
+      wall > 0.0 ? 3600.0 * static_cast<double>(result.trials_run) / wall : 0.0;
+  result.summary = folder.Finish(info, std::move(records), timing);
   result.stopped = !result.summary.at("complete").get<bool>();
   return result;
 }

@@ -386,17 +386,4 @@ void SortRecords(std::vector<TrialRecord>& records, const std::vector<std::strin
   });
 }
 
-nlohmann::ordered_json WriteRunOutputs(const std::string& dir, const RunInfo& info,
-                                       std::vector<TrialRecord> records,
-                                       const nlohmann::json& timing) {
-  SortRecords(records, info.criteria);
-  std::string lines;
-  for (const TrialRecord& r : records) lines += TrialRecordToJsonLine(r) + "\n";
-  WriteFileAtomically(dir + "/trials.jsonl", lines);
-  const OrderedJson summary = Summarize(info, records, timing);
-  WriteFileAtomically(dir + "/summary.json", summary.dump(2) + "\n");
-  WriteFileAtomically(dir + "/summary.csv", SummaryToCsv(summary));
-  return summary;
-}
-
 }  // namespace binpick::eval

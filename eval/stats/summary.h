@@ -62,10 +62,6 @@ std::string FormatSummaryTable(const nlohmann::ordered_json& summary);
 /// final trials.jsonl.
 void SortRecords(std::vector<TrialRecord>& records, const std::vector<std::string>& criteria);
 
-/// Writes DIR/trials.jsonl (sorted), DIR/summary.json and DIR/summary.csv, each
-/// atomically; returns the summary.
-nlohmann::ordered_json WriteRunOutputs(const std::string& dir, const RunInfo& info,
-                                       std::vector<TrialRecord> records,
-                                       const nlohmann::json& timing);
+// The run folder's files are written by RunFolder (eval/run/run_folder.h).
 
 }  // namespace binpick::eval

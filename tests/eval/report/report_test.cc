@@ -11,6 +11,7 @@
 #include "core/errors.h"
 #include "eval/io/output_file.h"
 #include "eval/report/snapshots_layout.h"
+#include "eval/run/run_folder.h"
 #include "eval/stats/summary.h"
 
 namespace binpick::eval {
@@ -75,9 +76,10 @@ class ReportTest : public ::testing::Test {
 
   // A run folder as binpick trials writes it.
   void WriteRun(const fs::path& dir, const RunInfo& info, double success_share) {
-    fs::create_directories(dir);
-    WriteFileAtomically((dir / "run.json").string(), RunInfoToJson(info).dump(2) + "\n");
-    WriteRunOutputs(dir.string(), info, Records(success_share), {{"threads", 1}});
+    RunFolder folder(dir.string());
+    std::vector<TrialRecord> none;
+    folder.Start(info, &none);
+    folder.Finish(info, Records(success_share), {{"threads", 1}});
   }
 
   fs::path root_;
