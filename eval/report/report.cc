@@ -15,6 +15,7 @@
 #include "eval/stats/summary.h"
 #include "eval/report/svg.h"
 #include "eval/report/svg_plots.h"
+#include "eval/run/run_folder.h"
 #include "eval/io/trial_record.h"
 
 namespace binpick::eval {
@@ -139,29 +140,14 @@ struct RunData {
 };
 
 RunData LoadRun(const std::string& dir) {
+  const RunFolder folder(dir);
   RunData run;
   run.dir = dir;
-  const std::string run_file = (fs::path(dir) / "run.json").string();
-  run.info = ParseRunInfo(ReadFileOrThrow(run_file), run_file);
-  const std::string trials_file = (fs::path(dir) / "trials.jsonl").string();
-  std::error_code ec;
-  if (fs::exists(trials_file, ec)) {
-    // Line by line: a cut-off last line (a run still going, or killed) is left out.
-    const std::string text = ReadFileOrThrow(trials_file);
-    std::int64_t line_number = 0;
-    for (size_t begin = 0; begin < text.size();) {
-      const size_t end = text.find('\n', begin);
-      ++line_number;
-      if (end == std::string::npos) break;
-      if (end > begin) {
-        run.records.push_back(
-            ParseTrialRecordLine(text.substr(begin, end - begin), trials_file, line_number));
-      }
-      begin = end + 1;
-    }
-  }
-  const std::string summary_file = (fs::path(dir) / "summary.json").string();
-  if (fs::exists(summary_file, ec)) {
+  run.info = folder.ReadInfo();
+  // A cut-off last line (a run still going, or killed) is left out.
+  run.records = folder.ReadRecords(RunFolder::CutOff::kDrop);
+  if (folder.HasSummary()) {
+    const std::string summary_file = folder.SummaryFile();
     run.summary = ReadJson(summary_file);
     if (!run.summary.is_object() || !run.summary.contains("criteria") ||
         !run.summary.at("criteria").is_object()) {
@@ -521,20 +507,22 @@ std::string RunReportHtml(const std::string& dir, const ReportOptions& options) 
   return html + "</body>\n</html>\n";
 }
 
-std::string SweepReportHtml(const std::string& dir, const ReportOptions& options) {
-  (void)options;
-  const std::string sweep_file = (fs::path(dir) / "sweep.json").string();
-  const json sweep = ReadJson(sweep_file);
-  if (!sweep.is_object() || !sweep.contains("points") || !sweep.at("points").is_array()) {
-    throw core::InputError(sweep_file + ": points: expected an array");
-  }
-  const json& points = sweep.at("points");
-  // Which paths vary, and whether the (single) varying one is numeric.
+namespace {
+
+// What a sweep varies: per point its PATH -> VALUE assignments and its label; the
+// criteria; and, when a single path varies with numeric values, those values as x.
+struct SweepAxes {
   std::vector<std::map<std::string, std::string>> values;
-  std::vector<std::string> paths;
   std::vector<std::string> criteria;
-  for (size_t p = 0; p < points.size(); ++p) {
-    const json& point = points[p];
+  std::vector<std::string> varying;
+  bool numeric = false;
+  std::vector<double> xs;
+  std::vector<std::string> labels;
+};
+
+// Which paths the points assign, and the criteria, in order of appearance.
+void ReadAssignments(const json& points, SweepAxes* axes, std::vector<std::string>* paths) {
+  for (const json& point : points) {
     std::map<std::string, std::string> v;
     for (const json& a : point.value("assignments", json::array())) {
       if (!a.is_string()) continue;
@@ -543,59 +531,69 @@ std::string SweepReportHtml(const std::string& dir, const ReportOptions& options
       if (eq == std::string::npos) continue;
       const std::string path = text.substr(0, eq);
       v[path] = text.substr(eq + 1);
-      if (std::find(paths.begin(), paths.end(), path) == paths.end()) paths.push_back(path);
+      if (std::find(paths->begin(), paths->end(), path) == paths->end()) paths->push_back(path);
     }
-    values.push_back(v);
+    axes->values.push_back(v);
     if (point.contains("criteria") && point.at("criteria").is_object()) {
       for (const auto& c : point.at("criteria").items()) {
-        if (std::find(criteria.begin(), criteria.end(), c.key()) == criteria.end()) {
-          criteria.push_back(c.key());
+        if (std::find(axes->criteria.begin(), axes->criteria.end(), c.key()) ==
+            axes->criteria.end()) {
+          axes->criteria.push_back(c.key());
         }
       }
     }
   }
-  std::vector<std::string> varying;
+}
+
+SweepAxes ReadSweepAxes(const json& points) {
+  SweepAxes axes;
+  std::vector<std::string> paths;
+  ReadAssignments(points, &axes, &paths);
   for (const std::string& path : paths) {
     std::set<std::string> distinct;
-    for (const auto& v : values) distinct.insert(v.count(path) ? v.at(path) : "");
-    if (distinct.size() > 1) varying.push_back(path);
+    for (const auto& v : axes.values) distinct.insert(v.count(path) ? v.at(path) : "");
+    if (distinct.size() > 1) axes.varying.push_back(path);
   }
-  bool numeric = varying.size() == 1;
-  std::vector<double> xs;
-  std::vector<std::string> labels;
+  axes.numeric = axes.varying.size() == 1;
   for (size_t p = 0; p < points.size(); ++p) {
+    const auto& values = axes.values[p];
     std::string label;
-    for (const std::string& path : varying) {
-      label += (label.empty() ? "" : ", ") + (varying.size() == 1 ? "" : path + "=") +
-               (values[p].count(path) ? values[p].at(path) : "");
+    for (const std::string& path : axes.varying) {
+      label += (label.empty() ? "" : ", ") + (axes.varying.size() == 1 ? "" : path + "=") +
+               (values.count(path) ? values.at(path) : "");
     }
     if (label.empty()) label = std::to_string(p);
-    labels.push_back(label);
-    if (numeric) {
+    axes.labels.push_back(label);
+    if (axes.numeric) {
       try {
-        const json v = json::parse(values[p].at(varying[0]));
+        const json v = json::parse(values.at(axes.varying[0]));
         if (v.is_number()) {
-          xs.push_back(v.get<double>());
+          axes.xs.push_back(v.get<double>());
         } else {
-          numeric = false;
+          axes.numeric = false;
         }
       } catch (const std::exception&) {
-        numeric = false;
+        axes.numeric = false;
       }
     }
   }
+  return axes;
+}
+
+// The plot: each criterion's success rate (with its Wilson interval) per point.
+std::string SweepPlot(const json& points, const SweepAxes& axes) {
   std::vector<PlotSeries> series;
-  for (size_t k = 0; k < criteria.size(); ++k) {
+  for (size_t k = 0; k < axes.criteria.size(); ++k) {
     PlotSeries se;
-    se.name = criteria[k];
+    se.name = axes.criteria[k];
     se.colour = PaletteColour(k);
     for (size_t p = 0; p < points.size(); ++p) {
       const json& cj = points[p].value("criteria", json::object());
-      if (!cj.contains(criteria[k])) continue;
-      const json& c = cj.at(criteria[k]);
+      if (!cj.contains(axes.criteria[k])) continue;
+      const json& c = cj.at(axes.criteria[k]);
       const auto w = Interval(c, "wilson95");
       PlotPoint pt;
-      pt.x = numeric ? xs[p] : static_cast<double>(p);
+      pt.x = axes.numeric ? axes.xs[p] : static_cast<double>(p);
       pt.y = 100.0 * Get(c, "success_rate");
       pt.lo = 100.0 * w.first;
       pt.hi = 100.0 * w.second;
@@ -603,19 +601,16 @@ std::string SweepReportHtml(const std::string& dir, const ReportOptions& options
     }
     series.push_back(se);
   }
-  const std::string x_label =
-      varying.empty() ? "point" : (varying.size() == 1 ? varying[0] : "point");
-  std::string html = PageStart("binpick sweep report: " + fs::path(dir).filename().string());
-  html += "<h1>binpick sweep report</h1>\n<p class=\"meta\">" + Esc(fs::path(dir).string()) + ": " +
-          std::to_string(points.size()) + " points, written by binpick " BINPICK_VERSION "</p>\n";
-  html += Nav(true);
-  html +=
-      "<section id=\"sweep\">\n<h2>Success against the swept values</h2>\n<div class=\"plots\">" +
-      LinePlotSvg("Success rate with Wilson 95% interval", series, x_label, "success %",
-                  numeric ? std::vector<std::string>{} : labels, 0.0, 100.0) +
-      "</div>\n";
-  html += "<table>\n<tr><th class=\"l\">point</th><th class=\"l\">assignments</th>";
-  for (const std::string& c : criteria)
+  const std::string x_label = axes.varying.size() == 1 ? axes.varying[0] : "point";
+  return LinePlotSvg("Success rate with Wilson 95% interval", series, x_label, "success %",
+                     axes.numeric ? std::vector<std::string>{} : axes.labels, 0.0, 100.0);
+}
+
+// The table: one row per point, its assignments, each criterion's counts and rate, and a
+// link to the point's own report when there is one.
+std::string SweepTable(const std::string& dir, const json& points, const SweepAxes& axes) {
+  std::string html = "<table>\n<tr><th class=\"l\">point</th><th class=\"l\">assignments</th>";
+  for (const std::string& c : axes.criteria)
     html += "<th>" + Esc(c) + ": successes / trials</th><th>rate, Wilson 95%</th>";
   html += "<th class=\"l\">report</th></tr>\n";
   for (size_t p = 0; p < points.size(); ++p) {
@@ -625,11 +620,11 @@ std::string SweepReportHtml(const std::string& dir, const ReportOptions& options
     for (const json& a : point.value("assignments", json::array())) {
       if (a.is_string()) assignments += (assignments.empty() ? "" : "; ") + a.get<std::string>();
     }
-    html += "<tr><td class=\"l\">" + Esc(labels[p]) +
+    html += "<tr><td class=\"l\">" + Esc(axes.labels[p]) +
             (point.value("complete", true) ? "" : " (incomplete)") + "</td><td class=\"l\">" +
             Esc(assignments) + "</td>";
     const json& cj = point.value("criteria", json::object());
-    for (const std::string& c : criteria) {
+    for (const std::string& c : axes.criteria) {
       const json& j = cj.contains(c) ? cj.at(c) : json::object();
       html += "<td>" + FormatNumber(Get(j, "successes")) + " / " + FormatNumber(Get(j, "trials")) +
               "</td><td>" + Percent(Get(j, "success_rate")) + " " +
@@ -643,15 +638,18 @@ std::string SweepReportHtml(const std::string& dir, const ReportOptions& options
                  : Esc(folder)) +
             "</td></tr>\n";
   }
-  html += "</table>\n</section>\n";
-  // Outcomes per point, from each point's summary.json when present.
+  return html + "</table>\n";
+}
+
+// Outcomes per point, from each point's summary.json when present ("" if none has one).
+std::string SweepOutcomes(const std::string& dir, const json& points, const SweepAxes& axes) {
   std::string outcomes;
   for (size_t p = 0; p < points.size(); ++p) {
     const std::string folder = points[p].value("folder", "");
+    const RunFolder run((fs::path(dir) / folder).string());
     std::error_code ec;
-    const fs::path summary_path = fs::path(dir) / folder / "summary.json";
-    if (folder.empty() || !fs::is_regular_file(summary_path, ec)) continue;
-    const json summary = ReadJson(summary_path.string());
+    if (folder.empty() || !fs::is_regular_file(run.SummaryFile(), ec)) continue;
+    const json summary = ReadJson(run.SummaryFile());
     if (!summary.contains("criteria") || !summary.at("criteria").is_object()) continue;
     std::vector<std::string> names = KnownOutcomes();
     std::vector<std::string> colours;
@@ -665,8 +663,30 @@ std::string SweepReportHtml(const std::string& dir, const ReportOptions& options
       }
       rows.push_back(row);
     }
-    outcomes += StackedBarSvg("Outcomes at " + labels[p], names, colours, rows);
+    outcomes += StackedBarSvg("Outcomes at " + axes.labels[p], names, colours, rows);
   }
+  return outcomes;
+}
+
+}  // namespace
+
+std::string SweepReportHtml(const std::string& dir, const ReportOptions& options) {
+  (void)options;
+  const std::string sweep_file = (fs::path(dir) / "sweep.json").string();
+  const json sweep = ReadJson(sweep_file);
+  if (!sweep.is_object() || !sweep.contains("points") || !sweep.at("points").is_array()) {
+    throw core::InputError(sweep_file + ": points: expected an array");
+  }
+  const json& points = sweep.at("points");
+  const SweepAxes axes = ReadSweepAxes(points);
+  std::string html = PageStart("binpick sweep report: " + fs::path(dir).filename().string());
+  html += "<h1>binpick sweep report</h1>\n<p class=\"meta\">" + Esc(fs::path(dir).string()) + ": " +
+          std::to_string(points.size()) + " points, written by binpick " BINPICK_VERSION "</p>\n";
+  html += Nav(true);
+  html += "<section id=\"sweep\">\n<h2>Success against the swept values</h2>\n<div class=\"plots\">" +
+          SweepPlot(points, axes) + "</div>\n";
+  html += SweepTable(dir, points, axes) + "</section>\n";
+  const std::string outcomes = SweepOutcomes(dir, points, axes);
   if (!outcomes.empty()) {
     html += "<section id=\"points\">\n<h2>Outcomes per point</h2>\n<div class=\"plots\">" +
             outcomes + "</div>\n</section>\n";

@@ -237,6 +237,36 @@ void PickTrial::Record(const SensedPart& sensed, PickTrialResult* r) const {
   }
 }
 
+namespace {
+
+// The outcome of a pick and the part it was on (what a released attempt leaves standing).
+void CopyOutcomeAndTarget(const PickTrialResult& from, PickTrialResult* to) {
+  to->outcome = from.outcome;
+  to->detail = from.detail;
+  to->target_part = from.target_part;
+  to->target_model = from.target_model;
+  to->origin_W = from.origin_W;
+  to->grasps_found = from.grasps_found;
+}
+
+// Records the attempt on `sensed` as it stands in `r`: `result`, or r's outcome when
+// null; `closed`: a grasp was executed on this part (r->execution is its pick).
+void AddAttempt(const SensedPart& sensed, const char* result, bool closed, PickTrialResult* r) {
+  PartAttempt a;
+  a.target_part = r->target_part;
+  a.target_model = r->target_model;
+  a.grasps_found = static_cast<int>(sensed.grasps.size());
+  a.result = result != nullptr ? result : PickOutcomeName(r->outcome);
+  a.detail = r->detail;
+  if (closed && r->execution && r->grasp) {
+    a.grip_opening = r->execution->grip_opening;
+    a.aperture = r->grasp->aperture;
+  }
+  r->attempts.push_back(std::move(a));
+}
+
+}  // namespace
+
 bool PickTrial::PickOnParts(const std::function<const SensedPart&(int)>& sensed_at,
                             const core::Criterion& criterion,
                             const std::function<std::uint64_t(int)>& check_seed,
@@ -252,14 +282,7 @@ bool PickTrial::PickOnParts(const std::function<const SensedPart&(int)>& sensed_
   bool released = false;
   PickTrialResult released_record;
   const auto finish = [&]() {
-    if (released) {
-      r->outcome = released_record.outcome;
-      r->detail = released_record.detail;
-      r->target_part = released_record.target_part;
-      r->target_model = released_record.target_model;
-      r->origin_W = released_record.origin_W;
-      r->grasps_found = released_record.grasps_found;
-    }
+    if (released) CopyOutcomeAndTarget(released_record, r);
     return released;
   };
   for (int k = 0; k < kMaxPartsTried; ++k) {
@@ -275,19 +298,8 @@ bool PickTrial::PickOnParts(const std::function<const SensedPart&(int)>& sensed_
     const SensedPart& sensed = *part;
     tried.push_back(core::DiscAround(sensed.silhouette, kExclusionMargin));
     Record(sensed, r);
-    // `closed`: a grasp was executed on this part (r->execution is its pick).
     const auto attempt = [&](const char* result, bool closed = false) {
-      PartAttempt a;
-      a.target_part = r->target_part;
-      a.target_model = r->target_model;
-      a.grasps_found = static_cast<int>(sensed.grasps.size());
-      a.result = result != nullptr ? result : PickOutcomeName(r->outcome);
-      a.detail = r->detail;
-      if (closed && r->execution && r->grasp) {
-        a.grip_opening = r->execution->grip_opening;
-        a.aperture = r->grasp->aperture;
-      }
-      r->attempts.push_back(std::move(a));
+      AddAttempt(sensed, result, closed, r);
     };
     if (sensed.silhouette.status == core::BreakpointStatus::kNoWorkpiece) {
       if (r->parts_tried == 1) {
@@ -316,12 +328,7 @@ bool PickTrial::PickOnParts(const std::function<const SensedPart&(int)>& sensed_
     attempt(r->execution->grip_check_failed ? "released" : nullptr, true);
     if (!r->execution->grip_check_failed) return true;
     released = true;
-    released_record.outcome = r->outcome;
-    released_record.detail = r->detail;
-    released_record.target_part = r->target_part;
-    released_record.target_model = r->target_model;
-    released_record.origin_W = r->origin_W;
-    released_record.grasps_found = r->grasps_found;
+    CopyOutcomeAndTarget(*r, &released_record);
   }
   return finish();
 }

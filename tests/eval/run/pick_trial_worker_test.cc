@@ -102,6 +102,38 @@ TEST(PickTrialResultToRecordTest, NoExecutionMeansNullSlipAndNoGrasp) {
   EXPECT_TRUE(dropped.details.at("slip_after_lift_mm").is_null());
 }
 
+TEST(PickTrialResultToRecordTest, DetailsAreThePickDocumentsOwnFields) {
+  sim::PickTrialResult result;
+  result.criterion = "paper";
+  result.outcome = sim::PickOutcome::kMissed;
+  result.detail = "released";
+  result.pile_discarded = {"exploded"};
+  sim::PartAttempt closed;
+  closed.target_part = 2;
+  closed.target_model = "block";
+  closed.result = "released";
+  closed.grip_opening = 0.031;
+  closed.aperture = 0.04;
+  sim::PartAttempt empty;
+  empty.result = "no_grasp";
+  result.attempts = {closed, empty};
+  const nlohmann::ordered_json pick = sim::PickTrialResultToJson(result);
+  const TrialRecord r = PickTrialResultToRecord(result);
+  for (const char* key : {"detail", "pile_discarded", "target_part", "parts_tried", "attempts"}) {
+    EXPECT_EQ(r.details.at(key), nlohmann::json(pick.at(key))) << key;
+  }
+  EXPECT_EQ(r.details.at("attempts")[0].at("grip_opening"), 0.031);
+  EXPECT_TRUE(r.details.at("attempts")[1].at("aperture").is_null());
+  EXPECT_EQ(r.sensing_time_s, pick.at("sensor_time_s").get<double>());
+  // The record's line holds the attempts with sorted keys, as trials.jsonl always had.
+  const std::string line = TrialRecordToJsonLine(r);
+  EXPECT_NE(line.find("{\"aperture\":0.04,\"detail\":\"\",\"grasps_found\":0,"
+                      "\"grip_opening\":0.031,\"result\":\"released\",\"target_model\":"
+                      "\"block\",\"target_part\":2}"),
+            std::string::npos)
+      << line;
+}
+
 TEST(ScenarioFromJsonTest, ErrorsNameTheFileTheFieldAndTheValue) {
   const nlohmann::json bad = {{"bin", {{"height", -0.5}}}};
   try {
