@@ -78,6 +78,84 @@ bool InBin(const Scenario& s, const core::Vec3& p) {
          std::abs(p.y()) < 0.5 * s.bin.inner_size[1] && p.z() > -0.01 && p.z() < s.bin.height;
 }
 
+// Parks every part that has left the bin (each in its own slot, once).
+class BinTidier {
+ public:
+  BinTidier(const Scene& scene, mjData* d)
+      : scene_(scene), d_(d), parked_(scene.parts().size(), false) {}
+
+  // Parks the parts that left the bin since the last call; returns how many are in it.
+  int Tidy() {
+    int in_bin = 0;
+    for (int i = 0; i < static_cast<int>(parked_.size()); ++i) {
+      if (parked_[static_cast<size_t>(i)]) continue;
+      if (InBin(scene_.scenario(), scene_.PartPosition(*d_, i))) {
+        ++in_bin;
+      } else {
+        Park(scene_, d_, i, slots_++);
+        parked_[static_cast<size_t>(i)] = true;
+      }
+    }
+    return in_bin;
+  }
+
+ private:
+  const Scene& scene_;
+  mjData* d_;
+  std::vector<bool> parked_;
+  int slots_ = 0;
+};
+
+// A pile that exploded: one physics_failure pick, nothing cleared.
+void RecordExplodedPile(const std::string& criterion, const PileResult& pile,
+                        ClearingResult* result) {
+  PickTrialResult failed;
+  failed.criterion = criterion;
+  failed.outcome = PickOutcome::kPhysicsFailure;
+  failed.pile_status = result->pile_status;
+  failed.detail = "pile: " + pile.detail;
+  result->picks.push_back(failed);
+  result->end = ClearingEnd::kPhysicsFailure;
+}
+
+// Picks from `work` with criterion number `c` until the bin is empty, max_failures
+// picks in a row failed, or the physics failed.
+void ClearBin(PickTrial& trial, mjData* work, std::uint64_t seed, std::int64_t index, size_t c,
+              int max_failures, ClearingResult* result) {
+  BinTidier tidier(trial.scene(), work);
+  result->parts_in_bin = tidier.Tidy();
+  int failures_in_a_row = 0;
+  for (std::uint64_t attempt = 0;; ++attempt) {
+    result->parts_left = tidier.Tidy();
+    if (result->parts_left == 0) {
+      result->end = ClearingEnd::kCleared;
+      return;
+    }
+    if (failures_in_a_row >= max_failures) {
+      result->end = ClearingEnd::kFailures;
+      return;
+    }
+    PickTrialResult pick =
+        trial.PickFrom(work, AttemptSeed(seed, index, c, attempt), result->criterion);
+    pick.pile_status = result->pile_status;
+    result->points += pick.points;
+    result->simulated_time_s += pick.simulated_time_s;
+    const PickOutcome outcome = pick.outcome;
+    result->picks.push_back(std::move(pick));
+    if (outcome == PickOutcome::kPhysicsFailure) {
+      result->end = ClearingEnd::kPhysicsFailure;
+      result->parts_left = tidier.Tidy();
+      return;
+    }
+    if (outcome == PickOutcome::kSuccess) {
+      ++result->picked;
+      failures_in_a_row = 0;
+    } else {
+      ++failures_in_a_row;
+    }
+  }
+}
+
 }  // namespace
 
 const char* ClearingEndName(ClearingEnd end) {
@@ -104,81 +182,27 @@ std::vector<ClearingResult> ClearingRun::Run(std::uint64_t seed, std::int64_t in
   const auto run_start = Clock::now();
   const Scene& scene = trial_.scene();
   const mjModel& model = scene.model();
-  const Scenario& scenario = scene.scenario();
-  const int part_count = static_cast<int>(scene.parts().size());
-
+  // One pile, shared by the criteria.
   std::vector<ClearingResult> results(criteria.size());
   PileResult pile = GeneratePile(scene, seed, static_cast<int>(index));
   const double pile_time = Seconds(run_start);
+  const double pile_share = pile_time / static_cast<double>(criteria.size());
   for (size_t c = 0; c < criteria.size(); ++c) {
     const auto criterion_start = Clock::now();
     ClearingResult& result = results[c];
     result.criterion = criteria[c];
     result.pile_status = PileStatusName(pile.status);
     if (pile.status == PileStatus::kExploded) {
-      PickTrialResult failed;
-      failed.criterion = criteria[c];
-      failed.outcome = PickOutcome::kPhysicsFailure;
-      failed.pile_status = result.pile_status;
-      failed.detail = "pile: " + pile.detail;
-      result.picks.push_back(failed);
-      result.end = ClearingEnd::kPhysicsFailure;
-      result.wall_time_s = pile_time / static_cast<double>(criteria.size());
+      RecordExplodedPile(criteria[c], pile, &result);
+      result.wall_time_s = pile_share;
       continue;
     }
-    // This criterion's copy of the settled pile.
+    // This criterion's copy of the settled pile, cleared.
     CopyDataInUse(model, *pile.data, work_.get());
     mj_forward(&model, work_.get());
-    std::vector<bool> parked(static_cast<size_t>(part_count), false);
-    int slots = 0;
-    // Parks every part that has left the bin; returns how many are still in it.
-    const auto tidy = [&]() {
-      int in_bin = 0;
-      for (int i = 0; i < part_count; ++i) {
-        if (parked[static_cast<size_t>(i)]) continue;
-        if (InBin(scenario, scene.PartPosition(*work_, i))) {
-          ++in_bin;
-        } else {
-          Park(scene, work_.get(), i, slots++);
-          parked[static_cast<size_t>(i)] = true;
-        }
-      }
-      return in_bin;
-    };
-    result.parts_in_bin = tidy();
-    int failures_in_a_row = 0;
-    for (std::uint64_t attempt = 0;; ++attempt) {
-      result.parts_left = tidy();
-      if (result.parts_left == 0) {
-        result.end = ClearingEnd::kCleared;
-        break;
-      }
-      if (failures_in_a_row >= max_failures) {
-        result.end = ClearingEnd::kFailures;
-        break;
-      }
-      PickTrialResult pick =
-          trial_.PickFrom(work_.get(), AttemptSeed(seed, index, c, attempt), criteria[c]);
-      pick.pile_status = result.pile_status;
-      result.points += pick.points;
-      result.simulated_time_s += pick.simulated_time_s;
-      const PickOutcome outcome = pick.outcome;
-      result.picks.push_back(std::move(pick));
-      if (outcome == PickOutcome::kPhysicsFailure) {
-        result.end = ClearingEnd::kPhysicsFailure;
-        result.parts_left = tidy();
-        break;
-      }
-      if (outcome == PickOutcome::kSuccess) {
-        ++result.picked;
-        failures_in_a_row = 0;
-      } else {
-        ++failures_in_a_row;
-      }
-    }
+    ClearBin(trial_, work_.get(), seed, index, c, max_failures, &result);
     // This criterion's run, with an equal share of the pile's settling.
-    result.wall_time_s =
-        Seconds(criterion_start) + pile_time / static_cast<double>(criteria.size());
+    result.wall_time_s = Seconds(criterion_start) + pile_share;
   }
   return results;
 }

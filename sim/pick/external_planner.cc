@@ -73,25 +73,26 @@ std::vector<double> Numbers(const nlohmann::json& v, std::size_t count) {
   return out;
 }
 
-}  // namespace
+// A started planner: its process (group) id and our ends of its pipes (-1: closed).
+struct PlannerChild {
+  pid_t pid = -1;
+  int in = -1, out = -1, err = -1;
+};
 
-PlannerProcessResult RunPlannerProcess(const std::string& command, const std::string& input,
-                                       double timeout_s) {
-  PlannerProcessResult result;
-  const auto start = Clock::now();
-  const auto deadline =
-      start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+// Forks `sh -c command` with its stdin, stdout and stderr on pipes, in its own process
+// group; false (and *error) when the pipes or the fork fail.
+bool StartPlanner(const std::string& command, PlannerChild* child, std::string* error) {
   int in[2] = {-1, -1}, out[2] = {-1, -1}, err[2] = {-1, -1};
   if (pipe2(in, O_CLOEXEC) != 0 || pipe2(out, O_CLOEXEC) != 0 || pipe2(err, O_CLOEXEC) != 0) {
     for (int* fd : {&in[0], &in[1], &out[0], &out[1], &err[0], &err[1]}) CloseFd(fd);
-    result.error = std::string("cannot create pipes: ") + std::strerror(errno);
-    return result;
+    *error = std::string("cannot create pipes: ") + std::strerror(errno);
+    return false;
   }
   const pid_t pid = fork();
   if (pid < 0) {
     for (int* fd : {&in[0], &in[1], &out[0], &out[1], &err[0], &err[1]}) CloseFd(fd);
-    result.error = std::string("cannot fork: ") + std::strerror(errno);
-    return result;
+    *error = std::string("cannot fork: ") + std::strerror(errno);
+    return false;
   }
   if (pid == 0) {
     // Child: only async-signal-safe calls until exec.
@@ -113,103 +114,142 @@ PlannerProcessResult RunPlannerProcess(const std::string& command, const std::st
   CloseFd(&out[1]);
   CloseFd(&err[1]);
   fcntl(in[1], F_SETFL, fcntl(in[1], F_GETFL) | O_NONBLOCK);
-  std::size_t written = 0;
-  if (input.empty()) CloseFd(&in[1]);
+  child->pid = pid;
+  child->in = in[1];
+  child->out = out[0];
+  child->err = err[0];
+  return true;
+}
 
+// How the exchange with the planner ended.
+struct PlannerEnd {
   bool exited = false, timed_out = false, too_large = false;
-  int status = 0;
-  std::string err_text;
+  int status = 0;        ///< waitpid's status once exited.
+  std::string err_text;  ///< the tail of its stderr.
+};
+
+// Feeds `input` to the planner and collects its stdout (into *output) and stderr until it
+// exited and closed them, the deadline passed, or the reply grew too large.
+PlannerEnd ExchangeWithPlanner(PlannerChild* child, const std::string& input,
+                               Clock::time_point deadline, std::string* output) {
+  PlannerEnd end;
+  std::size_t written = 0;
+  if (input.empty()) CloseFd(&child->in);
   Clock::time_point exit_time{};
   char buffer[65536];
-  while (out[0] >= 0 || err[0] >= 0 || !exited) {
-    if (!exited) {
-      const pid_t w = waitpid(pid, &status, WNOHANG);
-      if (w == pid) {
-        exited = true;
+  while (child->out >= 0 || child->err >= 0 || !end.exited) {
+    if (!end.exited) {
+      const pid_t w = waitpid(child->pid, &end.status, WNOHANG);
+      if (w == child->pid) {
+        end.exited = true;
         exit_time = Clock::now();
       }
     }
     const auto now = Clock::now();
     if (now >= deadline) {
-      timed_out = true;
+      end.timed_out = true;
       break;
     }
     // A planner that exited but left a child holding its output: one more second.
-    if (exited && now - exit_time > std::chrono::seconds(1)) break;
+    if (end.exited && now - exit_time > std::chrono::seconds(1)) break;
     pollfd fds[3];
     nfds_t n = 0;
-    if (out[0] >= 0) fds[n++] = {out[0], POLLIN, 0};
-    if (err[0] >= 0) fds[n++] = {err[0], POLLIN, 0};
-    if (in[1] >= 0) fds[n++] = {in[1], POLLOUT, 0};
+    if (child->out >= 0) fds[n++] = {child->out, POLLIN, 0};
+    if (child->err >= 0) fds[n++] = {child->err, POLLIN, 0};
+    if (child->in >= 0) fds[n++] = {child->in, POLLOUT, 0};
     // Short waits while the process runs without open pipes (so its exit is seen soon).
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now).count();
     const int wait_ms =
-        static_cast<int>(std::min<long long>(n == 0 || exited ? 10 : 100, left + 1));
+        static_cast<int>(std::min<long long>(n == 0 || end.exited ? 10 : 100, left + 1));
     const int ready = poll(fds, n, wait_ms);
     if (ready < 0 && errno != EINTR) break;
     for (nfds_t i = 0; i < n && ready > 0; ++i) {
       if (fds[i].revents == 0) continue;
-      if (fds[i].fd == in[1]) {
-        if (!WriteSome(in[1], input, &written) || written == input.size()) CloseFd(&in[1]);
+      if (fds[i].fd == child->in) {
+        if (!WriteSome(child->in, input, &written) || written == input.size()) CloseFd(&child->in);
         continue;
       }
       const ssize_t got = ::read(fds[i].fd, buffer, sizeof buffer);
       if (got < 0 && errno == EINTR) continue;
       if (got <= 0) {
-        if (fds[i].fd == out[0])
-          CloseFd(&out[0]);
+        if (fds[i].fd == child->out)
+          CloseFd(&child->out);
         else
-          CloseFd(&err[0]);
+          CloseFd(&child->err);
         continue;
       }
       const std::string chunk(buffer, static_cast<std::size_t>(got));
-      if (fds[i].fd == out[0]) {
-        result.output += chunk;
-        if (result.output.size() > kMaxReplyBytes) too_large = true;
+      if (fds[i].fd == child->out) {
+        *output += chunk;
+        if (output->size() > kMaxReplyBytes) end.too_large = true;
       } else {
-        err_text += chunk;
-        if (err_text.size() > 2 * kStderrTail) err_text.erase(0, err_text.size() - kStderrTail);
+        end.err_text += chunk;
+        if (end.err_text.size() > 2 * kStderrTail) {
+          end.err_text.erase(0, end.err_text.size() - kStderrTail);
+        }
       }
     }
-    if (too_large) break;
+    if (end.too_large) break;
   }
-  for (int* fd : {&in[1], &out[0], &err[0]}) CloseFd(fd);
-  if (!exited || timed_out || too_large) {
-    kill(-pid, SIGKILL);  // the whole group: the shell and whatever it started
-    kill(pid, SIGKILL);
+  return end;
+}
+
+// Why the planner failed, or "" when it exited with status 0; sets result->exit_status.
+std::string DescribePlannerEnd(const PlannerEnd& end, double timeout_s,
+                               PlannerProcessResult* result) {
+  const std::string said =
+      result->stderr_tail.empty() ? "" : " (stderr: " + Short(result->stderr_tail) + ")";
+  if (end.timed_out) {
+    return "timed out after " + std::to_string(timeout_s) + " s; process group killed" + said;
   }
-  if (!exited) {
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  if (end.too_large)
+    return "reply larger than " + std::to_string(kMaxReplyBytes) + " bytes; killed";
+  const int status = end.status;
+  if (WIFSIGNALED(status)) {
+    return "killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
+           strsignal(WTERMSIG(status)) + ")" + said;
+  }
+  if (!WIFEXITED(status)) return "ended abnormally";
+  result->exit_status = WEXITSTATUS(status);
+  if (result->exit_status == 0) return "";
+  const int st = result->exit_status;
+  std::string why;
+  if (st == 127) why = " (command not found?)";
+  // The shell reports a command killed by signal N as status 128 + N.
+  if (st > 128 && st < 128 + 65) {
+    why = " (killed by signal " + std::to_string(st - 128) + ", " + strsignal(st - 128) + ")";
+  }
+  return "exited with status " + std::to_string(st) + why + said;
+}
+
+}  // namespace
+
+PlannerProcessResult RunPlannerProcess(const std::string& command, const std::string& input,
+                                       double timeout_s) {
+  PlannerProcessResult result;
+  const auto start = Clock::now();
+  const auto deadline =
+      start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  // Start it, talk to it until it ends or the deadline.
+  PlannerChild child;
+  if (!StartPlanner(command, &child, &result.error)) return result;
+  PlannerEnd end = ExchangeWithPlanner(&child, input, deadline, &result.output);
+  // Close our ends; kill the whole group (the shell and whatever it started) unless it
+  // ended by itself; reap it.
+  for (int* fd : {&child.in, &child.out, &child.err}) CloseFd(fd);
+  if (!end.exited || end.timed_out || end.too_large) {
+    kill(-child.pid, SIGKILL);
+    kill(child.pid, SIGKILL);
+  }
+  if (!end.exited) {
+    while (waitpid(child.pid, &end.status, 0) < 0 && errno == EINTR) {
     }
   }
   result.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
-  result.stderr_tail =
-      err_text.size() > kStderrTail ? err_text.substr(err_text.size() - kStderrTail) : err_text;
-  const std::string said =
-      result.stderr_tail.empty() ? "" : " (stderr: " + Short(result.stderr_tail) + ")";
-  if (timed_out) {
-    result.error =
-        "timed out after " + std::to_string(timeout_s) + " s; process group killed" + said;
-  } else if (too_large) {
-    result.error = "reply larger than " + std::to_string(kMaxReplyBytes) + " bytes; killed";
-  } else if (WIFSIGNALED(status)) {
-    result.error = "killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
-                   strsignal(WTERMSIG(status)) + ")" + said;
-  } else if (WIFEXITED(status)) {
-    result.exit_status = WEXITSTATUS(status);
-    if (result.exit_status != 0) {
-      const int st = result.exit_status;
-      std::string why;
-      if (st == 127) why = " (command not found?)";
-      // The shell reports a command killed by signal N as status 128 + N.
-      if (st > 128 && st < 128 + 65) {
-        why = " (killed by signal " + std::to_string(st - 128) + ", " + strsignal(st - 128) + ")";
-      }
-      result.error = "exited with status " + std::to_string(st) + why + said;
-    }
-  } else {
-    result.error = "ended abnormally";
-  }
+  result.stderr_tail = end.err_text.size() > kStderrTail
+                           ? end.err_text.substr(end.err_text.size() - kStderrTail)
+                           : end.err_text;
+  result.error = DescribePlannerEnd(end, timeout_s, &result);
   return result;
 }
 

@@ -144,6 +144,60 @@ core::Grasper ToGrasper(const GripperDef& def) {
   return g;
 }
 
+namespace {
+
+// The fingers, their pads and the hand's masses.
+void ReadFingers(SectionReader& r, const std::string& file, GripperDef* out) {
+  GripperDef& def = *out;
+  r.Number("finger_length", &def.finger_length, 0.0, 1.0, true);
+  r.Number("finger_thickness", &def.finger_thickness, 0.0, 0.2, true);
+  r.Number("finger_depth", &def.finger_depth, 0.0, 1.0, true);
+  r.Number("max_opening", &def.max_opening, 0.0, 1.0, true);
+  r.Number("grip_force", &def.grip_force, 0.0, 1.0e4, true);
+  r.Number("closing_speed", &def.closing_speed, 0.0, 1.0, true);
+  r.Number("pad_friction", &def.pad_friction, 0.0, 10.0);
+  r.Number("finger_mass", &def.finger_mass, 0.0, 100.0, true);
+  r.Number("hand_mass", &def.hand_mass, 0.0, 1000.0, true);
+  r.Number("finger_stiffness", &def.finger_stiffness, 0.0, 1.0e7, true);
+  r.Number("finger_armature", &def.finger_armature, 0.0, 1000.0);
+  r.Number("finger_damping", &def.finger_damping, 0.0, 1.0e6);
+  if (const json* pad = r.Child("pad")) def.pad = ParsePad(*pad, file, r.ChildPath("pad"));
+}
+
+// Speeds, heights and times of the pick's motions.
+void ReadMotion(SectionReader& r, const std::string& file, GripperDef* out) {
+  GripperDef& def = *out;
+  r.Number("descent_speed", &def.descent_speed, 0.0, 10.0, true);
+  r.Number("lift_speed", &def.lift_speed, 0.0, 10.0, true);
+  r.Number("transport_speed", &def.transport_speed, 0.0, 10.0, true);
+  r.Number("hand_acceleration", &def.hand_acceleration, 0.0, 100.0, true);
+  r.Number("insertion_depth", &def.insertion_depth, 0.0, 1.0);
+  r.Number("guarded_height", &def.guarded_height, 0.0, 1.0);
+  r.Number("landing_clearance", &def.landing_clearance, 0.0, 0.1);
+  r.Number("approach_margin", &def.approach_margin, 0.0, 0.1);
+  r.Number("lift_height", &def.lift_height, 0.0, 5.0, true);
+  r.Number("hold_time", &def.hold_time, 0.0, 60.0);
+  if (const json* shake = r.Child("shake")) {
+    def.shake = ParseShake(*shake, file, r.ChildPath("shake"));
+  }
+  r.Number("close_timeout", &def.close_timeout, 0.0, 60.0, true);
+  r.Number("settle_time", &def.settle_time, 0.0, 60.0);
+  r.Number("max_extra_settle_time", &def.max_extra_settle_time, 0.0, 60.0);
+  r.Vector<3>("park_position", &def.park_position, -100.0, 100.0);
+}
+
+// The table the parts are placed on.
+void ReadTable(SectionReader& r, GripperDef* out) {
+  GripperDef& def = *out;
+  r.Vector<2>("table_center", &def.table_center, -100.0, 100.0);
+  r.Vector<2>("table_size", &def.table_size, 0.0, 100.0, true);
+  r.Number("table_height", &def.table_height, 0.0, 10.0);
+  r.Number("place_clearance", &def.place_clearance, 0.0, 0.1);
+  r.Number("place_speed", &def.place_speed, 0.0, 10.0, true);
+}
+
+}  // namespace
+
 GripperDef ParseGripperDef(const nlohmann::json& j, const std::string& file,
                            const std::string& json_path) {
   io::RequireObjectWithKeys(j,
@@ -183,44 +237,9 @@ GripperDef ParseGripperDef(const nlohmann::json& j, const std::string& file,
                         file, json_path);
   GripperDef def;
   SectionReader r(j, file, json_path);
-  // Fingers.
-  r.Number("finger_length", &def.finger_length, 0.0, 1.0, true);
-  r.Number("finger_thickness", &def.finger_thickness, 0.0, 0.2, true);
-  r.Number("finger_depth", &def.finger_depth, 0.0, 1.0, true);
-  r.Number("max_opening", &def.max_opening, 0.0, 1.0, true);
-  r.Number("grip_force", &def.grip_force, 0.0, 1.0e4, true);
-  r.Number("closing_speed", &def.closing_speed, 0.0, 1.0, true);
-  r.Number("pad_friction", &def.pad_friction, 0.0, 10.0);
-  r.Number("finger_mass", &def.finger_mass, 0.0, 100.0, true);
-  r.Number("hand_mass", &def.hand_mass, 0.0, 1000.0, true);
-  r.Number("finger_stiffness", &def.finger_stiffness, 0.0, 1.0e7, true);
-  r.Number("finger_armature", &def.finger_armature, 0.0, 1000.0);
-  r.Number("finger_damping", &def.finger_damping, 0.0, 1.0e6);
-  if (const json* pad = r.Child("pad")) def.pad = ParsePad(*pad, file, r.ChildPath("pad"));
-  // Motion.
-  r.Number("descent_speed", &def.descent_speed, 0.0, 10.0, true);
-  r.Number("lift_speed", &def.lift_speed, 0.0, 10.0, true);
-  r.Number("transport_speed", &def.transport_speed, 0.0, 10.0, true);
-  r.Number("hand_acceleration", &def.hand_acceleration, 0.0, 100.0, true);
-  r.Number("insertion_depth", &def.insertion_depth, 0.0, 1.0);
-  r.Number("guarded_height", &def.guarded_height, 0.0, 1.0);
-  r.Number("landing_clearance", &def.landing_clearance, 0.0, 0.1);
-  r.Number("approach_margin", &def.approach_margin, 0.0, 0.1);
-  r.Number("lift_height", &def.lift_height, 0.0, 5.0, true);
-  r.Number("hold_time", &def.hold_time, 0.0, 60.0);
-  if (const json* shake = r.Child("shake")) {
-    def.shake = ParseShake(*shake, file, r.ChildPath("shake"));
-  }
-  r.Number("close_timeout", &def.close_timeout, 0.0, 60.0, true);
-  r.Number("settle_time", &def.settle_time, 0.0, 60.0);
-  r.Number("max_extra_settle_time", &def.max_extra_settle_time, 0.0, 60.0);
-  r.Vector<3>("park_position", &def.park_position, -100.0, 100.0);
-  // Table.
-  r.Vector<2>("table_center", &def.table_center, -100.0, 100.0);
-  r.Vector<2>("table_size", &def.table_size, 0.0, 100.0, true);
-  r.Number("table_height", &def.table_height, 0.0, 10.0);
-  r.Number("place_clearance", &def.place_clearance, 0.0, 0.1);
-  r.Number("place_speed", &def.place_speed, 0.0, 10.0, true);
+  ReadFingers(r, file, &def);
+  ReadMotion(r, file, &def);
+  ReadTable(r, &def);
   // Cross-field checks.
   if (def.park_position.z() <= def.table_height) {
     io::ThrowJsonError(

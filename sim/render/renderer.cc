@@ -213,24 +213,15 @@ Renderer::~Renderer() {
   mjv_freeScene(&impl_->scene);
 }
 
-Image Renderer::Render(const mjData& data, const RenderCamera& camera, const Overlay& overlay,
-                       const RenderOptions& options) {
-  CheckCamera(camera);
-  // mjv_updateScene takes a mutable mjData: give it a copy.
-  mj_copyData(impl_->scratch.get(), &model_, &data);
-  mjvOption& opt = impl_->option;
-  opt.geomgroup[kGripperGeomGroup] = options.show_gripper ? 1 : 0;
-  mjvScene& scn = impl_->scene;
-  scn.flags[mjRND_SHADOW] = options.shadows ? 1 : 0;
-  scn.flags[mjRND_REFLECTION] = 0;
-  scn.flags[mjRND_SKYBOX] = 0;
+namespace {
 
-  // The camera, set directly (both eyes: no stereo).
+// The camera, set directly on both eyes (no stereo).
+void SetGlCameras(const mjModel& model, const RenderCamera& camera, mjvScene* scn) {
   const CameraFrame f = Frame(camera);
-  const double znear = static_cast<double>(model_.vis.map.znear) * model_.stat.extent;
-  const double zfar = static_cast<double>(model_.vis.map.zfar) * model_.stat.extent;
+  const double znear = static_cast<double>(model.vis.map.znear) * model.stat.extent;
+  const double zfar = static_cast<double>(model.vis.map.zfar) * model.stat.extent;
   const double top = znear * std::tan(0.5 * camera.fovy_deg * kPi / 180.0);
-  for (mjvGLCamera& c : scn.camera) {
+  for (mjvGLCamera& c : scn->camera) {
     for (int k = 0; k < 3; ++k) {
       c.pos[k] = static_cast<float>(camera.eye_W[k]);
       c.forward[k] = static_cast<float>(f.forward[k]);
@@ -242,33 +233,35 @@ Image Renderer::Render(const mjData& data, const RenderCamera& camera, const Ove
     c.frustum_near = static_cast<float>(znear);
     c.frustum_far = static_cast<float>(zfar);
   }
-  mjvCamera user;
-  mjv_defaultCamera(&user);
-  user.type = mjCAMERA_USER;
-  mjv_updateScene(&model_, impl_->scratch.get(), &opt, nullptr, &user, mjCAT_ALL, &scn);
+}
 
-  // The scene's lights are set for a viewer: dimmed, steel parts seen face-on from above
-  // stay below white.
-  for (int i = 0; i < scn.nlight; ++i) {
+// The scene's lights are set for a viewer: dimmed, steel parts seen face-on from above
+// stay below white.
+void DimLights(mjvScene* scn) {
+  for (int i = 0; i < scn->nlight; ++i) {
     for (int k = 0; k < 3; ++k) {
-      scn.lights[i].diffuse[k] *= kLightScale;
-      scn.lights[i].specular[k] *= kLightScale;
+      scn->lights[i].diffuse[k] *= kLightScale;
+      scn->lights[i].specular[k] *= kLightScale;
     }
   }
+}
 
-  // The bin's walls, fainter: the pile shows through them.
-  for (int i = 0; i < scn.ngeom; ++i) {
-    mjvGeom& g = scn.geoms[i];
-    if (g.objtype == mjOBJ_GEOM && impl_->is_wall[static_cast<size_t>(g.objid)]) {
+// The bin's walls, fainter: the pile shows through them.
+void FadeWalls(const std::vector<bool>& is_wall, mjvScene* scn) {
+  for (int i = 0; i < scn->ngeom; ++i) {
+    mjvGeom& g = scn->geoms[i];
+    if (g.objtype == mjOBJ_GEOM && is_wall[static_cast<size_t>(g.objid)]) {
       g.rgba[3] = std::min(g.rgba[3], kWallAlpha);
       g.transparent = 1;
     }
   }
+}
 
-  // The overlays, after the model's geoms.
+// The overlays, after the model's geoms (as many as the scene has room for).
+void AddOverlays(const Overlay& overlay, const RenderCamera& camera, mjvScene* scn) {
   for (const Overlay::Shape& s : overlay.shapes()) {
-    if (scn.ngeom >= scn.maxgeom) break;
-    mjvGeom* g = scn.geoms + scn.ngeom;
+    if (scn->ngeom >= scn->maxgeom) break;
+    mjvGeom* g = scn->geoms + scn->ngeom;
     const int type = s.kind == Overlay::Kind::kSphere    ? mjGEOM_SPHERE
                      : s.kind == Overlay::Kind::kCapsule ? mjGEOM_CAPSULE
                                                          : mjGEOM_BOX;
@@ -287,25 +280,53 @@ Image Renderer::Render(const mjData& data, const RenderCamera& camera, const Ove
     g->transparent = s.colour.a < 1.0f ? 1 : 0;
     g->camdist = static_cast<float>((s.center_W - camera.eye_W).norm());
     g->segid = -1;
-    ++scn.ngeom;
+    ++scn->ngeom;
   }
+}
 
+// An image from OpenGL's rows, which come bottom-up.
+Image FlipRows(const std::vector<std::uint8_t>& bottom_up, int width, int height) {
+  Image image;
+  image.width = width;
+  image.height = height;
+  image.rgb.resize(bottom_up.size());
+  const size_t row = 3 * static_cast<size_t>(width);
+  for (int y = 0; y < height; ++y) {
+    std::memcpy(image.rgb.data() + static_cast<size_t>(y) * row,
+                bottom_up.data() + static_cast<size_t>(height - 1 - y) * row, row);
+  }
+  return image;
+}
+
+}  // namespace
+
+Image Renderer::Render(const mjData& data, const RenderCamera& camera, const Overlay& overlay,
+                       const RenderOptions& options) {
+  CheckCamera(camera);
+  // mjv_updateScene takes a mutable mjData: give it a copy.
+  mj_copyData(impl_->scratch.get(), &model_, &data);
+  mjvOption& opt = impl_->option;
+  opt.geomgroup[kGripperGeomGroup] = options.show_gripper ? 1 : 0;
+  mjvScene& scn = impl_->scene;
+  scn.flags[mjRND_SHADOW] = options.shadows ? 1 : 0;
+  scn.flags[mjRND_REFLECTION] = 0;
+  scn.flags[mjRND_SKYBOX] = 0;
+  // The camera, then the model's geoms and lights.
+  SetGlCameras(model_, camera, &scn);
+  mjvCamera user;
+  mjv_defaultCamera(&user);
+  user.type = mjCAMERA_USER;
+  mjv_updateScene(&model_, impl_->scratch.get(), &opt, nullptr, &user, mjCAT_ALL, &scn);
+  // Our changes to the scene: lights, walls, overlays.
+  DimLights(&scn);
+  FadeWalls(impl_->is_wall, &scn);
+  AddOverlays(overlay, camera, &scn);
+  // Render off-screen and read the pixels back.
   const mjrRect viewport = {0, 0, width_, height_};
   mjr_setBuffer(mjFB_OFFSCREEN, &impl_->context);
   mjr_render(viewport, &scn, &impl_->context);
   mjr_readPixels(impl_->bottom_up.data(), nullptr, viewport, &impl_->context);
-
-  // Rows come bottom-up from OpenGL.
-  Image image;
-  image.width = width_;
-  image.height = height_;
-  image.rgb.resize(impl_->bottom_up.size());
-  const size_t row = 3 * static_cast<size_t>(width_);
-  for (int y = 0; y < height_; ++y) {
-    std::memcpy(image.rgb.data() + static_cast<size_t>(y) * row,
-                impl_->bottom_up.data() + static_cast<size_t>(height_ - 1 - y) * row, row);
-  }
-  return image;
+  return FlipRows(impl_->bottom_up, width_, height_);
 }
 
 std::optional<Eigen::Vector2d> Renderer::Project(const RenderCamera& camera,

@@ -195,16 +195,161 @@ std::uint64_t PileDrawSeed(std::uint64_t seed, int trial_index, int draw) {
 
 namespace {
 
+constexpr double kCreepFactor = 10.0;
+constexpr double kExplodedSpeed = 50.0;  // m/s: nothing dropped from < 1 m gets near this
+
+// What the settling loop watches: each part's bounding sphere about its centroid, the
+// bin's outer half extents, and each part's centroid pose when the still window opened.
+// Stillness over a window: contact jitter makes instantaneous speeds flicker, so a pile
+// is still when, for still_time, no point of any part has moved farther than
+// velocity_threshold * still_time from where it was when the window opened.
+struct SettleWatch {
+  SettleWatch(const Scene& scene, const mjData& d) : settle(scene.scenario().drop.settle) {
+    const Scenario& sc = scene.scenario();
+    for (const ScenePart& part : scene.parts()) {
+      const Workpiece& wp = scene.workpieces()[part.workpiece];
+      radius.push_back(wp.bounding_radius);
+      centroid.push_back(wp.centroid);
+    }
+    hx = 0.5 * sc.bin.inner_size[0] + sc.bin.wall_thickness;
+    hy = 0.5 * sc.bin.inner_size[1] + sc.bin.wall_thickness;
+    max_travel =
+        settle.velocity_threshold * std::max(settle.still_time, scene.model().opt.timestep);
+    window_c.resize(radius.size());
+    window_q.resize(radius.size());
+    OpenWindow(scene, d);
+  }
+
+  void OpenWindow(const Scene& scene, const mjData& d) {
+    window_start = d.time;
+    for (size_t i = 0; i < radius.size(); ++i) {
+      const Eigen::Quaterniond q = scene.PartOrientation(d, static_cast<int>(i));
+      window_q[i] = q;
+      window_c[i] = q * centroid[i] + scene.PartPosition(d, static_cast<int>(i));
+    }
+  }
+
+  const SettleDef& settle;
+  std::vector<double> radius;
+  std::vector<Vec3> centroid;
+  double hx = 0.0, hy = 0.0;
+  double max_travel = 0.0;
+  std::vector<Vec3> window_c;
+  std::vector<Eigen::Quaterniond> window_q;
+  double window_start = 0.0;
+};
+
+// Part `i` after a step: too fast (exploded) or out of the bin ends the drop (returns
+// false, result's status and detail set); otherwise applies the creep damping and sets
+// *moved when the part left its still window.
+bool WatchPart(const Scene& scene, mjData* d, size_t i, const SettleWatch& w, bool* moved,
+               PileResult* result) {
+  const mjModel& m = scene.model();
+  const ScenePart& part = scene.parts()[i];
+  const mjtNum* v = d->qvel + part.dof_adr;
+  // Fastest point: |v at the centroid| + |omega| * radius (omega is in the body frame).
+  const Eigen::Quaterniond q = scene.PartOrientation(*d, static_cast<int>(i));
+  const Vec3 omega_W = q * Vec3(v[3], v[4], v[5]);
+  const Vec3 v_c = Vec3(v[0], v[1], v[2]) + omega_W.cross(q * w.centroid[i]);
+  const double speed = v_c.norm() + omega_W.norm() * w.radius[i];
+  const Vec3 x = scene.PartPosition(*d, static_cast<int>(i));
+  if (!std::isfinite(speed) || speed > kExplodedSpeed) {
+    result->status = PileStatus::kExploded;
+    result->detail = "part " + std::to_string(i) + " (" + scene.workpieces()[part.workpiece].name +
+                     ") reached a speed of " + std::to_string(speed) +
+                     " m/s at t = " + std::to_string(d->time) + " s";
+    return false;
+  }
+  if (std::abs(x.x()) > w.hx + 2 * w.radius[i] || std::abs(x.y()) > w.hy + 2 * w.radius[i] ||
+      x.z() < -0.05) {
+    result->status = PileStatus::kLostParts;
+    result->detail = "part " + std::to_string(i) + " (" + scene.workpieces()[part.workpiece].name +
+                     ") left the bin at " + FormatPoint(x);
+    return false;
+  }
+  const Vec3 c = q * w.centroid[i] + x;
+  const double travel = (c - w.window_c[i]).norm() + q.angularDistance(w.window_q[i]) * w.radius[i];
+  *moved = *moved || travel > w.max_travel;
+  // Creep damping (scenario.h): only parts that are already slow.
+  mjtNum* f = d->qfrc_applied + part.dof_adr;
+  const bool creeping = speed < kCreepFactor * w.settle.velocity_threshold;
+  for (int k = 0; k < 6; ++k) {
+    f[k] = creeping ? -w.settle.creep_damping * d->qM[m.dof_Madr[part.dof_adr + k]] * v[k] : 0.0;
+  }
+  return true;
+}
+
+// Steps until the pile is still, a part explodes or leaves the bin, or the timeout.
+void SettlePile(const Scene& scene, mjData* d, PileResult* result) {
+  const mjModel& m = scene.model();
+  SettleWatch watch(scene, *d);
+  const size_t n = scene.parts().size();
+  const int max_steps = static_cast<int>(std::ceil(watch.settle.timeout / m.opt.timestep));
+  result->status = PileStatus::kNotSettled;
+  try {
+    for (int step = 0; step < max_steps; ++step) {
+      mj_step(&m, d);
+      ++result->steps;
+      result->max_contacts = std::max(result->max_contacts, d->ncon);
+      result->max_constraints = std::max(result->max_constraints, d->nefc);
+      const std::string warnings = DescribeDataWarnings(*d);
+      if (!warnings.empty()) {
+        result->status = PileStatus::kExploded;
+        result->detail = "MuJoCo warning at t = " + std::to_string(d->time) + " s: " + warnings;
+        return;
+      }
+      bool moved = false;
+      for (size_t i = 0; i < n; ++i) {
+        if (!WatchPart(scene, d, i, watch, &moved, result)) return;
+      }
+      if (moved) {
+        watch.OpenWindow(scene, *d);
+      } else if (d->time - watch.window_start >= watch.settle.still_time - 1e-9) {
+        result->status = PileStatus::kSettled;
+        return;
+      }
+    }
+  } catch (const MujocoError& e) {
+    result->status = PileStatus::kExploded;
+    result->detail = std::string(e.what()) + " (raise physics.nstack if the stack overflowed)";
+  }
+}
+
+// After settling: clean forces, the timeout's reason, the ground truth, and parts at rest
+// outside the bin.
+void FinishPile(const Scene& scene, mjData* d, PileResult* result) {
+  const mjModel& m = scene.model();
+  TakeMujocoWarnings();                                     // already reported through d->warning
+  for (int k = 0; k < m.nv; ++k) d->qfrc_applied[k] = 0.0;  // later stages start clean
+  result->sim_time = d->time;
+  if (result->status == PileStatus::kNotSettled) {
+    result->detail = "parts still moving after the timeout of " +
+                     std::to_string(scene.scenario().drop.settle.timeout) + " s";
+  }
+  // An exploded pile has no meaningful truth (poses may be NaN): truth stays empty.
+  if (result->status == PileStatus::kExploded) return;
+  mj_forward(&m, d);
+  result->truth = ComputeGroundTruth(scene, *d);
+  if (result->status != PileStatus::kSettled) return;
+  for (const PartTruth& t : result->truth.parts) {
+    if (!t.in_bin) {
+      result->status = PileStatus::kLostParts;
+      result->detail = "part " + std::to_string(t.part) + " (" + t.model +
+                       ") came to rest outside the bin at " + FormatPoint(t.p_WP);
+      break;
+    }
+  }
+}
+
 // One drop: draw `draw` of trial `trial_index`.
 PileResult DropPile(const Scene& scene, std::uint64_t seed, int trial_index, int draw,
                     DataPtr recycled) {
-  const Scenario& sc = scene.scenario();
-  const mjModel& m = scene.model();
   PileResult result;
   result.seed = seed;
   result.trial_index = trial_index;
   result.draw = draw;
   result.pile_seed = PileDrawSeed(seed, trial_index, draw);
+  // Fresh data, or the recycled one reset.
   if (recycled) {
     scene.ResetData(recycled.get());
     result.data = std::move(recycled);
@@ -212,126 +357,11 @@ PileResult DropPile(const Scene& scene, std::uint64_t seed, int trial_index, int
     result.data = scene.MakeData();
   }
   mjData* d = result.data.get();
+  // Seeded initial poses, then the fall.
   PlaceParts(scene, result.pile_seed, d);
-  mj_forward(&m, d);
-
-  // Per part: the radius of a sphere about its centroid holding every point.
-  std::vector<double> radius;
-  std::vector<Vec3> centroid;
-  for (const ScenePart& part : scene.parts()) {
-    const Workpiece& wp = scene.workpieces()[part.workpiece];
-    radius.push_back(wp.bounding_radius);
-    centroid.push_back(wp.centroid);
-  }
-  const size_t n = scene.parts().size();
-  const double hx = 0.5 * sc.bin.inner_size[0] + sc.bin.wall_thickness;
-  const double hy = 0.5 * sc.bin.inner_size[1] + sc.bin.wall_thickness;
-  constexpr double kCreepFactor = 10.0;
-  constexpr double kExplodedSpeed = 50.0;  // m/s: nothing dropped from < 1 m gets near this
-  const SettleDef& settle = sc.drop.settle;
-  const int max_steps = static_cast<int>(std::ceil(settle.timeout / m.opt.timestep));
-  // Stillness over a window: contact jitter makes instantaneous speeds flicker, so a pile
-  // is still when, for still_time, no point of any part has moved farther than
-  // velocity_threshold * still_time from where it was when the window opened.
-  const double max_travel = settle.velocity_threshold * std::max(settle.still_time, m.opt.timestep);
-  std::vector<Vec3> window_c(n);
-  std::vector<Eigen::Quaterniond> window_q(n);
-  double window_start = 0.0;
-  auto open_window = [&]() {
-    window_start = d->time;
-    for (size_t i = 0; i < n; ++i) {
-      const Eigen::Quaterniond q = scene.PartOrientation(*d, static_cast<int>(i));
-      window_q[i] = q;
-      window_c[i] = q * centroid[i] + scene.PartPosition(*d, static_cast<int>(i));
-    }
-  };
-  open_window();
-  result.status = PileStatus::kNotSettled;
-  bool done = false;
-  try {
-    for (int step = 0; step < max_steps && !done; ++step) {
-      mj_step(&m, d);
-      ++result.steps;
-      result.max_contacts = std::max(result.max_contacts, d->ncon);
-      result.max_constraints = std::max(result.max_constraints, d->nefc);
-      const std::string warnings = DescribeDataWarnings(*d);
-      if (!warnings.empty()) {
-        result.status = PileStatus::kExploded;
-        result.detail = "MuJoCo warning at t = " + std::to_string(d->time) + " s: " + warnings;
-        break;
-      }
-      bool moved = false;
-      for (size_t i = 0; i < n && !done; ++i) {
-        const ScenePart& part = scene.parts()[i];
-        const mjtNum* v = d->qvel + part.dof_adr;
-        // Fastest point: |v at the centroid| + |omega| * radius (omega is in the body frame).
-        const Eigen::Quaterniond q = scene.PartOrientation(*d, static_cast<int>(i));
-        const Vec3 omega_W = q * Vec3(v[3], v[4], v[5]);
-        const Vec3 v_c = Vec3(v[0], v[1], v[2]) + omega_W.cross(q * centroid[i]);
-        const double speed = v_c.norm() + omega_W.norm() * radius[i];
-        const Vec3 x = scene.PartPosition(*d, static_cast<int>(i));
-        if (!std::isfinite(speed) || speed > kExplodedSpeed) {
-          result.status = PileStatus::kExploded;
-          result.detail = "part " + std::to_string(i) + " (" +
-                          scene.workpieces()[part.workpiece].name + ") reached a speed of " +
-                          std::to_string(speed) + " m/s at t = " + std::to_string(d->time) + " s";
-          done = true;
-          break;
-        }
-        if (std::abs(x.x()) > hx + 2 * radius[i] || std::abs(x.y()) > hy + 2 * radius[i] ||
-            x.z() < -0.05) {
-          result.status = PileStatus::kLostParts;
-          result.detail = "part " + std::to_string(i) + " (" +
-                          scene.workpieces()[part.workpiece].name + ") left the bin at " +
-                          FormatPoint(x);
-          done = true;
-          break;
-        }
-        const Vec3 c = q * centroid[i] + x;
-        const double travel = (c - window_c[i]).norm() + q.angularDistance(window_q[i]) * radius[i];
-        moved = moved || travel > max_travel;
-        // Creep damping (scenario.h): only parts that are already slow.
-        mjtNum* f = d->qfrc_applied + part.dof_adr;
-        const bool creeping = speed < kCreepFactor * settle.velocity_threshold;
-        for (int k = 0; k < 6; ++k) {
-          f[k] =
-              creeping ? -settle.creep_damping * d->qM[m.dof_Madr[part.dof_adr + k]] * v[k] : 0.0;
-        }
-      }
-      if (done) break;
-      if (moved) {
-        open_window();
-      } else if (d->time - window_start >= settle.still_time - 1e-9) {
-        result.status = PileStatus::kSettled;
-        done = true;
-      }
-    }
-  } catch (const MujocoError& e) {
-    result.status = PileStatus::kExploded;
-    result.detail = std::string(e.what()) + " (raise physics.nstack if the stack overflowed)";
-  }
-  TakeMujocoWarnings();                                     // already reported through d->warning
-  for (int k = 0; k < m.nv; ++k) d->qfrc_applied[k] = 0.0;  // later stages start clean
-  result.sim_time = d->time;
-  if (result.status == PileStatus::kNotSettled) {
-    result.detail =
-        "parts still moving after the timeout of " + std::to_string(settle.timeout) + " s";
-  }
-  if (result.status != PileStatus::kExploded) {
-    mj_forward(&m, d);
-    result.truth = ComputeGroundTruth(scene, *d);
-    if (result.status == PileStatus::kSettled) {
-      for (const PartTruth& t : result.truth.parts) {
-        if (!t.in_bin) {
-          result.status = PileStatus::kLostParts;
-          result.detail = "part " + std::to_string(t.part) + " (" + t.model +
-                          ") came to rest outside the bin at " + FormatPoint(t.p_WP);
-          break;
-        }
-      }
-    }
-  }
-  // An exploded pile has no meaningful truth (poses may be NaN): truth stays empty.
+  mj_forward(&scene.model(), d);
+  SettlePile(scene, d, &result);
+  FinishPile(scene, d, &result);
   return result;
 }
 

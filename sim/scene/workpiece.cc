@@ -458,16 +458,15 @@ std::string FormatDouble(double x) {
   return s.str();
 }
 
-}  // namespace
-
-Workpiece LoadWorkpiece(const std::string& path, double unit_scale, const std::string& name) {
+// Reads the mesh file through `importer` (which owns the scene); throws for a bad unit
+// scale, a missing file, a malformed header or an import error.
+const aiScene& ImportMesh(const std::string& path, double unit_scale, Assimp::Importer& importer) {
   core::ThrowUnless(std::isfinite(unit_scale) && unit_scale > 0.0,
                     path + ": unit scale must be finite and > 0, got " + FormatDouble(unit_scale));
   std::error_code ec;
   core::ThrowUnless(fs::is_regular_file(path, ec), path + ": mesh file not found");
   CheckPlyHeader(path);
   CheckHeaderCounts(path);
-  Assimp::Importer importer;
   // ValidateDataStructure: a malformed file (e.g. PLY faces with missing or out of range
   // indices) is an import error. No aiProcess_Triangulate: it asserts (aborts the
   // process) on some malformed PLY bodies (found by fuzz/mesh_fuzz.cc); CollectPieces
@@ -478,87 +477,94 @@ Workpiece LoadWorkpiece(const std::string& path, double unit_scale, const std::s
       (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
     throw core::InputError(path + ": cannot read mesh file: " + importer.GetErrorString());
   }
+  return *scene;
+}
 
-  Workpiece part;
-  part.name = name.empty() ? fs::path(path).stem().string() : name;
-  part.source_file = path;
+// The scene's meshes with triangles as the part's pieces (in metres); returns their names.
+std::vector<std::string> CollectTrianglePieces(const aiScene& scene, const std::string& path,
+                                               double unit_scale, Workpiece* part) {
   std::vector<std::string> names;
   aiMatrix4x4 identity;
   std::string bad_face;
-  CollectPieces(*scene, *scene->mRootNode, identity, unit_scale, &part.pieces, &names, &bad_face);
+  CollectPieces(scene, *scene.mRootNode, identity, unit_scale, &part->pieces, &names, &bad_face);
   core::ThrowUnless(bad_face.empty(), path + ": " + bad_face);
   // Pieces without triangles (points, lines) are dropped, with their names.
-  for (size_t k = part.pieces.size(); k-- > 0;) {
-    if (!part.pieces[k].triangles.empty()) continue;
-    part.pieces.erase(part.pieces.begin() + static_cast<std::ptrdiff_t>(k));
+  for (size_t k = part->pieces.size(); k-- > 0;) {
+    if (!part->pieces[k].triangles.empty()) continue;
+    part->pieces.erase(part->pieces.begin() + static_cast<std::ptrdiff_t>(k));
     names.erase(names.begin() + static_cast<std::ptrdiff_t>(k));
   }
-  core::ThrowUnless(!part.pieces.empty(), path + ": mesh file contains no triangles");
+  core::ThrowUnless(!part->pieces.empty(), path + ": mesh file contains no triangles");
+  return names;
+}
 
-  double total_volume = 0.0;
-  Vec3 total_moment = Vec3::Zero();
-  const bool single = part.pieces.size() == 1;
-  for (size_t k = 0; k < part.pieces.size(); ++k) {
-    ConvexPiece& piece = part.pieces[k];
-    const std::string label = path + ": mesh '" + names[k] + "' (piece " + std::to_string(k) + ")";
-    for (const Vec3& v : piece.vertices) {
-      core::ThrowUnless(v.allFinite(), label + ": vertex coordinate is NaN or infinite");
+// Keeps only the vertices the triangles use (the hull may drop interior ones).
+void DropUnusedVertices(ConvexPiece* piece) {
+  std::vector<int> used(piece->vertices.size(), -1);
+  std::vector<Vec3> kept;
+  for (auto& t : piece->triangles) {
+    for (int& i : t) {
+      if (used[i] < 0) used[i] = static_cast<int>(kept.size()), kept.push_back(piece->vertices[i]);
+      i = used[i];
     }
-    const double extent = Extent(piece.vertices);
-    const double tolerance = 1e-6 * extent;
-    WeldVertices(&piece, 1e-9 * extent);
-    const auto hull = ConvexHull3(piece.vertices);
-    core::ThrowUnless(!hull.empty(), label + ": the piece is flat or degenerate (zero volume)");
-    const std::string defect = ClosedSurfaceDefect(piece);
-    core::ThrowUnless(defect.empty(), label + ": not a closed surface: " + defect +
-                                          "; repair the mesh (each piece must be watertight)");
-
-    double volume = 0.0;
-    Vec3 moment;
-    VolumeAndCentroid(piece, &volume, &moment);
-    if (volume < 0.0) {  // faces point inwards: flip them
-      for (auto& t : piece.triangles) std::swap(t[1], t[2]);
-      volume = -volume;
-      moment = -moment;
-    }
-    if (!IsConvex(piece, tolerance)) {
-      ConvexPiece hull_piece;
-      hull_piece.vertices = piece.vertices;
-      hull_piece.triangles = hull;
-      double hull_volume = 0.0;
-      VolumeAndCentroid(hull_piece, &hull_volume, &moment);
-      part.warnings.push_back(
-          label +
-          " is not convex: MuJoCo collides its convex hull, so the hull is used for "
-          "collision, sensing, mass and outline (mesh volume " +
-          FormatDouble(volume * 1e6) + " cm^3, hull " + FormatDouble(hull_volume * 1e6) + " cm^3)" +
-          (single ? "; split the part into convex meshes (one per object) for its true shape"
-                  : "; split this mesh into convex meshes"));
-      piece = std::move(hull_piece);
-      volume = hull_volume;
-    }
-    // Keep only the vertices the triangles use (the hull may drop interior ones).
-    {
-      std::vector<int> used(piece.vertices.size(), -1);
-      std::vector<Vec3> kept;
-      for (auto& t : piece.triangles) {
-        for (int& i : t) {
-          if (used[i] < 0)
-            used[i] = static_cast<int>(kept.size()), kept.push_back(piece.vertices[i]);
-          i = used[i];
-        }
-      }
-      piece.vertices = std::move(kept);
-    }
-    core::ThrowUnless(volume > 1e-12 * extent * extent * extent + 0.0,
-                      label + ": the piece has zero volume");
-    DetectBox(&piece, tolerance);
-    total_volume += volume;
-    total_moment += moment;
   }
-  // A piece repeated (the same vertices again) counts its volume and mass twice, and the
-  // union of its outline with itself left the top-view outline empty (boost::geometry on
-  // coincident polygons; found by mesh_fuzz).
+  piece->vertices = std::move(kept);
+}
+
+// Checks one piece (finite, solid, closed), orients it outwards, replaces a non-convex
+// piece by its hull (with a warning in part->warnings), detects boxes; adds its volume
+// and first moment.
+void PreparePiece(ConvexPiece* piece, const std::string& label, bool single, Workpiece* part,
+                  double* total_volume, Vec3* total_moment) {
+  for (const Vec3& v : piece->vertices) {
+    core::ThrowUnless(v.allFinite(), label + ": vertex coordinate is NaN or infinite");
+  }
+  const double extent = Extent(piece->vertices);
+  const double tolerance = 1e-6 * extent;
+  WeldVertices(piece, 1e-9 * extent);
+  const auto hull = ConvexHull3(piece->vertices);
+  core::ThrowUnless(!hull.empty(), label + ": the piece is flat or degenerate (zero volume)");
+  const std::string defect = ClosedSurfaceDefect(*piece);
+  core::ThrowUnless(defect.empty(), label + ": not a closed surface: " + defect +
+                                        "; repair the mesh (each piece must be watertight)");
+
+  double volume = 0.0;
+  Vec3 moment;
+  VolumeAndCentroid(*piece, &volume, &moment);
+  if (volume < 0.0) {  // faces point inwards: flip them
+    for (auto& t : piece->triangles) std::swap(t[1], t[2]);
+    volume = -volume;
+    moment = -moment;
+  }
+  if (!IsConvex(*piece, tolerance)) {
+    ConvexPiece hull_piece;
+    hull_piece.vertices = piece->vertices;
+    hull_piece.triangles = hull;
+    double hull_volume = 0.0;
+    VolumeAndCentroid(hull_piece, &hull_volume, &moment);
+    part->warnings.push_back(
+        label +
+        " is not convex: MuJoCo collides its convex hull, so the hull is used for "
+        "collision, sensing, mass and outline (mesh volume " +
+        FormatDouble(volume * 1e6) + " cm^3, hull " + FormatDouble(hull_volume * 1e6) + " cm^3)" +
+        (single ? "; split the part into convex meshes (one per object) for its true shape"
+                : "; split this mesh into convex meshes"));
+    *piece = std::move(hull_piece);
+    volume = hull_volume;
+  }
+  DropUnusedVertices(piece);
+  core::ThrowUnless(volume > 1e-12 * extent * extent * extent + 0.0,
+                    label + ": the piece has zero volume");
+  DetectBox(piece, tolerance);
+  *total_volume += volume;
+  *total_moment += moment;
+}
+
+// A piece repeated (the same vertices again) counts its volume and mass twice, and the
+// union of its outline with itself left the top-view outline empty (boost::geometry on
+// coincident polygons; found by mesh_fuzz).
+void CheckNoRepeatedPieces(const Workpiece& part, const std::vector<std::string>& names,
+                           const std::string& path) {
   std::map<std::vector<std::array<double, 3>>, size_t> seen;
   for (size_t k = 0; k < part.pieces.size(); ++k) {
     std::vector<std::array<double, 3>> key;
@@ -570,16 +576,43 @@ Workpiece LoadWorkpiece(const std::string& path, double unit_scale, const std::s
                                  std::to_string(it->second) +
                                  "): the same vertices twice; each piece may appear once");
   }
-  part.volume = total_volume;
-  part.centroid = total_moment / total_volume;
-  part.aabb_min = part.aabb_max = part.pieces[0].vertices[0];
-  for (const ConvexPiece& piece : part.pieces) {
+}
+
+// Bounding box, and bounding radius about the centroid.
+void ComputeBounds(Workpiece* part) {
+  part->aabb_min = part->aabb_max = part->pieces[0].vertices[0];
+  for (const ConvexPiece& piece : part->pieces) {
     for (const Vec3& v : piece.vertices) {
-      part.aabb_min = part.aabb_min.cwiseMin(v);
-      part.aabb_max = part.aabb_max.cwiseMax(v);
-      part.bounding_radius = std::max(part.bounding_radius, (v - part.centroid).norm());
+      part->aabb_min = part->aabb_min.cwiseMin(v);
+      part->aabb_max = part->aabb_max.cwiseMax(v);
+      part->bounding_radius = std::max(part->bounding_radius, (v - part->centroid).norm());
     }
   }
+}
+
+}  // namespace
+
+Workpiece LoadWorkpiece(const std::string& path, double unit_scale, const std::string& name) {
+  // Import the file; its triangle meshes are the pieces.
+  Assimp::Importer importer;
+  const aiScene& scene = ImportMesh(path, unit_scale, importer);
+  Workpiece part;
+  part.name = name.empty() ? fs::path(path).stem().string() : name;
+  part.source_file = path;
+  const std::vector<std::string> names = CollectTrianglePieces(scene, path, unit_scale, &part);
+  // Check and prepare each piece; sum volumes and moments.
+  double total_volume = 0.0;
+  Vec3 total_moment = Vec3::Zero();
+  const bool single = part.pieces.size() == 1;
+  for (size_t k = 0; k < part.pieces.size(); ++k) {
+    const std::string label = path + ": mesh '" + names[k] + "' (piece " + std::to_string(k) + ")";
+    PreparePiece(&part.pieces[k], label, single, &part, &total_volume, &total_moment);
+  }
+  CheckNoRepeatedPieces(part, names, path);
+  // Mass properties and bounds.
+  part.volume = total_volume;
+  part.centroid = total_moment / total_volume;
+  ComputeBounds(&part);
   // Parts for a bin are well under 10 m across (the silhouette reader's bound too). Larger
   // ones are a unit mistake (millimetres read as metres), and kilometre-long slivers left
   // the top-view outline empty (boost::geometry's union; found by mesh_fuzz).

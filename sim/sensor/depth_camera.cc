@@ -43,6 +43,128 @@ double GammaMeanOne(double shape, std::uint64_t seed) {
 
 enum Stream : std::uint64_t { kGamma = 1, kCorrelated = 2, kPixel = 3, kEdge = 4 };
 
+std::uint64_t PixelIndex(int w, int u, int v) {
+  return static_cast<std::uint64_t>(v) * static_cast<std::uint64_t>(w) +
+         static_cast<std::uint64_t>(u);
+}
+
+// The surface tangent at pixel (u, v) (point p at depth z) along the image axis (da, db),
+// from the steps to both neighbours; sets *edge at a depth edge. Steps beyond
+// edge_threshold are a depth edge, unless both go the same way and are alike (within 3x):
+// a steep surface, whose tangent is the central difference.
+Eigen::Vector3d SurfaceTangent(const core::DepthImage& ideal, const DepthNoiseDef& noise, int u,
+                               int v, double z, const Eigen::Vector3d& p, int da, int db,
+                               bool* edge) {
+  const int a0 = u - da, b0 = v - db, a1 = u + da, b1 = v + db;
+  const bool has0 = ideal.Inside(a0, b0), has1 = ideal.Inside(a1, b1);
+  const double z0 = has0 ? ideal.At(a0, b0) : 0.0, z1 = has1 ? ideal.At(a1, b1) : 0.0;
+  if ((has0 && z0 <= 0.0) || (has1 && z1 <= 0.0)) *edge = true;  // next to a hole
+  const bool ok0 = has0 && z0 > 0.0, ok1 = has1 && z1 > 0.0;
+  const double s0 = z - z0, s1 = z1 - z;
+  const double t = noise.edge_threshold;
+  if (ok0 && ok1 && (std::abs(s0) > t || std::abs(s1) > t)) {
+    const double lo = std::min(std::abs(s0), std::abs(s1)),
+                 hi = std::max(std::abs(s0), std::abs(s1));
+    if (s0 * s1 > 0.0 && hi <= 3.0 * lo) return ideal.PointC(a1, b1, z1) - ideal.PointC(a0, b0, z0);
+    *edge = true;
+  } else if ((ok0 && std::abs(s0) > t) || (ok1 && std::abs(s1) > t)) {
+    *edge = true;
+  }
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  if (ok0 && std::abs(s0) <= t) sum += p - ideal.PointC(a0, b0, z0);
+  if (ok1 && std::abs(s1) <= t) sum += ideal.PointC(a1, b1, z1) - p;
+  return sum;
+}
+
+// Returns lost, by cause.
+struct DropCounts {
+  int incidence = 0, edges = 0;
+};
+
+// Where the sensor loses the return (1): grazing incidence (normals from the noise-free
+// neighbours on the same surface) and, with probability edge_dropout, depth edges.
+std::vector<char> DropoutMask(const DepthNoiseDef& noise, std::uint64_t seed,
+                              const core::DepthImage& ideal, DropCounts* counts) {
+  const int w = ideal.width(), h = ideal.height();
+  const double cos_max = std::cos(noise.max_incidence);
+  std::vector<char> drop(ideal.depth.size(), 0);
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const double z = ideal.At(u, v);
+      if (z <= 0.0) continue;
+      const Eigen::Vector3d p = ideal.PointC(u, v, z);
+      bool edge = false;
+      const Eigen::Vector3d tu = SurfaceTangent(ideal, noise, u, v, z, p, 1, 0, &edge);
+      const Eigen::Vector3d tv = SurfaceTangent(ideal, noise, u, v, z, p, 0, 1, &edge);
+      const Eigen::Vector3d n = tu.cross(tv);
+      if (noise.max_incidence < 1.5707963267948966 && n.norm() > 0.0) {
+        const double c = std::abs(n.normalized().dot(p.normalized()));
+        if (c < cos_max) {
+          drop[PixelIndex(w, u, v)] = 1;
+          ++counts->incidence;
+          continue;
+        }
+      }
+      if (edge && noise.edge_dropout > 0.0 &&
+          core::UnitDouble(Draw(seed, kEdge, PixelIndex(w, u, v))) < noise.edge_dropout) {
+        drop[PixelIndex(w, u, v)] = 1;
+        ++counts->edges;
+      }
+    }
+  }
+  return drop;
+}
+
+// Gaussian nodes of std correlated_sigma every `cell` pixels (gw x gh), or none.
+std::vector<double> CorrelatedGrid(const DepthNoiseDef& noise, std::uint64_t seed, int gw, int gh) {
+  std::vector<double> grid;
+  if (noise.correlated_sigma > 0.0) {
+    grid.resize(static_cast<size_t>(gw) * static_cast<size_t>(gh));
+    for (size_t i = 0; i < grid.size(); ++i) {
+      grid[i] = noise.correlated_sigma *
+                Normal(Draw(seed, kCorrelated, 2 * i), Draw(seed, kCorrelated, 2 * i + 1));
+    }
+  }
+  return grid;
+}
+
+// Depth noise on the kept pixels: z * g + correlated (bilinear in the grid) + per pixel.
+void AddDepthNoise(const DepthNoiseDef& noise, std::uint64_t seed, double g,
+                   const std::vector<char>& drop, core::DepthImage* image) {
+  core::DepthImage& im = *image;
+  const int w = im.width(), h = im.height();
+  const int cell = noise.correlated_cell;
+  const int gw = w / cell + 2, gh = h / cell + 2;
+  const std::vector<double> grid = CorrelatedGrid(noise, seed, gw, gh);
+  const auto node = [&](int i, int j) {
+    return grid[static_cast<size_t>(j) * static_cast<size_t>(gw) + static_cast<size_t>(i)];
+  };
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      double& z = im.At(u, v);
+      if (z <= 0.0) continue;
+      if (drop[PixelIndex(w, u, v)]) {
+        z = 0.0;
+        continue;
+      }
+      double out = z * g;
+      if (!grid.empty()) {
+        const double gu = static_cast<double>(u) / cell, gv = static_cast<double>(v) / cell;
+        const int i0 = static_cast<int>(gu), j0 = static_cast<int>(gv);
+        const double fu = gu - i0, fv = gv - j0;
+        out += (1 - fv) * ((1 - fu) * node(i0, j0) + fu * node(i0 + 1, j0)) +
+               fv * ((1 - fu) * node(i0, j0 + 1) + fu * node(i0 + 1, j0 + 1));
+      }
+      if (noise.gaussian_sigma > 0.0) {
+        const std::uint64_t i = PixelIndex(w, u, v);
+        out +=
+            noise.gaussian_sigma * Normal(Draw(seed, kPixel, 2 * i), Draw(seed, kPixel, 2 * i + 1));
+      }
+      z = out > 0.0 ? out : 0.0;
+    }
+  }
+}
+
 }  // namespace
 
 Eigen::Isometry3d DepthCameraPose(const DepthCameraDef& def) {
@@ -66,110 +188,17 @@ core::CameraIntrinsics DepthCameraIntrinsics(const DepthCameraDef& def) {
 
 void ApplyDepthNoise(const DepthNoiseDef& noise, std::uint64_t seed, core::DepthImage* image,
                      DepthFrame* frame) {
-  core::DepthImage& im = *image;
-  const int w = im.width(), h = im.height();
-  const core::DepthImage ideal = im;
-  const auto index = [w](int u, int v) {
-    return static_cast<std::uint64_t>(v) * static_cast<std::uint64_t>(w) +
-           static_cast<std::uint64_t>(u);
-  };
-  // 1. Where the sensor loses the return: grazing incidence (normals from the noise-free
-  //    neighbours on the same surface) and depth edges.
-  const double cos_max = std::cos(noise.max_incidence);
-  std::vector<char> drop(ideal.depth.size(), 0);
-  int dropped_incidence = 0, dropped_edges = 0;
-  for (int v = 0; v < h; ++v) {
-    for (int u = 0; u < w; ++u) {
-      const double z = ideal.At(u, v);
-      if (z <= 0.0) continue;
-      // Per image axis: the steps to both neighbours. Steps beyond edge_threshold are a
-      // depth edge, unless both go the same way and are alike (within 3x): a steep
-      // surface, whose tangent is the central difference.
-      const Eigen::Vector3d p = ideal.PointC(u, v, z);
-      bool edge = false;
-      const auto tangent = [&](int da, int db) -> Eigen::Vector3d {
-        const int a0 = u - da, b0 = v - db, a1 = u + da, b1 = v + db;
-        const bool has0 = ideal.Inside(a0, b0), has1 = ideal.Inside(a1, b1);
-        const double z0 = has0 ? ideal.At(a0, b0) : 0.0, z1 = has1 ? ideal.At(a1, b1) : 0.0;
-        if ((has0 && z0 <= 0.0) || (has1 && z1 <= 0.0)) edge = true;  // next to a hole
-        const bool ok0 = has0 && z0 > 0.0, ok1 = has1 && z1 > 0.0;
-        const double s0 = z - z0, s1 = z1 - z;
-        const double t = noise.edge_threshold;
-        if (ok0 && ok1 && (std::abs(s0) > t || std::abs(s1) > t)) {
-          const double lo = std::min(std::abs(s0), std::abs(s1)),
-                       hi = std::max(std::abs(s0), std::abs(s1));
-          if (s0 * s1 > 0.0 && hi <= 3.0 * lo)
-            return ideal.PointC(a1, b1, z1) - ideal.PointC(a0, b0, z0);
-          edge = true;
-        } else if ((ok0 && std::abs(s0) > t) || (ok1 && std::abs(s1) > t)) {
-          edge = true;
-        }
-        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-        if (ok0 && std::abs(s0) <= t) sum += p - ideal.PointC(a0, b0, z0);
-        if (ok1 && std::abs(s1) <= t) sum += ideal.PointC(a1, b1, z1) - p;
-        return sum;
-      };
-      const Eigen::Vector3d tu = tangent(1, 0), tv = tangent(0, 1);
-      const Eigen::Vector3d n = tu.cross(tv);
-      if (noise.max_incidence < 1.5707963267948966 && n.norm() > 0.0) {
-        const double c = std::abs(n.normalized().dot(p.normalized()));
-        if (c < cos_max) {
-          drop[index(u, v)] = 1;
-          ++dropped_incidence;
-          continue;
-        }
-      }
-      if (edge && noise.edge_dropout > 0.0 &&
-          core::UnitDouble(Draw(seed, kEdge, index(u, v))) < noise.edge_dropout) {
-        drop[index(u, v)] = 1;
-        ++dropped_edges;
-      }
-    }
-  }
-  // 2. Depth noise: z * g + correlated + per pixel.
+  // 1. Dropouts, judged on the noise-free image.
+  DropCounts counts;
+  const std::vector<char> drop = DropoutMask(noise, seed, *image, &counts);
+  // 2. The frame's gain, then the depth noise.
   const double g =
       noise.gamma_shape > 0.0 ? GammaMeanOne(noise.gamma_shape, Draw(seed, kGamma, 0)) : 1.0;
-  const int cell = noise.correlated_cell;
-  const int gw = w / cell + 2, gh = h / cell + 2;
-  std::vector<double> grid;
-  if (noise.correlated_sigma > 0.0) {
-    grid.resize(static_cast<size_t>(gw) * static_cast<size_t>(gh));
-    for (size_t i = 0; i < grid.size(); ++i) {
-      grid[i] = noise.correlated_sigma *
-                Normal(Draw(seed, kCorrelated, 2 * i), Draw(seed, kCorrelated, 2 * i + 1));
-    }
-  }
-  for (int v = 0; v < h; ++v) {
-    for (int u = 0; u < w; ++u) {
-      double& z = im.At(u, v);
-      if (z <= 0.0) continue;
-      if (drop[index(u, v)]) {
-        z = 0.0;
-        continue;
-      }
-      double out = z * g;
-      if (!grid.empty()) {
-        const double gu = static_cast<double>(u) / cell, gv = static_cast<double>(v) / cell;
-        const int i0 = static_cast<int>(gu), j0 = static_cast<int>(gv);
-        const double fu = gu - i0, fv = gv - j0;
-        const auto node = [&](int i, int j) {
-          return grid[static_cast<size_t>(j) * static_cast<size_t>(gw) + static_cast<size_t>(i)];
-        };
-        out += (1 - fv) * ((1 - fu) * node(i0, j0) + fu * node(i0 + 1, j0)) +
-               fv * ((1 - fu) * node(i0, j0 + 1) + fu * node(i0 + 1, j0 + 1));
-      }
-      if (noise.gaussian_sigma > 0.0) {
-        const std::uint64_t i = index(u, v);
-        out +=
-            noise.gaussian_sigma * Normal(Draw(seed, kPixel, 2 * i), Draw(seed, kPixel, 2 * i + 1));
-      }
-      z = out > 0.0 ? out : 0.0;
-    }
-  }
+  AddDepthNoise(noise, seed, g, drop, image);
   if (frame != nullptr) {
     frame->gamma_factor = g;
-    frame->dropped_incidence = dropped_incidence;
-    frame->dropped_edges = dropped_edges;
+    frame->dropped_incidence = counts.incidence;
+    frame->dropped_edges = counts.edges;
   }
 }
 

@@ -190,22 +190,40 @@ LaserMeasurement LaserSensor::MeasureDetailed(const core::Vec2& target_W) {
   LaserMeasurement out;
   out.target_W = target_W;
   out.camera_count = static_cast<int>(cams_.size());
+  // This measurement's noise stream: from the seed and the measurement's index.
   std::uint64_t rng = seed_ ^ 0x6a09e667f3bcc909ULL;
   std::uint64_t index = measurement_index_++;
   rng ^= SplitMix64(index);
   ++stats_.points;
-  auto finish = [&](LaserStatus status) -> LaserMeasurement& {
+  const auto finish = [&](LaserStatus status) -> LaserMeasurement& {
     out.status = status;
     ++stats_.by_status[static_cast<size_t>(status)];
     return out;
   };
+  // 1. Mirrors and timing (a request beyond the mirrors' range costs no sensor time).
+  if (!AimMirrorsAndTime(out)) return finish(LaserStatus::kOutOfField);
+  // 2. The beam and its sub-rays.
+  const Beam beam = CastSubRays(out);
+  if (spots_.empty()) return finish(LaserStatus::kNoHit);
+  // 3. Surface normal per sub-spot.
+  FitSubSpotNormals(beam, out);
+  // 4. Each camera's view of the sub-spots and its reading.
+  const int cameras_seeing = ReadCameras(rng, out);
+  // 5. The measured point from the cameras' reading planes.
+  const LaserStatus status = Triangulate(beam, cameras_seeing, out);
+  if (status == LaserStatus::kOk) {
+    ++stats_.returns;
+    if (out.cameras_used < static_cast<int>(cams_.size())) ++stats_.reduced_returns;
+    if (recording_) recorded_.push_back({out.p_WS, target_W, out.cameras_used, out.depth_spread});
+  }
+  return finish(status);
+}
 
-  // 1. Mirrors and timing. A request beyond the mirrors' range is refused before they
-  //    move: it costs no sensor time.
-  out.mirrors = AimMirrors(target_W);
+bool LaserSensor::AimMirrorsAndTime(LaserMeasurement& out) {
+  out.mirrors = AimMirrors(out.target_W);
   if (std::abs(out.mirrors.x) > def_.max_mirror_angle ||
       std::abs(out.mirrors.y) > def_.max_mirror_angle) {
-    return finish(LaserStatus::kOutOfField);
+    return false;
   }
   const double step = std::max(std::abs(out.mirrors.x - last_mirrors_.x),
                                std::abs(out.mirrors.y - last_mirrors_.y));
@@ -214,14 +232,19 @@ LaserMeasurement LaserSensor::MeasureDetailed(const core::Vec2& target_W) {
   out.time = def_.point_time + slew;
   stats_.sensor_time += out.time;
   stats_.slew_time += slew;
+  return true;
+}
 
-  // 2. The beam and its sub-rays, all among the candidates of the beam's cylinder.
-  const core::Vec3 origin = def_.laser_pivot;
-  const core::Vec3 d = BeamDirection(out.mirrors);
+LaserSensor::Beam LaserSensor::CastSubRays(LaserMeasurement& out) {
+  Beam beam;
+  beam.origin = def_.laser_pivot;
+  beam.d = BeamDirection(out.mirrors);
+  const core::Vec3& origin = beam.origin;
+  const core::Vec3& d = beam.d;
   out.beam_origin_W = origin;
   out.beam_dir_W = d;
-  core::Vec3 e1, e2;
-  Basis(d, e1, e2);
+  Basis(d, beam.e1, beam.e2);
+  // Every sub-ray is among the candidates of the beam's cylinder.
   const double radius = 0.5 * def_.spot_diameter;
   scene_.Candidates(origin, d, radius, def_.max_range, candidates_);
   // The central ray is the ground truth (the pattern's first ray when it is central).
@@ -235,32 +258,34 @@ LaserMeasurement LaserSensor::MeasureDetailed(const core::Vec2& target_W) {
   }
   spots_.clear();
   const double weight = 1.0 / static_cast<double>(spot_pattern_.size());
-  std::array<Eigen::Vector2d, 64> offsets;
   for (const Eigen::Vector2d& q : spot_pattern_) {
-    const core::Vec3 o = origin + radius * (q.x() * e1 + q.y() * e2);
+    const core::Vec3 o = origin + radius * (q.x() * beam.e1 + q.y() * beam.e2);
     const RayHit hit = scene_.CastAmong(candidates_, o, d, def_.max_range);
     if (central_first && &q == &spot_pattern_[0] && hit.Hit()) {
       out.truth_W = o + hit.distance * d;
       out.truth_geom = hit.geom;
     }
     if (!hit.Hit()) continue;
-    offsets[spots_.size()] = radius * q;
+    beam.offsets[spots_.size()] = radius * q;
     spots_.push_back({o + hit.distance * d, hit.geom, weight});
   }
   out.sub_rays_hit = static_cast<int>(spots_.size());
-  if (spots_.empty()) return finish(LaserStatus::kNoHit);
-  {
-    double near = 1e300, far = -1e300;
-    for (const SubSpot& spot : spots_) {
-      const double t = (spot.hit - origin).dot(d);
-      near = std::min(near, t);
-      far = std::max(far, t);
-    }
-    out.depth_spread = far - near;
+  if (spots_.empty()) return beam;
+  // Depth spread of the sub-spots along the beam.
+  double near = 1e300, far = -1e300;
+  for (const SubSpot& spot : spots_) {
+    const double t = (spot.hit - origin).dot(d);
+    near = std::min(near, t);
+    far = std::max(far, t);
   }
+  out.depth_spread = far - near;
+  return beam;
+}
 
-  // 3. Surface normal per sub-spot: a plane fitted to the sub-spots on the same geom
-  //    (hit distance linear in the disc offsets); -d when fewer than three.
+// A plane fitted to the sub-spots on the same geom (hit distance linear in the disc
+// offsets); -d when fewer than three.
+void LaserSensor::FitSubSpotNormals(const Beam& beam, LaserMeasurement& out) {
+  const core::Vec3& d = beam.d;
   const size_t n_spots = spots_.size();
   for (size_t k = 0; k < n_spots; ++k) normals_[k] = core::Vec3::Zero();
   for (size_t k = 0; k < n_spots; ++k) {
@@ -271,24 +296,28 @@ LaserMeasurement LaserSensor::MeasureDetailed(const core::Vec2& target_W) {
     int count = 0;
     for (size_t j = k; j < n_spots; ++j) {
       if (spots_[j].geom != geom) continue;
-      const Eigen::Vector3d row(1.0, offsets[j].x(), offsets[j].y());
+      const Eigen::Vector3d row(1.0, beam.offsets[j].x(), beam.offsets[j].y());
       ata += row * row.transpose();
-      atb += row * (spots_[j].hit - origin).dot(d);
+      atb += row * (spots_[j].hit - beam.origin).dot(d);
       ++count;
     }
     ++out.distinct_geoms_hit;
     core::Vec3 normal = -d;
     if (count >= 3 && std::abs(ata.determinant()) > 1e-30) {
       const Eigen::Vector3d g = ata.ldlt().solve(atb);
-      normal = (e1 + g[1] * d).cross(e2 + g[2] * d).normalized();
+      normal = (beam.e1 + g[1] * d).cross(beam.e2 + g[2] * d).normalized();
       if (normal.dot(d) > 0.0) normal = -normal;
     }
     for (size_t j = k; j < n_spots; ++j) {
       if (spots_[j].geom == geom) normals_[j] = normal;
     }
   }
+}
 
-  // 4. Each camera: occlusion rays from the sub-spots, their image, the reading.
+// Occlusion rays from the sub-spots to each camera, their image, the reading; returns
+// the number of cameras that see at least one sub-spot.
+int LaserSensor::ReadCameras(std::uint64_t& rng, LaserMeasurement& out) {
+  const size_t n_spots = spots_.size();
   const core::Vec3 ref = spots_[0].hit;
   double spread = 0.0;
   for (size_t k = 0; k < n_spots; ++k) spread = std::max(spread, (spots_[k].hit - ref).norm());
@@ -322,9 +351,12 @@ LaserMeasurement LaserSensor::MeasureDetailed(const core::Vec2& target_W) {
       ImageOnCamera(static_cast<int>(c), rng, reading);
     }
   }
+  return cameras_seeing;
+}
 
-  // 5. Least squares over the planes of the cameras that read the spot (and the beam
-  //    line when two cameras do, or always in beam_triangulation mode).
+// Least squares over the planes of the cameras that read the spot (and the beam line when
+// two cameras do, or always in beam_triangulation mode); sets out.p_WS when kOk.
+LaserStatus LaserSensor::Triangulate(const Beam& beam, int cameras_seeing, LaserMeasurement& out) {
   Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
   Eigen::Vector3d atb = Eigen::Vector3d::Zero();
   int used = 0;
@@ -337,26 +369,21 @@ LaserMeasurement LaserSensor::MeasureDetailed(const core::Vec2& target_W) {
   }
   out.cameras_used = used;
   if (used < def_.min_cameras) {
-    return finish(cameras_seeing >= def_.min_cameras ? LaserStatus::kWeakSignal
-                                                     : LaserStatus::kTooFewCameras);
+    return cameras_seeing >= def_.min_cameras ? LaserStatus::kWeakSignal
+                                              : LaserStatus::kTooFewCameras;
   }
   if (used < 3 || def_.beam_triangulation) {
-    for (const core::Vec3& e : {e1, e2}) {
+    for (const core::Vec3& e : {beam.e1, beam.e2}) {
       ata += e * e.transpose();
-      atb += e * e.dot(origin);
+      atb += e * e.dot(beam.origin);
     }
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
   eig.computeDirect(ata, Eigen::EigenvaluesOnly);
   constexpr double kMinEigenvalue = 1e-6;  // rows are unit normals: ~ sin^2 of the angles
-  if (!(eig.eigenvalues()[0] > kMinEigenvalue)) return finish(LaserStatus::kIllConditioned);
+  if (!(eig.eigenvalues()[0] > kMinEigenvalue)) return LaserStatus::kIllConditioned;
   out.p_WS = ata.ldlt().solve(atb);
-  ++stats_.returns;
-  if (used < static_cast<int>(cams_.size())) ++stats_.reduced_returns;
-  if (recording_) {
-    recorded_.push_back({out.p_WS, target_W, used, out.depth_spread});
-  }
-  return finish(LaserStatus::kOk);
+  return LaserStatus::kOk;
 }
 
 void LaserSensor::ImageOnCamera(int c, std::uint64_t& rng, CameraReading& reading) {

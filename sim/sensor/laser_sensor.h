@@ -170,6 +170,23 @@ class LaserSensor : public core::RangeSensor {
     double weight;
   };
 
+  // The beam of one measurement: origin, direction, a basis of its cross-section, and
+  // the disc offsets (m) of the sub-rays that hit, in the order of spots_.
+  struct Beam {
+    core::Vec3 origin, d, e1, e2;
+    std::array<Eigen::Vector2d, 64> offsets;
+  };
+
+  // The steps of MeasureDetailed, in order. Mirrors and timing; false when out of field.
+  bool AimMirrorsAndTime(LaserMeasurement& out);
+  // The beam and its sub-rays (spots_, the truth, the depth spread).
+  Beam CastSubRays(LaserMeasurement& out);
+  // A normal per sub-spot (normals_).
+  void FitSubSpotNormals(const Beam& beam, LaserMeasurement& out);
+  // Every camera's view and reading; returns the number of cameras that see the spot.
+  int ReadCameras(std::uint64_t& rng, LaserMeasurement& out);
+  // The measured point from the readings used; the measurement's status.
+  LaserStatus Triangulate(const Beam& beam, int cameras_seeing, LaserMeasurement& out);
   // Simulated image on camera `c` of the visible sub-spots; fills `reading`.
   void ImageOnCamera(int c, std::uint64_t& rng, CameraReading& reading);
 

@@ -97,146 +97,196 @@ std::vector<LineCameraDef> SensorDef::DefaultCameras() {
   return cams;
 }
 
-SensorDef ParseSensorDef(const json& j, const std::string& file, const std::string& json_path) {
-  io::RequireObjectWithKeys(j,
-                        {"laser_pivot",
-                         "aim_height",
-                         "max_mirror_angle",
-                         "spot_diameter",
-                         "spot_rays",
-                         "max_range",
-                         "cameras",
-                         "interpolation_steps",
-                         "optics_blur_diodes",
-                         "signal_electrons",
-                         "reference_distance",
-                         "full_well_electrons",
-                         "readout_noise_electrons",
-                         "diode_threshold_sigmas",
-                         "min_signal_electrons",
-                         "noise",
-                         "min_cameras",
-                         "beam_triangulation",
-                         "point_time",
-                         "slew_time_per_radian",
-                         "settle_time",
-                         "visible_geom_groups"},
-                        file, json_path);
-  SensorDef def;
-  auto path = [&](const char* key) { return io::JsonPath(json_path, key); };
-  auto has = [&](const char* key) { return j.contains(key); };
-  constexpr double kBig = 1e12;
+namespace {
 
-  if (has("laser_pivot")) def.laser_pivot = Vec3(j["laser_pivot"], file, path("laser_pivot"));
-  if (has("aim_height"))
-    def.aim_height = io::RequireFiniteNumber(j["aim_height"], file, path("aim_height"));
+// The sensor section being parsed: its JSON, the file and the section's JSON path.
+struct SensorSection {
+  const json& j;
+  const std::string& file;
+  const std::string& json_path;
+  std::string Path(const char* key) const { return io::JsonPath(json_path, key); }
+  bool Has(const char* key) const { return j.contains(key); }
+};
+
+constexpr double kBig = 1e12;
+
+// The laser: pivot, aim plane, mirrors, spot and range.
+void ParseLaser(const SensorSection& s, SensorDef& def) {
+  const json& j = s.j;
+  const std::string& file = s.file;
+  if (s.Has("laser_pivot")) def.laser_pivot = Vec3(j["laser_pivot"], file, s.Path("laser_pivot"));
+  if (s.Has("aim_height"))
+    def.aim_height = io::RequireFiniteNumber(j["aim_height"], file, s.Path("aim_height"));
   if (def.aim_height >= def.laser_pivot.z()) {
-    io::ThrowJsonError(file, path("aim_height"), "must be below laser_pivot z", json(def.aim_height));
+    io::ThrowJsonError(file, s.Path("aim_height"), "must be below laser_pivot z",
+                       json(def.aim_height));
   }
-  if (has("max_mirror_angle")) {
+  if (s.Has("max_mirror_angle")) {
     def.max_mirror_angle =
-        NumberIn(j["max_mirror_angle"], file, path("max_mirror_angle"), 0.0, kPi / 4, true);
+        NumberIn(j["max_mirror_angle"], file, s.Path("max_mirror_angle"), 0.0, kPi / 4, true);
   }
-  if (has("spot_diameter")) {
-    def.spot_diameter = NumberIn(j["spot_diameter"], file, path("spot_diameter"), 0.0, 0.1);
+  if (s.Has("spot_diameter")) {
+    def.spot_diameter = NumberIn(j["spot_diameter"], file, s.Path("spot_diameter"), 0.0, 0.1);
   }
-  if (has("spot_rays")) def.spot_rays = IntegerIn(j["spot_rays"], file, path("spot_rays"), 1, 64);
-  if (has("max_range"))
-    def.max_range = NumberIn(j["max_range"], file, path("max_range"), 0.0, 1e3, true);
+  if (s.Has("spot_rays"))
+    def.spot_rays = IntegerIn(j["spot_rays"], file, s.Path("spot_rays"), 1, 64);
+  if (s.Has("max_range"))
+    def.max_range = NumberIn(j["max_range"], file, s.Path("max_range"), 0.0, 1e3, true);
+}
 
-  if (has("cameras")) {
-    const json& cams = j["cameras"];
-    if (!cams.is_array() || cams.empty() || cams.size() > 16) {
-      io::ThrowJsonError(file, path("cameras"), "expected an array of 1 to 16 cameras", cams);
-    }
-    def.cameras.clear();
-    for (size_t i = 0; i < cams.size(); ++i) {
-      def.cameras.push_back(ParseCamera(cams[i], file, io::JsonPath(path("cameras"), i)));
-    }
+// The cameras, replacing the default ones when given.
+void ParseCameras(const SensorSection& s, SensorDef& def) {
+  if (!s.Has("cameras")) return;
+  const json& cams = s.j["cameras"];
+  if (!cams.is_array() || cams.empty() || cams.size() > 16) {
+    io::ThrowJsonError(s.file, s.Path("cameras"), "expected an array of 1 to 16 cameras", cams);
   }
+  def.cameras.clear();
+  for (size_t i = 0; i < cams.size(); ++i) {
+    def.cameras.push_back(ParseCamera(cams[i], s.file, io::JsonPath(s.Path("cameras"), i)));
+  }
+}
 
-  if (has("interpolation_steps")) {
+// The diode arrays' imaging and signal model.
+void ParseDiodes(const SensorSection& s, SensorDef& def) {
+  const json& j = s.j;
+  const std::string& file = s.file;
+  if (s.Has("interpolation_steps")) {
     def.interpolation_steps =
-        IntegerIn(j["interpolation_steps"], file, path("interpolation_steps"), 1, 1 << 16);
+        IntegerIn(j["interpolation_steps"], file, s.Path("interpolation_steps"), 1, 1 << 16);
   }
-  if (has("optics_blur_diodes")) {
+  if (s.Has("optics_blur_diodes")) {
     def.optics_blur_diodes =
-        NumberIn(j["optics_blur_diodes"], file, path("optics_blur_diodes"), 0.0, 64.0);
+        NumberIn(j["optics_blur_diodes"], file, s.Path("optics_blur_diodes"), 0.0, 64.0);
   }
-  if (has("signal_electrons")) {
+  if (s.Has("signal_electrons")) {
     def.signal_electrons =
-        NumberIn(j["signal_electrons"], file, path("signal_electrons"), 0.0, kBig, true);
+        NumberIn(j["signal_electrons"], file, s.Path("signal_electrons"), 0.0, kBig, true);
   }
-  if (has("reference_distance")) {
+  if (s.Has("reference_distance")) {
     def.reference_distance =
-        NumberIn(j["reference_distance"], file, path("reference_distance"), 0.0, 1e3, true);
+        NumberIn(j["reference_distance"], file, s.Path("reference_distance"), 0.0, 1e3, true);
   }
-  if (has("full_well_electrons")) {
+  if (s.Has("full_well_electrons")) {
     def.full_well_electrons =
-        NumberIn(j["full_well_electrons"], file, path("full_well_electrons"), 0.0, kBig, true);
+        NumberIn(j["full_well_electrons"], file, s.Path("full_well_electrons"), 0.0, kBig, true);
   }
-  if (has("readout_noise_electrons")) {
+  if (s.Has("readout_noise_electrons")) {
     def.readout_noise_electrons =
-        NumberIn(j["readout_noise_electrons"], file, path("readout_noise_electrons"), 0.0, kBig);
+        NumberIn(j["readout_noise_electrons"], file, s.Path("readout_noise_electrons"), 0.0, kBig);
   }
-  if (has("diode_threshold_sigmas")) {
+  if (s.Has("diode_threshold_sigmas")) {
     def.diode_threshold_sigmas =
-        NumberIn(j["diode_threshold_sigmas"], file, path("diode_threshold_sigmas"), 0.0, 1e3);
+        NumberIn(j["diode_threshold_sigmas"], file, s.Path("diode_threshold_sigmas"), 0.0, 1e3);
   }
-  if (has("min_signal_electrons")) {
+  if (s.Has("min_signal_electrons")) {
     def.min_signal_electrons =
-        NumberIn(j["min_signal_electrons"], file, path("min_signal_electrons"), 0.0, kBig);
+        NumberIn(j["min_signal_electrons"], file, s.Path("min_signal_electrons"), 0.0, kBig);
   }
-  if (has("noise")) def.noise = Boolean(j["noise"], file, path("noise"));
+  if (s.Has("noise")) def.noise = Boolean(j["noise"], file, s.Path("noise"));
+}
 
-  if (has("beam_triangulation")) {
-    def.beam_triangulation = Boolean(j["beam_triangulation"], file, path("beam_triangulation"));
+// How many cameras a point needs, and whether the beam line is one of its planes.
+void ParseTriangulation(const SensorSection& s, SensorDef& def) {
+  const json& j = s.j;
+  const std::string& file = s.file;
+  if (s.Has("beam_triangulation")) {
+    def.beam_triangulation = Boolean(j["beam_triangulation"], file, s.Path("beam_triangulation"));
   }
-  if (has("min_cameras")) {
-    def.min_cameras = IntegerIn(j["min_cameras"], file, path("min_cameras"), 1, 16);
+  if (s.Has("min_cameras")) {
+    def.min_cameras = IntegerIn(j["min_cameras"], file, s.Path("min_cameras"), 1, 16);
   }
   if (def.min_cameras > static_cast<int>(def.cameras.size())) {
-    io::ThrowJsonError(file, path("min_cameras"),
-                   "exceeds the number of cameras (" + std::to_string(def.cameras.size()) + ")",
-                   json(def.min_cameras));
+    io::ThrowJsonError(file, s.Path("min_cameras"),
+                       "exceeds the number of cameras (" + std::to_string(def.cameras.size()) + ")",
+                       json(def.min_cameras));
   }
   if (def.min_cameras < 2 && !def.beam_triangulation) {
-    io::ThrowJsonError(file, path("min_cameras"),
-                   "a single plane cannot fix a point: use 2 or more, or beam_triangulation",
-                   json(def.min_cameras));
+    io::ThrowJsonError(file, s.Path("min_cameras"),
+                       "a single plane cannot fix a point: use 2 or more, or beam_triangulation",
+                       json(def.min_cameras));
   }
+}
 
-  if (has("point_time"))
-    def.point_time = NumberIn(j["point_time"], file, path("point_time"), 0.0, 10.0);
-  if (has("slew_time_per_radian")) {
+// Sensor time per point, mirror slew and settling.
+void ParseTiming(const SensorSection& s, SensorDef& def) {
+  const json& j = s.j;
+  const std::string& file = s.file;
+  if (s.Has("point_time"))
+    def.point_time = NumberIn(j["point_time"], file, s.Path("point_time"), 0.0, 10.0);
+  if (s.Has("slew_time_per_radian")) {
     def.slew_time_per_radian =
-        NumberIn(j["slew_time_per_radian"], file, path("slew_time_per_radian"), 0.0, 1e3);
+        NumberIn(j["slew_time_per_radian"], file, s.Path("slew_time_per_radian"), 0.0, 1e3);
   }
-  if (has("settle_time"))
-    def.settle_time = NumberIn(j["settle_time"], file, path("settle_time"), 0.0, 10.0);
+  if (s.Has("settle_time"))
+    def.settle_time = NumberIn(j["settle_time"], file, s.Path("settle_time"), 0.0, 10.0);
+}
 
-  if (has("visible_geom_groups")) {
-    const json& groups = j["visible_geom_groups"];
-    if (!groups.is_array()) {
-      io::ThrowJsonError(file, path("visible_geom_groups"), "expected an array of groups 0..5", groups);
-    }
-    def.visible_geom_groups.clear();
-    for (size_t i = 0; i < groups.size(); ++i) {
-      def.visible_geom_groups.push_back(
-          IntegerIn(groups[i], file, io::JsonPath(path("visible_geom_groups"), i), 0, 5));
-    }
+// The MuJoCo geom groups the sensor sees.
+void ParseVisibleGroups(const SensorSection& s, SensorDef& def) {
+  if (!s.Has("visible_geom_groups")) return;
+  const json& groups = s.j["visible_geom_groups"];
+  if (!groups.is_array()) {
+    io::ThrowJsonError(s.file, s.Path("visible_geom_groups"), "expected an array of groups 0..5",
+                       groups);
   }
+  def.visible_geom_groups.clear();
+  for (size_t i = 0; i < groups.size(); ++i) {
+    def.visible_geom_groups.push_back(
+        IntegerIn(groups[i], s.file, io::JsonPath(s.Path("visible_geom_groups"), i), 0, 5));
+  }
+}
 
-  // A radial array direction needs the camera off the sensor axis.
+// A radial array direction needs the camera off the sensor axis.
+void CheckRadialCameras(const SensorSection& s, const SensorDef& def) {
   for (size_t i = 0; i < def.cameras.size(); ++i) {
     const LineCameraDef& cam = def.cameras[i];
     const Eigen::Vector2d offset = (cam.position - def.laser_pivot).head<2>();
     if (cam.array_direction.squaredNorm() == 0.0 && offset.norm() < 1e-6) {
-      io::ThrowJsonError(file, io::JsonPath(io::JsonPath(path("cameras"), i), "array_direction"),
-                     "required for a camera on the sensor axis (radial is undefined)",
-                     Vec3ToJson(cam.array_direction));
+      io::ThrowJsonError(s.file,
+                         io::JsonPath(io::JsonPath(s.Path("cameras"), i), "array_direction"),
+                         "required for a camera on the sensor axis (radial is undefined)",
+                         Vec3ToJson(cam.array_direction));
     }
   }
+}
+
+}  // namespace
+
+SensorDef ParseSensorDef(const json& j, const std::string& file, const std::string& json_path) {
+  io::RequireObjectWithKeys(j,
+                            {"laser_pivot",
+                             "aim_height",
+                             "max_mirror_angle",
+                             "spot_diameter",
+                             "spot_rays",
+                             "max_range",
+                             "cameras",
+                             "interpolation_steps",
+                             "optics_blur_diodes",
+                             "signal_electrons",
+                             "reference_distance",
+                             "full_well_electrons",
+                             "readout_noise_electrons",
+                             "diode_threshold_sigmas",
+                             "min_signal_electrons",
+                             "noise",
+                             "min_cameras",
+                             "beam_triangulation",
+                             "point_time",
+                             "slew_time_per_radian",
+                             "settle_time",
+                             "visible_geom_groups"},
+                            file, json_path);
+  const SensorSection s{j, file, json_path};
+  SensorDef def;
+  ParseLaser(s, def);
+  ParseCameras(s, def);
+  ParseDiodes(s, def);
+  ParseTriangulation(s, def);
+  ParseTiming(s, def);
+  ParseVisibleGroups(s, def);
+  CheckRadialCameras(s, def);
   return def;
 }
 
