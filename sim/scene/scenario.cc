@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -370,6 +371,82 @@ TrialsDef ParseTrials(const json& j, const std::string& file) {
   return t;
 }
 
+// A short decimal for messages (6 significant digits).
+std::string Num(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
+
+// A lower bound on a part's smallest width: the least distance between two parallel
+// planes enclosing it, over all orientations. However the part lies, its extents along x
+// and along y are both at least this. Sampled on a 1-degree grid of directions d (a
+// hemisphere: width(d) = width(-d)); width(d) changes by at most 2 R |d - d'| (R: the
+// bounding radius about the centroid) and every direction is within 1 degree of the grid,
+// so the sampled minimum less 2 R x 1 degree is a bound. When the part's bounding box is
+// at most `limit` thick it returns that thickness (an upper bound) without searching.
+double SmallestWidthLowerBound(const Workpiece& part, double limit) {
+  const double upper = (part.aabb_max - part.aabb_min).minCoeff();
+  if (upper <= limit) return upper;  // it lies flat along a box axis: no need to search.
+  std::vector<Eigen::Vector3d> points;
+  for (const ConvexPiece& piece : part.pieces) {
+    for (const core::Vec3& v : piece.vertices) points.push_back(v - part.centroid);
+  }
+  constexpr double kStep = 3.14159265358979323846 / 180.0;
+  double sampled = upper;
+  for (int i = 0; i <= 90; ++i) {
+    const double theta = i * kStep;
+    for (int k = 0; k < (i == 0 ? 1 : 360); ++k) {
+      const double phi = k * kStep;
+      const Eigen::Vector3d d(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                              std::cos(theta));
+      double lo = 0.0, hi = 0.0;
+      for (const Eigen::Vector3d& p : points) {
+        const double x = p.dot(d);
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+      }
+      sampled = std::min(sampled, hi - lo);
+    }
+  }
+  return sampled - 2.0 * part.bounding_radius * kStep;
+}
+
+// Parts that cannot fit the bin are a scenario mistake (every trial would report
+// no_workpiece): a part wider, in its narrowest orientation, than the bin's inner width
+// or length; or parts whose volume exceeds the bin's inner volume up to its walls or the
+// drop height, whichever is higher (a random pile fills well under half of it).
+void CheckPartsFitBin(const Scenario& sc, const std::string& file) {
+  const BinDef& bin = sc.bin;
+  const double narrowest = std::min(bin.inner_size[0], bin.inner_size[1]);
+  const std::string bin_size =
+      "bin.inner_size [" + Num(bin.inner_size[0]) + ", " + Num(bin.inner_size[1]) + "] m";
+  double total_volume = 0.0;
+  for (size_t i = 0; i < sc.workpieces.size(); ++i) {
+    const WorkpieceDef& def = sc.workpieces[i];
+    if (def.count == 0) continue;
+    const Workpiece part =
+        def.model.empty() ? LoadWorkpiece(def.mesh, def.unit_scale)
+                          : LoadWorkpiece(BuiltinModelPath(def.model), def.unit_scale, def.model);
+    const double width = SmallestWidthLowerBound(part, narrowest);
+    if (width > narrowest) {
+      throw core::InputError(file + ": " + io::JsonPath("workpieces", i) + ": part '" + part.name +
+                             "' cannot fit " + bin_size + ": its smallest width, in any " +
+                             "orientation, is at least " + Num(width) + " m");
+    }
+    total_volume += def.count * part.volume;
+  }
+  const double height = std::max(bin.height, sc.drop.height[1]);
+  const double capacity = bin.inner_size[0] * bin.inner_size[1] * height;
+  if (total_volume > capacity) {
+    throw core::InputError(file + ": workpieces: the " + std::to_string(sc.PartCount()) +
+                           " parts cannot fit the bin: their volume, " + Num(total_volume) +
+                           " m^3, exceeds " + bin_size + " x max(bin.height " + Num(bin.height) +
+                           ", drop.height[1] " + Num(sc.drop.height[1]) + ") m = " + Num(capacity) +
+                           " m^3");
+  }
+}
+
 }  // namespace
 
 core::BreakpointParams DefaultSilhouetteParams() {
@@ -401,6 +478,7 @@ Scenario ParseScenario(const json& j, const std::string& file) {
                    s.Has("workpieces") ? s.At("workpieces") : json::array());
   }
   sc.drop = ParseDrop(s.Has("drop") ? s.At("drop") : json::object(), file, sc.bin);
+  CheckPartsFitBin(sc, file);
   if (s.Has("physics")) sc.physics = ParsePhysics(s.At("physics"), file);
   sc.sensor = ParseSensorDef(s.Has("sensor") ? s.At("sensor") : json::object(), file, "sensor");
   sc.gripper =
@@ -423,15 +501,11 @@ Scenario LoadScenario(const std::string& path) {
   return ParseScenario(io::ParseJsonOrThrow(buffer.str(), path), path);
 }
 
-json ScenarioToJson(const Scenario& sc) {
-  json j;
-  j["description"] = sc.description;
-  j["bin"] = {{"inner_size", sc.bin.inner_size},
-              {"height", sc.bin.height},
-              {"wall_thickness", sc.bin.wall_thickness},
-              {"friction", sc.bin.friction}};
-  j["workpieces"] = json::array();
-  for (const WorkpieceDef& w : sc.workpieces) {
+namespace {
+
+json WorkpiecesToJson(const std::vector<WorkpieceDef>& workpieces) {
+  json all = json::array();
+  for (const WorkpieceDef& w : workpieces) {
     json e;
     if (!w.model.empty())
       e["model"] = w.model;
@@ -441,79 +515,106 @@ json ScenarioToJson(const Scenario& sc) {
     e["count"] = w.count;
     e["density"] = w.density;
     e["friction"] = w.friction;
-    j["workpieces"].push_back(e);
+    all.push_back(e);
   }
-  j["drop"] = {{"height", sc.drop.height},
-               {"region", sc.drop.region},
-               {"max_speed", sc.drop.max_speed},
-               {"settle",
-                {{"velocity_threshold", sc.drop.settle.velocity_threshold},
-                 {"still_time", sc.drop.settle.still_time},
-                 {"timeout", sc.drop.settle.timeout},
-                 {"creep_damping", sc.drop.settle.creep_damping}}}};
-  const PhysicsDef& p = sc.physics;
-  j["physics"] = {{"timestep", p.timestep},
-                  {"integrator", p.integrator},
-                  {"solver", p.solver},
-                  {"iterations", p.iterations},
-                  {"tolerance", p.tolerance},
-                  {"cone", p.cone},
-                  {"impratio", p.impratio},
-                  {"condim", p.condim},
-                  {"noslip_iterations", p.noslip_iterations},
-                  {"nconmax", p.nconmax},
-                  {"njmax", p.njmax},
-                  {"nstack", p.nstack},
-                  {"pick",
-                   {{"timestep", p.pick.timestep},
-                    {"solver", p.pick.solver},
-                    {"iterations", p.pick.iterations},
-                    {"tolerance", p.pick.tolerance},
-                    {"cone", p.pick.cone},
-                    {"impratio", p.pick.impratio},
-                    {"noslip_iterations", p.pick.noslip_iterations},
-                    {"sleep_time", p.pick.sleep_time}}}};
+  return all;
+}
+
+json DropToJson(const DropDef& drop) {
+  return {{"height", drop.height},
+          {"region", drop.region},
+          {"max_speed", drop.max_speed},
+          {"settle",
+           {{"velocity_threshold", drop.settle.velocity_threshold},
+            {"still_time", drop.settle.still_time},
+            {"timeout", drop.settle.timeout},
+            {"creep_damping", drop.settle.creep_damping}}}};
+}
+
+json PhysicsToJson(const PhysicsDef& p) {
+  return {{"timestep", p.timestep},
+          {"integrator", p.integrator},
+          {"solver", p.solver},
+          {"iterations", p.iterations},
+          {"tolerance", p.tolerance},
+          {"cone", p.cone},
+          {"impratio", p.impratio},
+          {"condim", p.condim},
+          {"noslip_iterations", p.noslip_iterations},
+          {"nconmax", p.nconmax},
+          {"njmax", p.njmax},
+          {"nstack", p.nstack},
+          {"pick",
+           {{"timestep", p.pick.timestep},
+            {"solver", p.pick.solver},
+            {"iterations", p.pick.iterations},
+            {"tolerance", p.pick.tolerance},
+            {"cone", p.pick.cone},
+            {"impratio", p.pick.impratio},
+            {"noslip_iterations", p.pick.noslip_iterations},
+            {"sleep_time", p.pick.sleep_time}}}};
+}
+
+json PlannerToJson(const PlannerDef& planner) {
+  const core::BreakpointParams& b = planner.silhouette;
+  return {{"criterion", planner.criterion},
+          {"silhouette",
+           {{"num_random_points", b.num_random_points},
+            {"max_random_points", b.max_random_points},
+            {"dz", b.dz},
+            {"march_step", b.march_step},
+            {"follow_step", b.follow_step},
+            {"max_distance", b.max_distance},
+            {"bisection_accuracy", b.bisection_accuracy},
+            {"max_unobserved_sector", b.max_unobserved_sector},
+            {"min_directions", b.min_directions},
+            {"max_directions", b.max_directions},
+            {"max_turn", b.max_turn},
+            {"turn_step", b.turn_step},
+            {"polyline_tolerance", b.polyline_tolerance},
+            {"max_restarts", b.max_restarts},
+            {"max_measurements", b.max_measurements}}}};
+}
+
+json DepthCameraToJson(const DepthCameraDef& c) {
+  return {{"width", c.width},
+          {"height", c.height},
+          {"fx", c.fx},
+          {"fy", c.fy},
+          {"cx", c.cx},
+          {"cy", c.cy},
+          {"position", c.position},
+          {"look_at", c.look_at},
+          {"right", c.right},
+          {"min_range", c.min_range},
+          {"max_range", c.max_range},
+          {"frame_time", c.frame_time},
+          {"noise",
+           {{"gamma_shape", c.noise.gamma_shape},
+            {"gaussian_sigma", c.noise.gaussian_sigma},
+            {"correlated_sigma", c.noise.correlated_sigma},
+            {"correlated_cell", c.noise.correlated_cell},
+            {"max_incidence", c.noise.max_incidence},
+            {"edge_threshold", c.noise.edge_threshold},
+            {"edge_dropout", c.noise.edge_dropout}}}};
+}
+
+}  // namespace
+
+json ScenarioToJson(const Scenario& sc) {
+  json j;
+  j["description"] = sc.description;
+  j["bin"] = {{"inner_size", sc.bin.inner_size},
+              {"height", sc.bin.height},
+              {"wall_thickness", sc.bin.wall_thickness},
+              {"friction", sc.bin.friction}};
+  j["workpieces"] = WorkpiecesToJson(sc.workpieces);
+  j["drop"] = DropToJson(sc.drop);
+  j["physics"] = PhysicsToJson(sc.physics);
   j["sensor"] = SensorDefToJson(sc.sensor);
   j["gripper"] = GripperDefToJson(sc.gripper);
-  const core::BreakpointParams& b = sc.planner.silhouette;
-  j["planner"] = {{"criterion", sc.planner.criterion},
-                  {"silhouette",
-                   {{"num_random_points", b.num_random_points},
-                    {"max_random_points", b.max_random_points},
-                    {"dz", b.dz},
-                    {"march_step", b.march_step},
-                    {"follow_step", b.follow_step},
-                    {"max_distance", b.max_distance},
-                    {"bisection_accuracy", b.bisection_accuracy},
-                    {"max_unobserved_sector", b.max_unobserved_sector},
-                    {"min_directions", b.min_directions},
-                    {"max_directions", b.max_directions},
-                    {"max_turn", b.max_turn},
-                    {"turn_step", b.turn_step},
-                    {"polyline_tolerance", b.polyline_tolerance},
-                    {"max_restarts", b.max_restarts},
-                    {"max_measurements", b.max_measurements}}}};
-  const DepthCameraDef& c = sc.depth_camera;
-  j["depth_camera"] = {{"width", c.width},
-                       {"height", c.height},
-                       {"fx", c.fx},
-                       {"fy", c.fy},
-                       {"cx", c.cx},
-                       {"cy", c.cy},
-                       {"position", c.position},
-                       {"look_at", c.look_at},
-                       {"right", c.right},
-                       {"min_range", c.min_range},
-                       {"max_range", c.max_range},
-                       {"frame_time", c.frame_time},
-                       {"noise",
-                        {{"gamma_shape", c.noise.gamma_shape},
-                         {"gaussian_sigma", c.noise.gaussian_sigma},
-                         {"correlated_sigma", c.noise.correlated_sigma},
-                         {"correlated_cell", c.noise.correlated_cell},
-                         {"max_incidence", c.noise.max_incidence},
-                         {"edge_threshold", c.noise.edge_threshold},
-                         {"edge_dropout", c.noise.edge_dropout}}}};
+  j["planner"] = PlannerToJson(sc.planner);
+  j["depth_camera"] = DepthCameraToJson(sc.depth_camera);
   j["trials"] = {
       {"count", sc.trials.count}, {"seed", sc.trials.seed}, {"threads", sc.trials.threads}};
   return j;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -147,6 +148,80 @@ TEST(ScenarioTest, MalformedFileNamesTheFile) {
 TEST(ScenarioTest, SectionsOfOtherStagesAreValidatedToo) {
   ExpectError({{"sensor", {{"spot_diameter", -1}}}}, {"sensor.spot_diameter"});
   ExpectError({{"gripper", {{"grip_force", "strong"}}}}, {"gripper.grip_force"});
+}
+
+// Parts that cannot fit the bin are rejected at load, naming the fields and the values.
+TEST(ScenarioTest, PartsWiderThanTheBinAreErrors) {
+  // The case: twenty 18 cm T-bars in a 1 cm bin (every trial: no_workpiece).
+  ExpectError(
+      {{"bin", {{"inner_size", {0.01, 0.01}}}},
+       {"workpieces", {{{"model", "t_bar"}, {"count", 20}}}}},
+      {"test.json", "workpieces[0]", "'t_bar'", "bin.inner_size [0.01, 0.01] m", "smallest width"});
+  // The narrower side of the bin decides.
+  ExpectError({{"bin", {{"inner_size", {0.5, 0.02}}}},
+               {"workpieces", {{{"model", "gear_blank"}, {"count", 1}}}}},
+              {"workpieces[0]", "'gear_blank'", "bin.inner_size [0.5, 0.02] m"});
+  // Defaults name the default workpieces too.
+  ExpectError({{"bin", {{"inner_size", {0.02, 0.02}}}}}, {"workpieces[", "cannot fit"});
+}
+
+TEST(ScenarioTest, PartsThatFitOnlyUprightOrDiagonallyAreAccepted) {
+  // A 20 cm connecting rod, 1.8 cm thick, stands or leans in a 5 cm bin: its bounding
+  // sphere does not fit, its smallest width does.
+  EXPECT_NO_THROW(ParseScenario({{"bin", {{"inner_size", {0.05, 0.05}}}},
+                                 {"workpieces", {{{"model", "connecting_rod"}, {"count", 1}}}}},
+                                "test.json"));
+  // Count 0 adds nothing and is not checked.
+  EXPECT_NO_THROW(ParseScenario(
+      {{"bin", {{"inner_size", {0.05, 0.05}}}},
+       {"workpieces",
+        {{{"model", "dowel_pin"}, {"count", 1}}, {{"model", "flange"}, {"count", 0}}}}},
+      "test.json"));
+}
+
+// A 20 x 20 x 4 cm plate, tilted in its mesh frame so that its bounding box is 17 cm thick
+// or more along every axis: only the search over orientations finds its 4 cm width.
+std::string WriteTiltedPlate() {
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(0.785398, Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
+  const std::string path = testing::TempDir() + "/tilted_plate.obj";
+  std::ofstream out(path);
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d corner((k & 1) ? 0.1 : -0.1, (k & 2) ? 0.1 : -0.1,
+                                 (k & 4) ? 0.02 : -0.02);
+    const Eigen::Vector3d v = R * corner;
+    out << "v " << v.x() << " " << v.y() << " " << v.z() << "\n";
+  }
+  // Corners by bits (x, y, z); OBJ indices from 1; counter-clockwise seen from outside.
+  const int faces[12][3] = {{1, 3, 4}, {1, 4, 2}, {5, 6, 8}, {5, 8, 7}, {1, 2, 6}, {1, 6, 5},
+                            {3, 7, 8}, {3, 8, 4}, {1, 5, 7}, {1, 7, 3}, {2, 4, 8}, {2, 8, 6}};
+  for (const auto& f : faces) out << "f " << f[0] << " " << f[1] << " " << f[2] << "\n";
+  return path;
+}
+
+TEST(ScenarioTest, SmallestWidthIsSearchedOverOrientations) {
+  const std::string plate = WriteTiltedPlate();
+  const json accepted = {{"bin", {{"inner_size", {0.05, 0.3}}}},
+                         {"workpieces", {{{"mesh", plate}, {"count", 1}}}}};
+  EXPECT_NO_THROW(ParseScenario(accepted, "test.json"));
+  ExpectError(
+      {{"bin", {{"inner_size", {0.03, 0.3}}}}, {"workpieces", {{{"mesh", plate}, {"count", 1}}}}},
+      {"workpieces[0]", "'tilted_plate'", "bin.inner_size [0.03, 0.3] m", "at least 0.03"});
+}
+
+TEST(ScenarioTest, PartsWhoseVolumeExceedsTheBinAreErrors) {
+  // 1000 dowel pins (16 cm^3 each) in a 10 x 10 cm bin filled up to 20 cm: 2000 cm^3.
+  ExpectError({{"bin", {{"inner_size", {0.1, 0.1}}, {"height", 0.1}}},
+               {"drop", {{"height", {0.05, 0.2}}}},
+               {"workpieces", {{{"model", "dowel_pin"}, {"count", 1000}}}}},
+              {"test.json", "workpieces", "1000 parts", "bin.inner_size [0.1, 0.1] m",
+               "bin.height 0.1", "drop.height[1] 0.2", "0.002 m^3"});
+  // A hundred of them fit (1600 cm^3).
+  EXPECT_NO_THROW(ParseScenario({{"bin", {{"inner_size", {0.1, 0.1}}, {"height", 0.1}}},
+                                 {"drop", {{"height", {0.05, 0.2}}}},
+                                 {"workpieces", {{{"model", "dowel_pin"}, {"count", 100}}}}},
+                                "test.json"));
 }
 
 }  // namespace
