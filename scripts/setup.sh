@@ -8,6 +8,7 @@ packages=(
   libstb-dev libtbb-dev libpng-dev python3
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev ccache
+  chromium libjs-three
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -19,4 +20,11 @@ if [ ${#missing[@]} -gt 0 ]; then
   export DEBIAN_FRONTEND=noninteractive
   $SUDO apt-get update -q
   $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+# The browser tests' driver (tests/browser/): playwright-core, pinned by the lock file
+# (a version that runs on bookworm's Node 18 too); it never downloads a browser (the
+# tests run Debian's /usr/bin/chromium). Node and npm are not installed here.
+if command -v npm > /dev/null; then
+  here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+  (cd "$here/tools/browser" && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund --ignore-scripts)
 fi

@@ -1,9 +1,10 @@
 // `binpick render [--scenario F] [--seed S] [--index I] [--criterion NAME[,NAME...]]
 //                 --out DIR [--width W] [--height H] [--top-camera ...] [--oblique-camera
-//                 ...] [--table-camera ...] [--shadows]`: replays one trial (exactly the
+//                 ...] [--table-camera ...] [--shadows] [--replay]`: replays one trial (exactly the
 // pile, silhouette and grasps that `binpick pick --scenario F --seed S` sees for I = 0,
 // and trial I of `binpick trials`) and writes its views as PNG files, rendered
-// off-screen (eval/snapshots.h lists the files).
+// off-screen (eval/snapshots.h lists the files); with --replay, also its 3D replay
+// (OUT/replay.html, docs/replay.md).
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -17,6 +18,7 @@
 #include "core/errors.h"
 #include "core/planner/ranking.h"
 #include "eval/cli/command_registry.h"
+#include "eval/report/replay_html.h"
 #include "eval/report/snapshots.h"
 #include "sim/pick/pick_trial.h"
 #include "sim/scene/scenario.h"
@@ -34,6 +36,7 @@ struct RenderArgs {
   int height = 960;
   std::string top_camera, oblique_camera, table_camera;
   bool shadows = false;
+  bool replay = false;
 };
 
 // "EX,EY,EZ,TX,TY,TZ[,FOVY]": eye and target in the world frame (m), vertical field of
@@ -104,8 +107,12 @@ void RunRender(const RenderArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   sim::PickTrial trial(scenario);
   TrialSnapshotter snapshotter(trial.scene().model(), trial.scene().scenario(), options);
-  const std::vector<sim::PickTrialResult> results =
-      RenderTrial(&trial, &snapshotter, args.out, args.seed, args.index, criteria);
+  std::unique_ptr<sim::ReplayRecorder> recorder;
+  if (args.replay) recorder = std::make_unique<sim::ReplayRecorder>(trial.scene().model());
+  std::size_t replay_bytes = 0;
+  const std::vector<sim::PickTrialResult> results = RenderTrial(
+      &trial, &snapshotter, args.out, args.seed, args.index, criteria, recorder.get(),
+      &replay_bytes);
 
   nlohmann::ordered_json out;
   out["scenario"] = file;
@@ -120,6 +127,10 @@ void RunRender(const RenderArgs& args) {
   out["width"] = options.width;
   out["height"] = options.height;
   out["frames"] = snapshotter.frames();
+  if (args.replay) {
+    out["replay"] = args.out + "/" + kReplayFile;
+    out["replay_bytes"] = replay_bytes;
+  }
   out["render_time_per_frame_s"] =
       snapshotter.frames() > 0 ? snapshotter.render_seconds() / snapshotter.frames() : 0.0;
   out["wall_time_s"] =
@@ -147,6 +158,8 @@ void SetupRender(CLI::App& app) {
   app.add_option("--table-camera", args->table_camera,
                  "Table view: EX,EY,EZ,TX,TY,TZ[,FOVY] (default: the table from its front)");
   app.add_flag("--shadows", args->shadows, "Render shadows (about 3 times slower)");
+  app.add_flag("--replay", args->replay,
+               "Also record the trial and write OUT/replay.html, a 3D replay for any browser");
   app.callback([args] { RunRender(*args); });
 }
 

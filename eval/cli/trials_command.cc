@@ -46,6 +46,7 @@ struct TrialsArgs {
   std::vector<std::string> planners;  // --planner P: grasp sources added to the criteria
   double planner_timeout = 30.0;
   std::int64_t snapshots = 0;  // --snapshots K: the first K trials and some failures
+  bool replay = false;         // --replay: a replay.html beside each trial's snapshots
 };
 
 // After the table: each criterion's clearing figures (--clear).
@@ -127,6 +128,8 @@ void RunTrialsCommand(const TrialsArgs& args) {
                     "--snapshots: K must be >= 0, got " + std::to_string(args.snapshots));
   core::ThrowUnless(args.snapshots == 0 || (args.clear == 0 && args.evaluate_all == 0),
                     "--snapshots: plain trials only (not with --clear or --evaluate-all)");
+  core::ThrowUnless(!args.replay || args.snapshots > 0,
+                    "--replay: replays go with the snapshots; give --snapshots K too");
   options.shard = ParseShard(args.shard);
   options.resume = args.resume;
   core::ThrowUnless(options.trials >= 0, "--trials must be >= 0");
@@ -164,10 +167,19 @@ void RunTrialsCommand(const TrialsArgs& args) {
       // Replays of the chosen trials after the run: the same pictures at any --threads.
       const std::string dir =
           points[k].folder.empty() ? options.out_dir : options.out_dir + "/" + points[k].folder;
-      const RunSnapshotsResult shots = WriteRunSnapshots(dir, args.snapshots, options.threads);
+      SnapshotOptions shot_options;
+      shot_options.replay = args.replay;
+      const RunSnapshotsResult shots =
+          WriteRunSnapshots(dir, args.snapshots, options.threads, shot_options);
       std::fprintf(stderr, "snapshots: %zu trials in %s/snapshots (%d frames, %.2f s each)\n",
                    shots.trials.size(), dir.c_str(), shots.frames,
                    shots.frames > 0 ? shots.render_seconds / shots.frames : 0.0);
+      if (shots.replays > 0) {
+        std::fprintf(stderr, "replays: %zu replay.html files, %.0f kB each on average\n",
+                     shots.replays,
+                     static_cast<double>(shots.replay_bytes) / 1024.0 /
+                         static_cast<double>(shots.replays));
+      }
       if (!shots.mismatched.empty()) {
         std::fprintf(stderr,
                      "binpick: warning: %zu replayed trials ended differently from their "
@@ -228,6 +240,8 @@ void SetupTrials(CLI::App& app) {
   app.add_option("--snapshots", args->snapshots,
                  "Keep PNG snapshots of the first K trials and of the first 2 failures of each "
                  "outcome in DIR/snapshots/ (rendered after the run by replaying them)");
+  app.add_flag("--replay", args->replay,
+               "With --snapshots: also a 3D replay (replay.html) of each of those trials");
   app.add_option("--evaluate-all", args->evaluate_all,
                  "Execute each criterion's K best grasps (deduplicated) from the same settled "
                  "pile; score criteria offline (rank.json, binpick rank)");

@@ -11,6 +11,7 @@
 
 #include "core/errors.h"
 #include "eval/io/output_file.h"
+#include "eval/report/replay_html.h"
 #include "eval/report/snapshots_layout.h"
 #include "eval/stats/summary.h"
 #include "eval/report/svg.h"
@@ -461,7 +462,8 @@ std::string GallerySections(const RunData& run, const ReportOptions& options) {
            std::to_string(r->points) + ", grasp " +
            Esc(r->grasp_type.empty() ? "none" : r->grasp_type) + ", trial seed " +
            std::to_string(r->trial_seed) + "</span><br>" +
-           SnapshotImages(run.dir, r->index, run.info.criteria, r->criterion, options) + "</div>\n";
+           SnapshotImages(run.dir, r->index, run.info.criteria, r->criterion, options) +
+           ReplayLink(run.dir, r->index, r->criterion) + "</div>\n";
     }
   }
   return s + "</section>\n";

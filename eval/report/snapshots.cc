@@ -13,6 +13,7 @@
 #include "core/errors.h"
 #include "core/planner/grasp.h"
 #include "eval/io/output_file.h"
+#include "eval/report/replay_html.h"
 #include "eval/stats/summary.h"
 #include "sim/render/gl_context.h"
 #include "sim/pick/gripper_def.h"
@@ -46,6 +47,38 @@ sim::RenderCamera LookingAt(const Eigen::Vector3d& target, double distance, doub
   c.fovy_deg = fovy_deg;
   return c;
 }
+
+// Snapshots and a recording of the same trial: every call to both.
+class SnapshotAndReplay : public sim::PickTrialObserver {
+ public:
+  SnapshotAndReplay(sim::PickTrialObserver* snapshots, sim::ReplayRecorder* replay)
+      : snapshots_(snapshots), replay_(replay) {}
+  void OnPile(const mjData& pile) override {
+    snapshots_->OnPile(pile);
+    replay_->OnPile(pile);
+  }
+  void OnPart(int k, const sim::SensedPart& part) override {
+    snapshots_->OnPart(k, part);
+    replay_->OnPart(k, part);
+  }
+  void OnRanked(const std::string& criterion, int k,
+                const std::vector<core::Grasp>& ranked) override {
+    snapshots_->OnRanked(criterion, k, ranked);
+    replay_->OnRanked(criterion, k, ranked);
+  }
+  void OnCheckpoint(const std::string& criterion, sim::PickCheckpoint checkpoint,
+                    const mjData& data) override {
+    snapshots_->OnCheckpoint(criterion, checkpoint, data);
+    replay_->OnCheckpoint(criterion, checkpoint, data);
+  }
+  sim::StepObserver* StepsOf(const std::string& criterion) override {
+    return replay_->StepsOf(criterion);
+  }
+
+ private:
+  sim::PickTrialObserver* snapshots_;
+  sim::ReplayRecorder* replay_;
+};
 
 }  // namespace
 
@@ -258,10 +291,15 @@ void SnapshotObserver::OnCheckpoint(const std::string& criterion, sim::PickCheck
 std::vector<sim::PickTrialResult> RenderTrial(sim::PickTrial* trial, TrialSnapshotter* snapshotter,
                                               const std::string& folder, std::uint64_t seed,
                                               std::int64_t index,
-                                              const std::vector<std::string>& criteria) {
+                                              const std::vector<std::string>& criteria,
+                                              sim::ReplayRecorder* recorder,
+                                              std::size_t* replay_bytes) {
   snapshotter->Begin(folder, seed, index, criteria);
-  SnapshotObserver observer(snapshotter);
-  trial->set_observer(&observer);
+  SnapshotObserver snapshots(snapshotter);
+  if (recorder != nullptr) recorder->Begin();
+  SnapshotAndReplay both(&snapshots, recorder);
+  trial->set_observer(recorder != nullptr ? static_cast<sim::PickTrialObserver*>(&both)
+                                          : &snapshots);
   std::vector<sim::PickTrialResult> results;
   try {
     results = trial->Run(seed, index, criteria);
@@ -270,6 +308,12 @@ std::vector<sim::PickTrialResult> RenderTrial(sim::PickTrial* trial, TrialSnapsh
     throw;
   }
   trial->set_observer(nullptr);
+  if (recorder != nullptr) {
+    const std::size_t bytes = WriteReplayHtml(folder + "/" + kReplayFile, recorder->replay(),
+                                              results, seed, index);
+    if (replay_bytes != nullptr) *replay_bytes = bytes;
+    snapshotter->AddFile(kReplayFile);
+  }
   std::map<std::string, std::string> outcomes;
   for (const sim::PickTrialResult& r : results)
     outcomes[r.criterion] = sim::PickOutcomeName(r.outcome);
@@ -306,12 +350,18 @@ RunSnapshotsResult WriteRunSnapshots(const std::string& dir, std::int64_t first,
     try {
       sim::PickTrial trial(scenario);
       TrialSnapshotter snapshotter(trial.scene().model(), trial.scene().scenario(), options);
+      std::unique_ptr<sim::ReplayRecorder> recorder;
+      if (options.replay) recorder = std::make_unique<sim::ReplayRecorder>(trial.scene().model());
+      std::size_t bytes = 0, replays = 0;
       for (size_t i = static_cast<size_t>(w); i < result.trials.size();
            i += static_cast<size_t>(workers)) {
         const std::int64_t index = result.trials[i];
+        std::size_t size = 0;
         const auto results =
             RenderTrial(&trial, &snapshotter, dir + "/snapshots/" + SnapshotTrialFolder(index),
-                        info.seed, index, info.criteria);
+                        info.seed, index, info.criteria, recorder.get(), &size);
+        bytes += size;
+        replays += recorder ? 1 : 0;
         for (const sim::PickTrialResult& r : results) {
           outcomes[i][r.criterion] = sim::PickOutcomeName(r.outcome);
         }
@@ -320,6 +370,8 @@ RunSnapshotsResult WriteRunSnapshots(const std::string& dir, std::int64_t first,
       std::lock_guard<std::mutex> lock(mutex);
       result.frames += snapshotter.frames();
       result.render_seconds += snapshotter.render_seconds();
+      result.replay_bytes += bytes;
+      result.replays += replays;
     } catch (...) {
       std::lock_guard<std::mutex> lock(mutex);
       if (!failure) failure = std::current_exception();

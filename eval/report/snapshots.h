@@ -35,6 +35,7 @@
 #include "sim/pick/pick_trial.h"
 #include "sim/render/overlays.h"
 #include "sim/render/renderer.h"
+#include "sim/render/replay_recorder.h"
 #include "sim/scene/scenario.h"
 
 namespace binpick::sim {
@@ -50,6 +51,8 @@ struct SnapshotOptions {
   int height = 960;
   bool shadows = false;
   std::optional<sim::RenderCamera> top, oblique, table;
+  /// Also record each trial and write its 3D replay (replay.html, eval/report/replay_html.h).
+  bool replay = false;
 };
 
 /// Renders the views of trials of one scene into folders. Owns an off-screen GL context
@@ -81,6 +84,9 @@ class TrialSnapshotter {
 
   /// Files written since Begin() (names inside the folder), in order.
   const std::vector<std::string>& files() const { return files_; }
+  /// Lists a file written into the folder by someone else (the replay).
+  void AddFile(const std::string& name) { files_.push_back(name); }
+  const SnapshotOptions& options() const { return options_; }
   /// Wall-clock seconds spent rendering (GL and read-back) since construction, and the
   /// number of frames.
   double render_seconds() const { return render_seconds_; }
@@ -140,10 +146,14 @@ class SnapshotObserver : public sim::PickTrialObserver {
 /// Trial `index` of a run with master `seed` and `criteria` (in the run's order: criterion
 /// c's landing checks use stream 100 + c) replayed on `trial` with every view rendered
 /// into `folder`; returns the results (the same as PickTrial::Run's without snapshots).
+/// With `recorder` (on trial->scene().model()), the trial is recorded too and its replay
+/// written to folder/replay.html; `replay_bytes`, if set, receives its size.
 std::vector<sim::PickTrialResult> RenderTrial(sim::PickTrial* trial, TrialSnapshotter* snapshotter,
                                               const std::string& folder, std::uint64_t seed,
                                               std::int64_t index,
-                                              const std::vector<std::string>& criteria);
+                                              const std::vector<std::string>& criteria,
+                                              sim::ReplayRecorder* recorder = nullptr,
+                                              std::size_t* replay_bytes = nullptr);
 
 /// What WriteRunSnapshots did.
 struct RunSnapshotsResult {
@@ -151,6 +161,8 @@ struct RunSnapshotsResult {
   int frames = 0;
   double render_seconds = 0.0;  ///< wall-clock rendering time (GL and read-back).
   double wall_seconds = 0.0;    ///< the whole replay.
+  std::size_t replay_bytes = 0;  ///< total size of the replay.html files (options.replay).
+  std::size_t replays = 0;       ///< how many were written.
   /// Indices whose replayed outcome differs from the record's (should be none: a trial
   /// depends on (seed, index) alone); listed in DIR/snapshots/index.json too.
   std::vector<std::int64_t> mismatched;

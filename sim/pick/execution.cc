@@ -105,6 +105,7 @@ class PickRunner {
     WriteMocap();
     mj_step(&m_, d_);
     if (req_.sleep != nullptr) req_.sleep->AfterStep(d_);
+    if (req_.step_observer != nullptr) req_.step_observer->OnStep(m_, *d_);
     ++steps_;
     Check();
     return !failed();
@@ -413,6 +414,10 @@ PickResult ExecutePick(const mjModel& model, mjData* data, const GripperIds& ids
   const double opening = std::min(request.aperture + 2.0 * def.approach_margin, def.max_opening);
   const double open_closing = half_max - 0.5 * opening;  // closing command of that opening.
   const double z_high = std::max(request.rim_z, def.table_height) + def.lift_height;
+  const auto phase = [&](const char* name) {
+    if (request.step_observer != nullptr) request.step_observer->OnPhase(name);
+  };
+  phase("approach");
 
   // 1. Approach: up, over the grasp, turned to theta (or theta + pi, whichever is nearer);
   // a contact with a part on the way is an approach collision.
@@ -474,6 +479,7 @@ PickResult ExecutePick(const mjModel& model, mjData* data, const GripperIds& ids
   if (run.Idle(0.05) == MoveEnd::kFailed) return failed();  // let the weld catch up.
   result.tip_z_reached = run.HandPosition().z();
 
+  phase("close");
   // 3. Close: until both fingers touch, then up to the force limit, then settle.
   const Eigen::Vector3d p_target_open = run.BodyPosition(target);
   const Eigen::Quaterniond q_target_open = run.BodyOrientation(target);
@@ -555,6 +561,7 @@ PickResult ExecutePick(const mjModel& model, mjData* data, const GripperIds& ids
     return std::find(v.begin(), v.end(), b) != v.end();
   };
 
+  phase("lift");
   // 4. Lift (slowly over guarded_height, then at transport speed), hold, shake.
   const Eigen::Vector3d lift_start = run.cmd_pos();
   if (lift_start.z() + def.guarded_height < above.z() &&
@@ -581,12 +588,14 @@ PickResult ExecutePick(const mjModel& model, mjData* data, const GripperIds& ids
   }
   result.after_lift = checkpoint();
 
+  phase("transport");
   // 5. Transport over the table.
   const Eigen::Vector3d over_table(def.table_center.x(), def.table_center.y(), z_high);
   if (run.MoveHand(over_table, yaw, def.transport_speed) == MoveEnd::kFailed) return failed();
   result.carried_bodies = carried();
   if (contains(result.carried_bodies, target)) result.after_transport = checkpoint();
 
+  phase("place");
   // Place: lower (guarded) until a carried part or a finger touches the table, release,
   // retreat, settle.
   const auto on_table = [&]() {

@@ -34,6 +34,7 @@
 #include "sim/pick/gripper_def.h"
 #include "sim/pick/gripper_model.h"
 #include "sim/scene/part_sleep.h"
+#include "sim/scene/step_observer.h"
 #include "sim/pick/outcome.h"
 
 namespace binpick::sim {
@@ -84,6 +85,8 @@ struct PickRequest {
   /// the model the pick runs on, whose contact bitmasks it switches while the pick runs
   /// (restored when ExecutePick returns). Null: every part is simulated at every step.
   PartSleep* sleep = nullptr;
+  /// Sees every step and phase of the pick (replays), if set; not owned.
+  StepObserver* step_observer = nullptr;
 };
 
 /// The grip check's tolerance for a planned aperture: max(kGripCheckMinTolerance,

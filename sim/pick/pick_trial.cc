@@ -416,6 +416,7 @@ void PickTrial::Execute(const SensedPart& sensed, const core::Grasp& grasp,
     request.on_checkpoint = [this, criterion](PickCheckpoint checkpoint, const mjData& d) {
       observer_->OnCheckpoint(criterion, checkpoint, d);
     };
+    request.step_observer = observer_->StepsOf(criterion);
   }
   r->execution = ExecutePick(*pick_model_, data, ids_, gripper, request);
   r->outcome = r->execution->outcome;
@@ -479,8 +480,10 @@ std::string PickTrial::Resettle(mjData* pile) {
   mjData* d = work_.get();
   CopyDataInUse(*pick_model_, *pile, d);
   const int steps = static_cast<int>(std::ceil(kResettleTime / pick_model_->opt.timestep));
+  StepObserver* const watch = observer_ != nullptr ? observer_->StepsOf("") : nullptr;
   for (int i = 0; i < steps; ++i) {
     mj_step(pick_model_.get(), d);
+    if (watch != nullptr) watch->OnStep(*pick_model_, *d);
     for (int k = 0; k < pick_model_->nv; ++k) {
       if (!std::isfinite(d->qvel[k]) || std::abs(d->qvel[k]) > kMaxPhysicalSpeed) {
         return "velocity " + std::to_string(d->qvel[k]) + " at dof " + std::to_string(k) +
@@ -497,7 +500,8 @@ PileResult PickTrial::SettledPile(std::uint64_t seed, std::int64_t index) {
   DataPtr recycled = std::move(spare_pile_);
   for (int draw = 0;;) {
     PileResult pile =
-        GeneratePile(scene_, seed, static_cast<int>(index), draw, std::move(recycled));
+        GeneratePile(scene_, seed, static_cast<int>(index), draw, std::move(recycled),
+                     observer_ != nullptr ? observer_->StepsOf("") : nullptr);
     discarded.insert(discarded.end(), pile.discarded.begin(), pile.discarded.end());
     pile.discarded = discarded;
     if (pile.status == PileStatus::kExploded) return pile;

@@ -124,6 +124,9 @@ class PickTrialObserver {
   /// `criterion`'s pick reached a checkpoint (sim/pick_execution.h).
   virtual void OnCheckpoint(const std::string& /*criterion*/, PickCheckpoint /*checkpoint*/,
                             const mjData& /*data*/) {}
+  /// Who sees every simulation step of `criterion`'s picks ("": of the pile's settling),
+  /// or nullptr (the default: nobody, at no cost).
+  virtual StepObserver* StepsOf(const std::string& /*criterion*/) { return nullptr; }
 };
 
 /// --evaluate-all: every candidate grasp of one settled pile executed from the same saved

@@ -74,6 +74,7 @@ void PickTrial::PickWithSource(GraspSource& source, const mjData& state, std::ui
       request->on_checkpoint = [this, criterion](PickCheckpoint checkpoint, const mjData& d) {
         observer_->OnCheckpoint(criterion, checkpoint, d);
       };
+      request->step_observer = observer_->StepsOf(criterion);
     }
     prepare();
     r->execution = ExecutePick(*pick_model_, data, ids_, gripper, *request);

@@ -197,7 +197,7 @@ namespace {
 
 // One drop: draw `draw` of trial `trial_index`.
 PileResult DropPile(const Scene& scene, std::uint64_t seed, int trial_index, int draw,
-                    DataPtr recycled) {
+                    DataPtr recycled, StepObserver* observer) {
   const Scenario& sc = scene.scenario();
   const mjModel& m = scene.model();
   PileResult result;
@@ -246,11 +246,13 @@ PileResult DropPile(const Scene& scene, std::uint64_t seed, int trial_index, int
     }
   };
   open_window();
+  if (observer != nullptr) observer->OnPhase("settle");
   result.status = PileStatus::kNotSettled;
   bool done = false;
   try {
     for (int step = 0; step < max_steps && !done; ++step) {
       mj_step(&m, d);
+      if (observer != nullptr) observer->OnStep(m, *d);
       ++result.steps;
       result.max_contacts = std::max(result.max_contacts, d->ncon);
       result.max_constraints = std::max(result.max_constraints, d->nefc);
@@ -338,10 +340,10 @@ PileResult DropPile(const Scene& scene, std::uint64_t seed, int trial_index, int
 }  // namespace
 
 PileResult GeneratePile(const Scene& scene, std::uint64_t seed, int trial_index, int first_draw,
-                        DataPtr recycled) {
+                        DataPtr recycled, StepObserver* observer) {
   std::vector<std::string> discarded;
   for (int draw = first_draw;; ++draw) {
-    PileResult pile = DropPile(scene, seed, trial_index, draw, std::move(recycled));
+    PileResult pile = DropPile(scene, seed, trial_index, draw, std::move(recycled), observer);
     if (pile.status != PileStatus::kExploded || draw + 1 >= kMaxPileDraws) {
       pile.discarded = std::move(discarded);
       return pile;

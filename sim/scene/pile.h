@@ -10,6 +10,7 @@
 
 #include "core/geometry/silhouette.h"
 #include "sim/scene/scene.h"
+#include "sim/scene/step_observer.h"
 
 namespace binpick::sim {
 
@@ -82,9 +83,11 @@ std::uint64_t PileDrawSeed(std::uint64_t seed, int trial_index, int draw);
 /// Deterministic: the same (scene, seed, trial_index) gives a bitwise-identical
 /// data->qpos. Thread-safe for one Scene shared by several threads. `recycled`, if given,
 /// is an mjData of the scene (an earlier PileResult::data) reset and reused instead of
-/// a new one: the same results, without the allocation.
+/// a new one: the same results, without the allocation. `observer`, if set, sees every
+/// settling step of every draw (each draw starts with the phase "settle").
 PileResult GeneratePile(const Scene& scene, std::uint64_t seed, int trial_index,
-                        int first_draw = 0, DataPtr recycled = nullptr);
+                        int first_draw = 0, DataPtr recycled = nullptr,
+                        StepObserver* observer = nullptr);
 
 /// Ground truth of the state in `data` (mj_kinematics is run on a copy of nothing: it
 /// reads xpos/xquat, so call mj_forward or mj_kinematics first).
