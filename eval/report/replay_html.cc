@@ -172,9 +172,9 @@ json ReplayToJson(const sim::Replay& replay, const std::vector<sim::PickTrialRes
 }
 
 std::string ReplayHtml(const json& data, const std::string& three_dir) {
-  return ReplayViewerPage(ReadScript(three_dir + "/three.min.js"),
-                          ReadScript(three_dir + "/examples/js/controls/OrbitControls.js"),
-                          ScriptSafe(data.dump()));
+  const std::string three = ReadScript(three_dir + "/three.min.js");
+  const std::string orbit = ReadScript(three_dir + "/examples/js/controls/OrbitControls.js");
+  return ReplayViewerPage(three, orbit, ScriptSafe(data.dump()));
 }
 
 std::size_t WriteReplayHtml(const std::string& path, const sim::Replay& replay,

@@ -16,6 +16,12 @@ Scenario TinyScenario() {
   return LoadScenario(std::string(BINPICK_SOURCE_DIR) + "/tests/data/trials_tiny.json");
 }
 
+// The record without its wall-clock times (which differ from run to run).
+std::string WithoutClocks(nlohmann::ordered_json j) {
+  for (const char* key : {"wall_time_s", "planning_time_s"}) j.erase(key);
+  return j.dump();
+}
+
 // A closed grid of a unit square's top and bottom: 2 * 2 * n * n faces.
 ReplayMesh GridMesh(int n) {
   ReplayMesh m;
@@ -73,7 +79,8 @@ TEST(ReplayRecorderTest, RecordsEveryPhaseWithoutChangingTheTrial) {
   const std::vector<PickTrialResult> got = watched.Run(3, 0, criteria);
   ASSERT_EQ(got.size(), expected.size());
   for (size_t c = 0; c < got.size(); ++c) {
-    EXPECT_EQ(PickTrialResultToJson(got[c]).dump(), PickTrialResultToJson(expected[c]).dump())
+    EXPECT_EQ(WithoutClocks(PickTrialResultToJson(got[c])),
+              WithoutClocks(PickTrialResultToJson(expected[c])))
         << criteria[c];
   }
 
