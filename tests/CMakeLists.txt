@@ -3,6 +3,7 @@ add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(sim)
 add_subdirectory(eval)
+add_subdirectory(browser)
 add_subdirectory(cluster)
 # The installed tree and a find_package(binpick) consumer.
 add_test(NAME install.install_cli_test

@@ -144,6 +144,7 @@ bool Finish(PickState& s, PickOutcome outcome, const std::string& detail) {
 // 1. Approach: up, over the grasp, turned to the yaw; a contact with a part on the way is
 // an approach collision.
 bool Approach(PickState& s) {
+  s.Phase("approach");
   PickRunner& run = s.run;
   int collided = -1;
   const auto part_contact = [&]() {
@@ -210,6 +211,7 @@ bool Descend(PickState& s) {
 
 // 3. Close: until both fingers touch, then up to the force limit, then settle.
 bool Close(PickState& s) {
+  s.Phase("close");
   PickRunner& run = s.run;
   const GripperDef& def = s.def;
   const int target = s.request.target_body;
@@ -275,6 +277,7 @@ void RecordGrip(PickState& s) {
 // 4. Lift (slowly over guarded_height, then at transport speed), hold, shake; the target
 // must be among the lifted parts.
 bool Lift(PickState& s) {
+  s.Phase("lift");
   PickRunner& run = s.run;
   const GripperDef& def = s.def;
   const int target = s.request.target_body;
@@ -305,6 +308,7 @@ bool Lift(PickState& s) {
 
 // 5. Transport over the table.
 bool Transport(PickState& s) {
+  s.Phase("transport");
   s.over_table = Eigen::Vector3d(s.def.table_center.x(), s.def.table_center.y(), s.z_high);
   if (s.run.MoveHand(s.over_table, s.yaw, s.def.transport_speed) == MoveEnd::kFailed) {
     return Failed(s);
@@ -318,6 +322,7 @@ bool Transport(PickState& s) {
 // Place: lower (guarded) until a carried part or a finger touches the table, release,
 // retreat.
 bool Place(PickState& s) {
+  s.Phase("place");
   PickRunner& run = s.run;
   const GripperDef& def = s.def;
   const auto on_table = [&]() {

@@ -32,6 +32,11 @@ struct PickState {
   PickRunner run;
   PickResult result;
 
+  /// Tells the request's step observer (replays), if any, that the phase `name` begins.
+  void Phase(const char* name) const {
+    if (request.step_observer != nullptr) request.step_observer->OnPhase(name);
+  }
+
   // Fixed by the request: the opened fingers' closing command, the transport height, the
   // hand's yaw (theta or theta + pi, whichever is nearer) and the point above the grasp.
   double open_closing = 0.0;

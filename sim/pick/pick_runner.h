@@ -106,6 +106,7 @@ class PickRunner {
     WriteMocap();
     mj_step(&m_, d_);
     if (req_.sleep != nullptr) req_.sleep->AfterStep(d_);
+    if (req_.step_observer != nullptr) req_.step_observer->OnStep(m_, *d_);
     ++steps_;
     Check();
     return !failed();

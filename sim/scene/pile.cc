@@ -280,15 +280,17 @@ bool WatchPart(const Scene& scene, mjData* d, size_t i, const SettleWatch& w, bo
 }
 
 // Steps until the pile is still, a part explodes or leaves the bin, or the timeout.
-void SettlePile(const Scene& scene, mjData* d, PileResult* result) {
+void SettlePile(const Scene& scene, mjData* d, PileResult* result, StepObserver* observer) {
   const mjModel& m = scene.model();
   SettleWatch watch(scene, *d);
   const size_t n = scene.parts().size();
   const int max_steps = static_cast<int>(std::ceil(watch.settle.timeout / m.opt.timestep));
   result->status = PileStatus::kNotSettled;
+  if (observer != nullptr) observer->OnPhase("settle");
   try {
     for (int step = 0; step < max_steps; ++step) {
       mj_step(&m, d);
+      if (observer != nullptr) observer->OnStep(m, *d);
       ++result->steps;
       result->max_contacts = std::max(result->max_contacts, d->ncon);
       result->max_constraints = std::max(result->max_constraints, d->nefc);
@@ -343,7 +345,7 @@ void FinishPile(const Scene& scene, mjData* d, PileResult* result) {
 
 // One drop: draw `draw` of trial `trial_index`.
 PileResult DropPile(const Scene& scene, std::uint64_t seed, int trial_index, int draw,
-                    DataPtr recycled) {
+                    DataPtr recycled, StepObserver* observer) {
   PileResult result;
   result.seed = seed;
   result.trial_index = trial_index;
@@ -360,7 +362,7 @@ PileResult DropPile(const Scene& scene, std::uint64_t seed, int trial_index, int
   // Seeded initial poses, then the fall.
   PlaceParts(scene, result.pile_seed, d);
   mj_forward(&scene.model(), d);
-  SettlePile(scene, d, &result);
+  SettlePile(scene, d, &result, observer);
   FinishPile(scene, d, &result);
   return result;
 }
@@ -368,10 +370,10 @@ PileResult DropPile(const Scene& scene, std::uint64_t seed, int trial_index, int
 }  // namespace
 
 PileResult GeneratePile(const Scene& scene, std::uint64_t seed, int trial_index, int first_draw,
-                        DataPtr recycled) {
+                        DataPtr recycled, StepObserver* observer) {
   std::vector<std::string> discarded;
   for (int draw = first_draw;; ++draw) {
-    PileResult pile = DropPile(scene, seed, trial_index, draw, std::move(recycled));
+    PileResult pile = DropPile(scene, seed, trial_index, draw, std::move(recycled), observer);
     if (pile.status != PileStatus::kExploded || draw + 1 >= kMaxPileDraws) {
       pile.discarded = std::move(discarded);
       return pile;

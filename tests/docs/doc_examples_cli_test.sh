@@ -55,6 +55,13 @@ for f in files:
         n += 1
         with open(os.path.join(out, f"{n:03d}.sh"), "w") as o:
             o.write(f"# {rel}:{line}\n{body}")
+    # A command shown as an indented block escapes the rules: not allowed.
+    lines = text.split("\n")
+    for i, l in enumerate(lines):
+        if re.match(r"    (\$ )?(binpick|build/eval/binpick|bash|scripts/|ctest|cmake) ", l):
+            inside = sum(1 for x in lines[:i] if x.startswith("```")) % 2 == 1
+            if not inside:
+                bad.append(f"{rel}:{i + 1}: a command in an indented block: fence it")
 if bad:
     sys.exit("\n".join(bad))
 PY
