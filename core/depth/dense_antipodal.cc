@@ -7,13 +7,13 @@
 #include <numeric>
 #include <string>
 
+#include "core/checks.h"
 #include "core/errors.h"
 #include "core/silhouette/heightmap.h"
 
 namespace binpick::core {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kRaiseStep = 0.0025;     // fingertip raise per try, m
 constexpr double kFreeTolerance = 0.001;  // a sample point this far behind the surface is free
 constexpr double kDuplicateDistance = 0.01;
@@ -247,11 +247,8 @@ class Evaluator {
 }  // namespace
 
 void ValidateDenseAntipodalParams(const DenseAntipodalParams& p) {
-  const auto positive = [](double v, const char* name) {
-    ThrowUnless(std::isfinite(v) && v > 0.0, std::string("dense-antipodal: ") + name +
-                                                 ": expected a number > 0, got " +
-                                                 std::to_string(v));
-  };
+  constexpr CheckWording kPositive{"dense-antipodal: ", ": expected a number > 0"};
+  const auto positive = [&](double v, const char* name) { RequirePositive(v, name, kPositive); };
   positive(p.finger_length, "finger_length");
   positive(p.finger_thickness, "finger_thickness");
   positive(p.finger_depth, "finger_depth");

@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "core/checks.h"
 #include "core/errors.h"
 
 namespace binpick::core {
@@ -75,8 +76,7 @@ Vec2 Project(const Line& line, const Vec2& p) {
 
 std::vector<Vec2> FitPolyline(const std::vector<Vec2>& points, double tolerance, bool closed,
                               double max_shift) {
-  ThrowUnless(std::isfinite(max_shift) && max_shift >= 0.0,
-              "polyline max shift must be finite and >= 0, got " + std::to_string(max_shift));
+  RequireNonNegative(max_shift, "max shift", {"polyline ", " must be finite and >= 0"});
   const std::vector<size_t> kept = KeptIndices(points, tolerance, closed);
   const size_t m = kept.size();
   if (m < (closed ? 3u : 2u)) return ApproximatePolyline(points, tolerance, closed);
@@ -120,8 +120,7 @@ double DistanceToSegment(const Vec2& p, const Vec2& a, const Vec2& b) {
 
 namespace {
 std::vector<size_t> KeptIndices(const std::vector<Vec2>& points, double tolerance, bool closed) {
-  ThrowUnless(std::isfinite(tolerance) && tolerance >= 0.0,
-              "polyline tolerance must be finite and >= 0, got " + std::to_string(tolerance));
+  RequireNonNegative(tolerance, "tolerance", {"polyline ", " must be finite and >= 0"});
   for (size_t i = 0; i < points.size(); ++i) {
     ThrowUnless(points[i].allFinite(), "polyline point " + std::to_string(i) + " is not finite");
   }

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <string>
 
+#include "core/checks.h"
 #include "core/errors.h"
 #include "core/geometry/segment_grid.h"
 
@@ -12,10 +12,7 @@ namespace binpick::core {
 namespace {
 
 std::string PointText(const Vec2& p) {
-  std::ostringstream out;
-  out.precision(17);
-  out << "(" << p.x() << ", " << p.y() << ")";
-  return out.str();
+  return "(" + FormatNumber(p.x()) + ", " + FormatNumber(p.y()) + ")";
 }
 
 std::string Where(int contour, int point) {

@@ -1,8 +1,10 @@
-#include "core/planner/internal/primitives_geometry.h"
+#include "core/planner/primitives.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+
+#include "core/planner/internal/primitives_geometry.h"
 
 namespace binpick::core {
 namespace {

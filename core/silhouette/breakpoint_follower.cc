@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <utility>
 
+#include "core/checks.h"
 #include "core/errors.h"
 #include "core/silhouette/heightmap.h"
 #include "core/geometry/polyline_approximation.h"
@@ -25,11 +25,9 @@ double Positive(double angle) {
 
 double AngleOf(const Vec2& v) { return std::atan2(v.y(), v.x()); }
 
-std::string Num(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
-}
+// Numbers in the no-workpiece reasons: 6 significant digits, as the trial records pinned by
+// the golden results have them.
+std::string ReasonNumber(double x) { return FormatNumber(x, 6); }
 
 // An arc of directions seen from the origin: [start, start + length], length in [0, 2pi].
 struct Arc {
@@ -550,11 +548,11 @@ BreakpointResult Follower::Run() {
     higher_.reset();
     const Vec2 o = origin_.head<2>();
     if (region_.floor_z && origin_.z() < *region_.floor_z + params_.dz) {
-      NoWorkpiece("the origin is at floor height (z = " + Num(origin_.z()) + ")");
+      NoWorkpiece("the origin is at floor height (z = " + ReasonNumber(origin_.z()) + ")");
       return result_;
     }
     if (OutsideInterior(o)) {
-      NoWorkpiece("the origin (" + Num(o.x()) + ", " + Num(o.y()) + ") is on the bin wall");
+      NoWorkpiece("the origin (" + ReasonNumber(o.x()) + ", " + ReasonNumber(o.y()) + ") is on the bin wall");
       return result_;
     }
 
@@ -626,7 +624,7 @@ BreakpointResult Follower::Run() {
   }
 
   if (result_.chains.empty()) {
-    NoWorkpiece("no break within d = " + Num(params_.max_distance) +
+    NoWorkpiece("no break within d = " + ReasonNumber(params_.max_distance) +
                 " m of the origin: it lies on a surface larger than any part");
     return result_;
   }
@@ -693,39 +691,33 @@ SearchRegion::Disc DiscAround(const BreakpointResult& result, double margin) {
 }
 
 void ValidateBreakpointParams(const BreakpointParams& p) {
-  auto positive = [](double v, const char* name) {
-    ThrowUnless(std::isfinite(v) && v > 0.0, std::string("breakpoint params: ") + name +
-                                                 " must be a finite number > 0, got " + Num(v));
-  };
-  auto at_least = [](int v, int lo, const char* name) {
-    ThrowUnless(v >= lo, std::string("breakpoint params: ") + name +
-                             " must be >= " + std::to_string(lo) + ", got " + std::to_string(v));
-  };
-  at_least(p.num_random_points, 1, "num_random_points");
-  at_least(p.max_random_points, 1, "max_random_points");
-  positive(p.dz, "dz");
-  positive(p.march_step, "march_step");
-  positive(p.follow_step, "follow_step");
-  positive(p.max_distance, "max_distance");
-  positive(p.bisection_accuracy, "bisection_accuracy");
-  positive(p.max_unobserved_sector, "max_unobserved_sector");
-  positive(p.max_turn, "max_turn");
-  positive(p.turn_step, "turn_step");
-  ThrowUnless(std::isfinite(p.polyline_tolerance) && p.polyline_tolerance >= 0.0,
-              "breakpoint params: polyline_tolerance must be a finite number >= 0, got " +
-                  Num(p.polyline_tolerance));
-  at_least(p.min_directions, 1, "min_directions");
-  at_least(p.max_directions, p.min_directions, "max_directions (>= min_directions)");
-  at_least(p.max_restarts, 0, "max_restarts");
-  at_least(p.empty_directions, 1, "empty_directions");
-  at_least(p.max_measurements, 1, "max_measurements");
+  constexpr const char* kPrefix = "breakpoint params: ";
+  constexpr CheckWording kPositive{kPrefix, " must be a finite number > 0"};
+  RequireAtLeast(p.num_random_points, 1, "num_random_points", kPrefix);
+  RequireAtLeast(p.max_random_points, 1, "max_random_points", kPrefix);
+  RequirePositive(p.dz, "dz", kPositive);
+  RequirePositive(p.march_step, "march_step", kPositive);
+  RequirePositive(p.follow_step, "follow_step", kPositive);
+  RequirePositive(p.max_distance, "max_distance", kPositive);
+  RequirePositive(p.bisection_accuracy, "bisection_accuracy", kPositive);
+  RequirePositive(p.max_unobserved_sector, "max_unobserved_sector", kPositive);
+  RequirePositive(p.max_turn, "max_turn", kPositive);
+  RequirePositive(p.turn_step, "turn_step", kPositive);
+  RequireNonNegative(p.polyline_tolerance, "polyline_tolerance",
+                     {kPrefix, " must be a finite number >= 0"});
+  RequireAtLeast(p.min_directions, 1, "min_directions", kPrefix);
+  RequireAtLeast(p.max_directions, p.min_directions, "max_directions (>= min_directions)", kPrefix);
+  RequireAtLeast(p.max_restarts, 0, "max_restarts", kPrefix);
+  RequireAtLeast(p.empty_directions, 1, "empty_directions", kPrefix);
+  RequireAtLeast(p.max_measurements, 1, "max_measurements", kPrefix);
   ThrowUnless(p.bisection_accuracy < p.follow_step,
-              "breakpoint params: bisection_accuracy (" + Num(p.bisection_accuracy) +
-                  ") must be smaller than follow_step (" + Num(p.follow_step) + ")");
-  ThrowUnless(p.max_turn < M_PI,
-              "breakpoint params: max_turn must be < pi, got " + Num(p.max_turn));
-  ThrowUnless(p.turn_step <= p.max_turn, "breakpoint params: turn_step (" + Num(p.turn_step) +
-                                             ") must be <= max_turn (" + Num(p.max_turn) + ")");
+              "breakpoint params: bisection_accuracy (" + FormatNumber(p.bisection_accuracy) +
+                  ") must be smaller than follow_step (" + FormatNumber(p.follow_step) + ")");
+  ThrowUnless(p.max_turn < kPi,
+              "breakpoint params: max_turn must be < pi, got " + FormatNumber(p.max_turn));
+  ThrowUnless(p.turn_step <= p.max_turn, "breakpoint params: turn_step (" +
+                                             FormatNumber(p.turn_step) + ") must be <= max_turn (" +
+                                             FormatNumber(p.max_turn) + ")");
 }
 
 BreakpointResult FollowBreakpoints(RangeSensor& sensor, const SearchRegion& region,

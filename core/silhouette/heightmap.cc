@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "core/checks.h"
 #include "core/errors.h"
 
 namespace binpick::core {
@@ -35,8 +36,7 @@ std::optional<double> HeightMap::HeightAt(const Vec2& p_W) const {
 }
 
 void ValidateHeightMap(const HeightMap& map) {
-  ThrowUnless(std::isfinite(map.cell) && map.cell > 0.0,
-              "height map: cell must be a finite number > 0, got " + std::to_string(map.cell));
+  RequirePositive(map.cell, "cell", {"height map: ", " must be a finite number > 0"});
   ThrowUnless(map.cols >= 1 && map.rows >= 1, "height map: cols and rows must be >= 1, got " +
                                                   std::to_string(map.cols) + " x " +
                                                   std::to_string(map.rows));

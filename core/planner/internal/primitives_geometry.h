@@ -1,6 +1,8 @@
-// Planner-internal geometry of the primitives (core/grasp.h has the public Primitive):
+// Internal to the grasp planner (namespace core::planner; users include
+// core/planner/primitives.h, which has the public Primitive): the geometry of the primitives:
 // the orientation set of each primitive, its contact region, and the local contact of one
-// jaw on it at a given orientation. Used by core/grasp.cc; tested in primitives_test.cc.
+// jaw on it at a given orientation. Used by the planner (core/planner/*.cc); tested in
+// tests/core/planner/primitives_test.cc.
 //
 // A jaw at finger orientation phi has direction u = u(phi), closes along n = n(phi) and
 // spans the lateral window [c - L/2, c + L/2] of s = p.u. Its contact height is y = p.n
@@ -14,8 +16,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/planner/grasp.h"
 #include "core/geometry/segment_grid.h"
+#include "core/planner/grasp.h"
 
 namespace binpick::core::planner {
 

@@ -4,13 +4,12 @@
 
 #include <cmath>
 
+#include "core/checks.h"
 #include "core/depth/depth_image.h"
 #include "core/errors.h"
 
 namespace binpick::core {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // A camera 1.6 m above the floor looking straight down (the default depth camera).
 DepthImage Floor(int width = 640, int height = 480) {
