@@ -104,31 +104,21 @@ bool MayPair(const Context& ctx, const std::vector<StraightFrame>& frames, int p
   return !before && !after;
 }
 
-}  // namespace
+/// The finger roles of the orientation lists: finger 1 on S or C, finger 2 on S, V or C
+/// (shifted by pi), so that only admissible type pairs meet: (S, S), (S, V), (S, C), (C, C).
+enum Role { kFirstS, kFirstC, kSecondS, kSecondV, kSecondC, kRoles };
 
-std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasper) {
-  ValidateGrasper(grasper);
-  Scratch& scratch = ThreadScratch();
-  const Context ctx(silhouette, grasper, &scratch);
-  const int n = static_cast<int>(ctx.set.primitives.size());
-  const std::vector<StraightFrame>& frames = ctx.frames;
-  std::vector<Box2>& regions = scratch.regions;
-  regions.resize(static_cast<size_t>(n));
-  for (int k = 0; k < n; ++k) regions[k] = ctx.set.geometry[k].region;
+/// The cells of FindGrasps' pairing.
+struct Cells {
+  double reach = 0.0;  ///< grasp reach with its rounding slack
+  int count = 0;       ///< cells that hold a primitive (CellTable size)
+};
 
-  // 1. Bucket the primitives by space: each in the cells of its contact region grown by
-  //    half the reach, so two primitives of one grasp share at least one cell (for any cell
-  //    size). A pair is handled only in the first cell its two cell ranges share (no
-  //    duplicates to sort out). Cells of side kCellReaches * reach, counted from the lower
-  //    corner of all regions (the cell coordinates stay below 2^31 whatever the coordinates),
-  //    and doubled while the primitives would fill more than 16 cells each on average: a very
-  //    long edge or a tiny grasper cannot make the bucketing outgrow the input. Larger cells
-  //    put each primitive in fewer cells (fewer entries to distribute and merge, fewer pairs
-  //    met in several cells) and let through more pairs too far apart for a grasp, which the
-  //    box-gap test drops cheaply: 3 reaches was the fastest of 1, 1.5, 2, 3 and 4 on star
-  //    rings, gear rims and perforated plates of 1e2..1e4 vertices (and no slower on compact
-  //    random star polygons, where every primitive is within a few reaches of all others).
-  const double reach = GraspReach(grasper) * (1.0 + 1e-9) + ctx.eps;
+/// Step 1a (FindGrasps step 1): the cell side and each primitive's cell range, into
+/// scratch->ranges.
+void AssignCellRanges(int n, double reach, Scratch* scratch) {
+  Scratch& sc = *scratch;
+  const std::vector<Box2>& regions = sc.regions;
   Box2 all{Vec2::Zero(), Vec2::Zero()};
   for (int k = 0; k < n; ++k) {
     all.lo = k == 0 ? regions[k].lo : all.lo.cwiseMin(regions[k].lo);
@@ -146,7 +136,7 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
         coord(r.lo.x() - origin.x() - 0.5 * reach), coord(r.hi.x() - origin.x() + 0.5 * reach),
         coord(r.lo.y() - origin.y() - 0.5 * reach), coord(r.hi.y() - origin.y() + 0.5 * reach)};
   };
-  std::vector<CellRange>& ranges = scratch.ranges;
+  std::vector<CellRange>& ranges = sc.ranges;
   ranges.resize(static_cast<size_t>(n));
   for (;;) {
     double total = 0.0;  // cells over all primitives
@@ -157,14 +147,19 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
     if (total <= 16.0 * n + 1024.0 || cell >= extent) break;
     cell *= 2.0;
   }
-  CellTable& table = scratch.table;
+}
+
+/// Step 1b: the cells of each primitive (CSR, scratch->prim_cells), as indices into
+/// scratch->table, with the CellEntryFlags kFirstColumn and kFirstRow of each.
+int AssignCells(int n, Scratch* scratch) {
+  Scratch& sc = *scratch;
+  const std::vector<CellRange>& ranges = sc.ranges;
+  CellTable& table = sc.table;
   table.Clear();
   table.Reserve(static_cast<size_t>(n));
-  // The cells of each primitive (CSR), as indices into the table, with the CellEntryFlags
-  // kFirstColumn and kFirstRow of each.
-  std::vector<int>& prim_cells = scratch.prim_cells;
-  std::vector<unsigned char>& prim_cell_flags = scratch.prim_cell_flags;
-  std::vector<int>& prim_cells_start = scratch.prim_cells_start;
+  std::vector<int>& prim_cells = sc.prim_cells;
+  std::vector<unsigned char>& prim_cell_flags = sc.prim_cell_flags;
+  std::vector<int>& prim_cells_start = sc.prim_cells_start;
   prim_cells.clear();
   prim_cell_flags.clear();
   prim_cells_start.assign(static_cast<size_t>(n) + 1, 0);
@@ -179,18 +174,24 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
     }
     prim_cells_start[k + 1] = static_cast<int>(prim_cells.size());
   }
-  const int cells = table.Size();
+  return table.Size();
+}
 
-  // 2. The orientation sets as pieces of [0, 2 pi), one sorted list per role (finger 1:
+/// Step 2a (FindGrasps step 2): each primitive's orientation sets as pieces of [0, 2 pi) in
+/// scratch->pieces, one list per Role, each sorted by lower end; scratch->wraps marks the sets
+/// that wrap.
+void ListPieces(const Context& ctx, Scratch* scratch) {
+  Scratch& sc = *scratch;
+  const int n = static_cast<int>(ctx.set.primitives.size());
+  // The orientation sets as pieces of [0, 2 pi), one sorted list per role (finger 1:
   //    S or C; finger 2: S, V or C, shifted by pi), so that only admissible type pairs
   //    meet: (S, S), (S, V), (S, C), (C, C). Each list is sorted once by lower end, then
   //    distributed to the cells in that order, so that every cell's lists are sorted.
-  enum Role { kFirstS, kFirstC, kSecondS, kSecondV, kSecondC, kRoles };
-  std::array<std::vector<OrientationPiece>, kRoles>& pieces = scratch.pieces;
+  std::array<std::vector<OrientationPiece>, kRoles>& pieces = sc.pieces;
   for (auto& list : pieces) list.clear();
   // Per primitive and finger: whether its set wraps (then its pieces pair only through the
   // wrapped ones when the other set wraps too: two wrapping sets meet at 0 anyway).
-  std::vector<char>& wraps = scratch.wraps;
+  std::vector<char>& wraps = sc.wraps;
   wraps.assign(2 * static_cast<size_t>(n), 0);
   const auto add_pieces = [&](const Interval& in, int prim, int role) {
     std::vector<OrientationPiece>& out = pieces[static_cast<size_t>(role)];
@@ -222,11 +223,21 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
         break;
     }
   }
-  for (auto& list : pieces) SortPieces(&list, &scratch);
-  // Per (cell, role), its pieces in sorted order, contiguous: cell_entries[cell_start[c *
-  // kRoles + r] .. cell_start[c * kRoles + r + 1]).
-  std::vector<int>& cell_start = scratch.cell_start;
-  std::vector<CellEntry>& entries = scratch.cell_entries;
+  for (auto& list : pieces) SortPieces(&list, scratch);
+}
+
+/// Step 2b: the pieces distributed to the cells of their primitive in sorted order, so that
+/// every (cell, role) list is sorted: scratch->cell_entries[cell_start[c * kRoles + r] ..
+/// cell_start[c * kRoles + r + 1]).
+void DistributePieces(int cells, Scratch* scratch) {
+  Scratch& sc = *scratch;
+  const auto& pieces = sc.pieces;
+  const std::vector<char>& wraps = sc.wraps;
+  const std::vector<int>& prim_cells = sc.prim_cells;
+  const std::vector<int>& prim_cells_start = sc.prim_cells_start;
+  const std::vector<unsigned char>& prim_cell_flags = sc.prim_cell_flags;
+  std::vector<int>& cell_start = sc.cell_start;
+  std::vector<CellEntry>& entries = sc.cell_entries;
   cell_start.assign(static_cast<size_t>(cells) * kRoles + 1, 0);
   for (int r = 0; r < kRoles; ++r) {
     for (const OrientationPiece& piece : pieces[r]) {
@@ -237,7 +248,7 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
   }
   for (size_t i = 0; i + 1 < cell_start.size(); ++i) cell_start[i + 1] += cell_start[i];
   entries.resize(static_cast<size_t>(cell_start.back()));
-  std::vector<int>& fill = scratch.fill;
+  std::vector<int>& fill = sc.fill;
   fill.assign(cell_start.begin(), cell_start.end() - 1);
   for (int r = 0; r < kRoles; ++r) {
     for (const OrientationPiece& piece : pieces[r]) {
@@ -251,13 +262,22 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
       }
     }
   }
+}
 
-  // 3. In each cell, pair each finger-1 set only with the finger-2 sets inside its angular
+/// Step 3 (FindGrasps): the candidate pairs of every cell, each solved into `grasps`.
+void PairInCells(const Context& ctx, const Scratch& scratch, const Cells& grid,
+                 std::vector<Grasp>* found) {
+  const std::vector<StraightFrame>& frames = ctx.frames;
+  const std::vector<Box2>& regions = scratch.regions;
+  const std::vector<int>& cell_start = scratch.cell_start;
+  const std::vector<CellEntry>& entries = scratch.cell_entries;
+  const int cells = grid.count;
+  const double reach = grid.reach;
+  std::vector<Grasp>& grasps = *found;
+  // In each cell, pair each finger-1 set only with the finger-2 sets inside its angular
   //    window (interval join: every overlapping pair has one interval whose lower end lies
   //    inside the other; found by a merge of the two sorted lists), keep the pair in the
   //    first cell both share, filter by the contacts' positions (MayPair) and solve.
-  std::vector<Grasp>& grasps = ThreadScratch().grasps;
-  grasps.clear();
   constexpr unsigned kCorner = kFirstColumn | kFirstRow;
   const double reach_squared = reach * reach;
   const auto emit = [&](const CellEntry& x, const CellEntry& y, bool same_type) {
@@ -295,6 +315,42 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
     join(kFirstS, kSecondC);
     join(kFirstC, kSecondC);
   }
+}
+
+}  // namespace
+
+std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasper) {
+  ValidateGrasper(grasper);
+  Scratch& scratch = ThreadScratch();
+  const Context ctx(silhouette, grasper, &scratch);
+  const int n = static_cast<int>(ctx.set.primitives.size());
+  std::vector<Box2>& regions = scratch.regions;
+  regions.resize(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) regions[k] = ctx.set.geometry[k].region;
+
+  // 1. Bucket the primitives by space: each in the cells of its contact region grown by
+  //    half the reach, so two primitives of one grasp share at least one cell (for any cell
+  //    size). A pair is handled only in the first cell its two cell ranges share (no
+  //    duplicates to sort out). Cells of side kCellReaches * reach, counted from the lower
+  //    corner of all regions (the cell coordinates stay below 2^31 whatever the coordinates),
+  //    and doubled while the primitives would fill more than 16 cells each on average: a very
+  //    long edge or a tiny grasper cannot make the bucketing outgrow the input. Larger cells
+  //    put each primitive in fewer cells (fewer entries to distribute and merge, fewer pairs
+  //    met in several cells) and let through more pairs too far apart for a grasp, which the
+  //    box-gap test drops cheaply: 3 reaches was the fastest of 1, 1.5, 2, 3 and 4 on star
+  //    rings, gear rims and perforated plates of 1e2..1e4 vertices (and no slower on compact
+  //    random star polygons, where every primitive is within a few reaches of all others).
+  const double reach = GraspReach(grasper) * (1.0 + 1e-9) + ctx.eps;
+  AssignCellRanges(n, reach, &scratch);
+  const Cells grid{reach, AssignCells(n, &scratch)};
+  // 2. The orientation sets as sorted pieces, distributed to the cells (ListPieces,
+  //    DistributePieces).
+  ListPieces(ctx, &scratch);
+  DistributePieces(grid.count, &scratch);
+  // 3. In each cell, the candidate pairs by an interval join, each solved (PairInCells).
+  std::vector<Grasp>& grasps = scratch.grasps;
+  grasps.clear();
+  PairInCells(ctx, scratch, grid, &grasps);
   return planner::SortedGrasps(&grasps);
 }
 

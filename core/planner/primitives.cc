@@ -185,6 +185,225 @@ Interval EndsWithinLegs(const PrimitiveGeometry& g, double beta2, double spread,
   return {beta2 + lo, beta2 + hi};
 }
 
+/// One contour of the silhouette as BuildPrimitives' passes read it, with the planner's
+/// constants: each pass appends its primitives of the contour to `set`.
+struct ContourPass {
+  PrimitiveSet* set;
+  int ci;  ///< contour index
+  const std::vector<Vec2>& P;
+  int n;
+  bool closed;
+  int edges;
+  // The contour's edge vectors, lengths and directions (atan2), shared by the passes.
+  const Vec2* edge_vec;
+  const double* edge_len;
+  const double* edge_angle;
+  double L;            ///< finger length
+  double long_chord;   ///< a squared length whose root is > L
+  double short_chord;  ///< ... whose root is < L
+  double cone;         ///< atan(friction)
+  bool vertex_parameters;
+
+  /// Vertex index k, for k in [-n, 2n) without a division in the common case.
+  int wrap(int k) const { return k < 0 ? k + n : (k >= n ? k - n : k); }
+  const Vec2& at(int k) const { return P[wrap(k)]; }
+  Segment2 edge(int k) const { return Segment2{at(k), at(k + 1)}; }
+  void add(const Primitive& p, PrimitiveGeometry g) const {
+    set->primitives.push_back(p);
+    set->geometry.push_back(std::move(g));
+  }
+
+  /// Pass 1: an S per edge.
+  void AddEdges() const {
+    for (int i = 0; i < edges; ++i) {
+      Primitive p;
+      p.type = PrimitiveType::kStraight;
+      p.contour = ci;
+      p.vertex = i;
+      p.end_vertex = wrap(i + 1);
+      PrimitiveGeometry g;
+      SetParameters(edge(i), &p, &edge_angle[i], &g);  // the same atan2 of the same vector
+      g.orientation = Around(p.a - cone, p.a + cone);
+      g.region = SegmentBox(p.segment);
+      add(p, std::move(g));
+    }
+  }
+
+  /// Pass 2: an S per slot bridge.
+  void AddSlotBridges() const {
+    // Slots narrower than L: chord P_i P_j with the vertices between strictly on its
+    // left (the part side) and the outer neighbours on its left or on it.
+    for (int i = closed ? 0 : 1; i < (closed ? n : n - 1); ++i) {
+      for (int m = 2; m <= kMaxBridgeSpan && m <= n - 2; ++m) {
+        if (!closed && i + m > n - 2) break;
+        const Vec2& pi = at(i);
+        const Vec2& pj = at(i + m);
+        const Vec2 chord = pj - pi;
+        // Clearly longer than L (by far more than the rounding of the square root).
+        if (chord.squaredNorm() > long_chord) continue;
+        const double len = chord.norm();
+        if (!(len > 0.0) || len > L) continue;
+        const double tol = 1e-12 * len;
+        // Cross(chord, v) >= -tol |v| and > tol |v|, with |v| taken only where the sign
+        // of the cross product, or its bound by tol (|v_x| + |v_y|) >= tol |v| (with a
+        // relative margin of 1e-12, far above the rounding), does not decide.
+        const auto on_left_or_on = [&](const Vec2& v) {
+          const double c = Cross(chord, v);
+          return c >= 0.0 || c >= -tol * v.norm();
+        };
+        const auto strictly_left = [&](const Vec2& v) {
+          const double c = Cross(chord, v);
+          if (!(c > 0.0)) return false;
+          if (c > tol * (std::abs(v.x()) + std::abs(v.y())) * (1.0 + 1e-12)) return true;
+          return c > tol * v.norm();
+        };
+        bool ok = on_left_or_on(at(i - 1) - pi) && on_left_or_on(at(i + m + 1) - pi);
+        for (int k = i + 1; ok && k < i + m; ++k) ok = strictly_left(at(k) - pi);
+        if (!ok) continue;
+        Primitive p;
+        p.type = PrimitiveType::kStraight;
+        p.contour = ci;
+        p.vertex = wrap(i);
+        p.end_vertex = wrap(i + m);
+        p.bridge = true;
+        PrimitiveGeometry g;
+        SetParameters({pi, pj}, &p, nullptr, &g);
+        g.orientation = Around(p.a - cone, p.a + cone);
+        g.region = SegmentBox(p.segment);
+        add(p, std::move(g));
+      }
+    }
+  }
+
+  /// Pass 3: a V per convex vertex.
+  void AddVertices() const {
+    for (int i = closed ? 0 : 1; i < (closed ? n : n - 1); ++i) {
+      const int e_in = wrap(i - 1), e_out = i;
+      const Vec2& din = edge_vec[e_in];
+      const Vec2& dout = edge_vec[e_out];
+      if (!(Cross(din, dout) > 0.0)) continue;
+      const double beta_in = edge_angle[e_in];
+      const double turn = planner::Wrap(edge_angle[e_out] - beta_in);  // in (0, pi)
+      Primitive p;
+      p.type = PrimitiveType::kConvex;
+      p.contour = ci;
+      p.vertex = p.end_vertex = i;
+      const Vec2 axis = (din.normalized() + dout.normalized()).normalized();
+      const Segment2 seg{at(i) - 0.5 * L * axis, at(i) + 0.5 * L * axis};
+      if (vertex_parameters) {
+        SetParameters(seg, &p);
+      } else {
+        p.segment = seg;
+      }
+      PrimitiveGeometry g;
+      g.orientation = Around(beta_in, beta_in + turn);
+      g.region = BoxOf({at(i)});
+      add(p, std::move(g));
+    }
+  }
+
+  /// A jaw of length L fits between the legs of a wide notch: their distance <= L <= the
+  /// largest distance between their end points.
+  bool JawFitsBetween(const Segment2& e1, const Segment2& e2) const {
+    const Box2 box1 = SegmentBox(e1), box2 = SegmentBox(e2);
+    const double gap2 = BoxGapSquared(box1, box2);
+    if (gap2 > long_chord) return false;  // clearly farther than L
+    // The square roots only where the squares are within 1e-12 of L^2 (clearly
+    // nearer, or clearly farther, decides as the roots would).
+    if (!(gap2 < short_chord) && BoxDistance(box1, box2) > L) return false;
+    const double far2 = std::max({(e1.a - e2.a).squaredNorm(), (e1.a - e2.b).squaredNorm(),
+                                  (e1.b - e2.a).squaredNorm(), (e1.b - e2.b).squaredNorm()});
+    if (!(far2 > long_chord)) {
+      const double far = std::max(
+          {(e1.a - e2.a).norm(), (e1.a - e2.b).norm(), (e1.b - e2.a).norm(), (e1.b - e2.b).norm()});
+      if (far < L) return false;
+    }
+    return true;
+  }
+
+  /// Whether the bridge of notch `g` is valid at some sampled orientation of (lo, hi);
+  /// samples where the ends cannot fall within the legs (`within`) are invalid without a test.
+  bool BridgeSampled(const PrimitiveGeometry& g, double lo, double hi,
+                     const Interval& within) const {
+    static const std::array<double, kNotchSamples + 1> factors = [] {
+      std::array<double, kNotchSamples + 1> table{};
+      for (int k = 0; k <= kNotchSamples; ++k) {
+        table[k] = 1.0 - std::cos(M_PI * k / kNotchSamples);
+      }
+      return table;
+    }();
+    for (int k = 1; k < kNotchSamples; ++k) {
+      const double phi = ChebyshevSample(lo, hi, factors[k]);
+      if (phi < within.lo || phi > within.hi) continue;
+      if (BridgeAt(g, phi, L).valid) return true;
+    }
+    return false;
+  }
+
+  /// Pass 4: a C per bridged notch.
+  void AddNotches() const {
+    // Notches: legs e_i and e_j = e_{i+m}; the legs must turn clockwise (the notch
+    // opens towards the jaw); for m >= 2 the vertices between must lie above the bridge
+    // (checked by BridgeAt; the notch is kept if a sampled orientation admits one).
+    for (int i = 0; i < edges; ++i) {
+      for (int m = 1; m <= kMaxNotchSpan && m <= n - 2; ++m) {
+        if (!closed && i + m >= edges) break;
+        const int j = wrap(i + m);
+        const double beta1 = edge_angle[i], beta2 = edge_angle[j];
+        const double spread = planner::Wrap(beta1 - beta2);
+        if (!(spread > 1e-9 && spread < M_PI - 1e-9)) continue;
+        const Segment2 e1 = edge(i), e2 = edge(j);
+        if (m >= 2 && !JawFitsBetween(e1, e2)) continue;
+        PrimitiveGeometry g;
+        g.leg1 = e1;
+        g.leg2 = e2;
+        g.len1 = edge_len[i];
+        g.len2 = edge_len[j];
+        g.unit1 = edge_vec[i] / g.len1;
+        g.unit2 = edge_vec[j] / g.len2;
+        const double lo = beta2 + std::max(spread - 0.5 * M_PI, 0.0);
+        const double hi = beta2 + std::min(spread, 0.5 * M_PI);
+        if (m >= 2) {
+          // Each vertex between must be above some jaw X Y (X on leg 1, Y on leg 2):
+          // Cross(Y - X, v - X) is bilinear in the two leg parameters, so its largest
+          // value is at a pair of leg end points. (Tested before the arcsines below.)
+          bool possible = true;
+          for (int k = i + 2; possible && k < i + m; ++k) {
+            const Vec2& v = at(k);
+            double best = -1.0;
+            for (const Vec2& x : {e1.a, e1.b}) {
+              for (const Vec2& y : {e2.a, e2.b}) best = std::max(best, Cross(y - x, v - x));
+            }
+            possible = best > 0.0;
+            g.chain.push_back(v);
+          }
+          if (!possible) continue;
+        }
+        // Where both ends can fall within the legs (closed form): no orientation, no C.
+        const Interval within = EndsWithinLegs(g, beta2, spread, L);
+        if (within.Empty()) continue;
+        // Keep a wide notch only if the bridge exists somewhere.
+        if (m >= 2 && !BridgeSampled(g, lo, hi, within)) continue;
+        g.orientation = Around(lo, hi);
+        const double shift = g.orientation.lo - lo;
+        g.ends_within = {within.lo + shift, within.hi + shift};
+        g.region = BoxOf({e1.a, e1.b, e2.a, e2.b});
+        Primitive p;
+        p.type = PrimitiveType::kConcave;
+        p.contour = ci;
+        p.vertex = wrap(i + 1);
+        p.end_vertex = j;
+        if (vertex_parameters) {
+          SetParameters({e1.a, e2.b}, &p);
+        } else {
+          p.segment = {e1.a, e2.b};
+        }
+        add(p, std::move(g));
+      }
+    }
+  }
+};
+
 PrimitiveSet BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper) {
   PrimitiveSet set;
   BuildPrimitives(silhouette, grasper, &set);
@@ -204,10 +423,6 @@ void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, Primi
   const double long_chord = L * L * (1.0 + 1e-12);   // a squared length whose root is > L
   const double short_chord = L * L * (1.0 - 1e-12);  // ... whose root is < L
   const double cone = std::atan(grasper.friction);
-  const auto add = [&set](Primitive p, PrimitiveGeometry g) {
-    set.primitives.push_back(p);
-    set.geometry.push_back(std::move(g));
-  };
   // Per contour, once: edge vectors, lengths and directions (atan2), reused by every pass;
   // contour ci's edges are [first_edge[ci], first_edge[ci + 1]) of the flat arrays, whose
   // memory is kept for the thread's next call.
@@ -232,197 +447,29 @@ void BuildPrimitives(const Silhouette& silhouette, const Grasper& grasper, Primi
     first_edge[ci + 1] = e;
   }
   // Pass 1: S edges; pass 2: S bridges; pass 3: V; pass 4: C (deterministic order).
-  for (int pass = 0; pass < 4; ++pass) {
-    for (int ci = 0; ci < static_cast<int>(silhouette.contours.size()); ++ci) {
-      const Contour& contour = silhouette.contours[ci];
-      const auto& P = contour.points;
-      const int n = static_cast<int>(P.size());
-      const bool closed = contour.closed;
-      const int edges = closed ? n : n - 1;
-      // Vertex index k, for k in [-n, 2n) without a division in the common case.
-      const auto wrap = [n](int k) { return k < 0 ? k + n : (k >= n ? k - n : k); };
-      const auto at = [&](int k) -> const Vec2& { return P[wrap(k)]; };
-      const auto edge = [&](int k) { return Segment2{at(k), at(k + 1)}; };
-      const Vec2* const edge_vec = all_edge_vecs.data() + first_edge[ci];
-      const double* const edge_len = all_edge_lens.data() + first_edge[ci];
-      const double* const edge_angle = all_edge_angles.data() + first_edge[ci];
-
-      if (pass == 0) {
-        for (int i = 0; i < edges; ++i) {
-          Primitive p;
-          p.type = PrimitiveType::kStraight;
-          p.contour = ci;
-          p.vertex = i;
-          p.end_vertex = wrap(i + 1);
-          PrimitiveGeometry g;
-          SetParameters(edge(i), &p, &edge_angle[i], &g);  // the same atan2 of the same vector
-          g.orientation = Around(p.a - cone, p.a + cone);
-          g.region = SegmentBox(p.segment);
-          add(p, std::move(g));
-        }
-      } else if (pass == 1) {
-        // Slots narrower than L: chord P_i P_j with the vertices between strictly on its
-        // left (the part side) and the outer neighbours on its left or on it.
-        for (int i = closed ? 0 : 1; i < (closed ? n : n - 1); ++i) {
-          for (int m = 2; m <= kMaxBridgeSpan && m <= n - 2; ++m) {
-            if (!closed && i + m > n - 2) break;
-            const Vec2& pi = at(i);
-            const Vec2& pj = at(i + m);
-            const Vec2 chord = pj - pi;
-            // Clearly longer than L (by far more than the rounding of the square root).
-            if (chord.squaredNorm() > long_chord) continue;
-            const double len = chord.norm();
-            if (!(len > 0.0) || len > L) continue;
-            const double tol = 1e-12 * len;
-            // Cross(chord, v) >= -tol |v| and > tol |v|, with |v| taken only where the sign
-            // of the cross product, or its bound by tol (|v_x| + |v_y|) >= tol |v| (with a
-            // relative margin of 1e-12, far above the rounding), does not decide.
-            const auto on_left_or_on = [&](const Vec2& v) {
-              const double c = Cross(chord, v);
-              return c >= 0.0 || c >= -tol * v.norm();
-            };
-            const auto strictly_left = [&](const Vec2& v) {
-              const double c = Cross(chord, v);
-              if (!(c > 0.0)) return false;
-              if (c > tol * (std::abs(v.x()) + std::abs(v.y())) * (1.0 + 1e-12)) return true;
-              return c > tol * v.norm();
-            };
-            bool ok = on_left_or_on(at(i - 1) - pi) && on_left_or_on(at(i + m + 1) - pi);
-            for (int k = i + 1; ok && k < i + m; ++k) ok = strictly_left(at(k) - pi);
-            if (!ok) continue;
-            Primitive p;
-            p.type = PrimitiveType::kStraight;
-            p.contour = ci;
-            p.vertex = wrap(i);
-            p.end_vertex = wrap(i + m);
-            p.bridge = true;
-            PrimitiveGeometry g;
-            SetParameters({pi, pj}, &p, nullptr, &g);
-            g.orientation = Around(p.a - cone, p.a + cone);
-            g.region = SegmentBox(p.segment);
-            add(p, std::move(g));
-          }
-        }
-      } else if (pass == 2) {
-        for (int i = closed ? 0 : 1; i < (closed ? n : n - 1); ++i) {
-          const int e_in = wrap(i - 1), e_out = i;
-          const Vec2& din = edge_vec[e_in];
-          const Vec2& dout = edge_vec[e_out];
-          if (!(Cross(din, dout) > 0.0)) continue;
-          const double beta_in = edge_angle[e_in];
-          const double turn = planner::Wrap(edge_angle[e_out] - beta_in);  // in (0, pi)
-          Primitive p;
-          p.type = PrimitiveType::kConvex;
-          p.contour = ci;
-          p.vertex = p.end_vertex = i;
-          const Vec2 axis = (din.normalized() + dout.normalized()).normalized();
-          const Segment2 seg{at(i) - 0.5 * L * axis, at(i) + 0.5 * L * axis};
-          if (vertex_parameters) {
-            SetParameters(seg, &p);
-          } else {
-            p.segment = seg;
-          }
-          PrimitiveGeometry g;
-          g.orientation = Around(beta_in, beta_in + turn);
-          g.region = BoxOf({at(i)});
-          add(p, std::move(g));
-        }
-      } else {
-        // Notches: legs e_i and e_j = e_{i+m}; the legs must turn clockwise (the notch
-        // opens towards the jaw); for m >= 2 the vertices between must lie above the bridge
-        // (checked by BridgeAt; the notch is kept if a sampled orientation admits one).
-        for (int i = 0; i < edges; ++i) {
-          for (int m = 1; m <= kMaxNotchSpan && m <= n - 2; ++m) {
-            if (!closed && i + m >= edges) break;
-            const int j = wrap(i + m);
-            const double beta1 = edge_angle[i], beta2 = edge_angle[j];
-            const double spread = planner::Wrap(beta1 - beta2);
-            if (!(spread > 1e-9 && spread < M_PI - 1e-9)) continue;
-            const Segment2 e1 = edge(i), e2 = edge(j);
-            if (m >= 2) {
-              // A jaw of length L must fit between the legs: their distance <= L <= the
-              // largest distance between their end points.
-              const Box2 box1 = SegmentBox(e1), box2 = SegmentBox(e2);
-              const double gap2 = BoxGapSquared(box1, box2);
-              if (gap2 > long_chord) continue;  // clearly farther than L
-              // The square roots only where the squares are within 1e-12 of L^2 (clearly
-              // nearer, or clearly farther, decides as the roots would).
-              if (!(gap2 < short_chord) && BoxDistance(box1, box2) > L) continue;
-              const double far2 =
-                  std::max({(e1.a - e2.a).squaredNorm(), (e1.a - e2.b).squaredNorm(),
-                            (e1.b - e2.a).squaredNorm(), (e1.b - e2.b).squaredNorm()});
-              if (!(far2 > long_chord)) {
-                const double far = std::max({(e1.a - e2.a).norm(), (e1.a - e2.b).norm(),
-                                             (e1.b - e2.a).norm(), (e1.b - e2.b).norm()});
-                if (far < L) continue;
-              }
-            }
-            PrimitiveGeometry g;
-            g.leg1 = e1;
-            g.leg2 = e2;
-            g.len1 = edge_len[i];
-            g.len2 = edge_len[j];
-            g.unit1 = edge_vec[i] / g.len1;
-            g.unit2 = edge_vec[j] / g.len2;
-            const double lo = beta2 + std::max(spread - 0.5 * M_PI, 0.0);
-            const double hi = beta2 + std::min(spread, 0.5 * M_PI);
-            if (m >= 2) {
-              // Each vertex between must be above some jaw X Y (X on leg 1, Y on leg 2):
-              // Cross(Y - X, v - X) is bilinear in the two leg parameters, so its largest
-              // value is at a pair of leg end points. (Tested before the arcsines below.)
-              bool possible = true;
-              for (int k = i + 2; possible && k < i + m; ++k) {
-                const Vec2& v = at(k);
-                double best = -1.0;
-                for (const Vec2& x : {e1.a, e1.b}) {
-                  for (const Vec2& y : {e2.a, e2.b}) best = std::max(best, Cross(y - x, v - x));
-                }
-                possible = best > 0.0;
-                g.chain.push_back(v);
-              }
-              if (!possible) continue;
-            }
-            // Where both ends can fall within the legs (closed form): no orientation, no C.
-            const Interval within = EndsWithinLegs(g, beta2, spread, L);
-            if (within.Empty()) continue;
-            if (m >= 2) {
-              // Keep a wide notch only if the bridge exists somewhere (sampled; samples
-              // where the ends cannot fall within the legs are invalid without a test).
-              static const std::array<double, kNotchSamples + 1> factors = [] {
-                std::array<double, kNotchSamples + 1> table{};
-                for (int k = 0; k <= kNotchSamples; ++k) {
-                  table[k] = 1.0 - std::cos(M_PI * k / kNotchSamples);
-                }
-                return table;
-              }();
-              bool exists = false;
-              for (int k = 1; k < kNotchSamples && !exists; ++k) {
-                const double phi = ChebyshevSample(lo, hi, factors[k]);
-                if (phi < within.lo || phi > within.hi) continue;
-                exists = BridgeAt(g, phi, L).valid;
-              }
-              if (!exists) continue;
-            }
-            g.orientation = Around(lo, hi);
-            const double shift = g.orientation.lo - lo;
-            g.ends_within = {within.lo + shift, within.hi + shift};
-            g.region = BoxOf({e1.a, e1.b, e2.a, e2.b});
-            Primitive p;
-            p.type = PrimitiveType::kConcave;
-            p.contour = ci;
-            p.vertex = wrap(i + 1);
-            p.end_vertex = j;
-            if (vertex_parameters) {
-              SetParameters({e1.a, e2.b}, &p);
-            } else {
-              p.segment = {e1.a, e2.b};
-            }
-            add(p, std::move(g));
-          }
-        }
-      }
-    }
-  }
+  const auto contour_pass = [&](int ci) {
+    const Contour& contour = silhouette.contours[ci];
+    const int n = static_cast<int>(contour.points.size());
+    return ContourPass{&set,
+                       ci,
+                       contour.points,
+                       n,
+                       contour.closed,
+                       contour.closed ? n : n - 1,
+                       all_edge_vecs.data() + first_edge[ci],
+                       all_edge_lens.data() + first_edge[ci],
+                       all_edge_angles.data() + first_edge[ci],
+                       L,
+                       long_chord,
+                       short_chord,
+                       cone,
+                       vertex_parameters};
+  };
+  const int count = static_cast<int>(contours);
+  for (int ci = 0; ci < count; ++ci) contour_pass(ci).AddEdges();
+  for (int ci = 0; ci < count; ++ci) contour_pass(ci).AddSlotBridges();
+  for (int ci = 0; ci < count; ++ci) contour_pass(ci).AddVertices();
+  for (int ci = 0; ci < count; ++ci) contour_pass(ci).AddNotches();
 }
 
 }  // namespace planner

@@ -206,6 +206,275 @@ double RootNewton(const PrimitiveGeometry& gp, const PrimitiveGeometry& gq, doub
   return x;
 }
 
+/// A butterfly's pair of C primitives at the orientations of both fingers.
+struct ButterflyPair {
+  const Context& ctx;
+  int p, q;
+  const PrimitiveGeometry& gp;  ///< finger 1's notch
+  const PrimitiveGeometry& gq;  ///< finger 2's notch
+  double L;
+  Interval common;    ///< orientations theta of both primitives' sets (finger 2 turned by pi)
+  Interval feasible;  ///< ... where both bridges' ends can fall within their legs
+  Frame mid;          ///< frame of common.Mid()
+  bool prepared;      ///< legs prepared by BuildPrimitives: the closed form applies
+};
+
+/// The closed form of f (ClosedFormOf): per primitive, its bridge centre at phi is
+/// apex.u(phi) - r.(cos 2 phi, sin 2 phi); `scale` bounds the size of its terms.
+struct Terms {
+  Vec2 apex = Vec2::Zero(), r = Vec2::Zero();
+  double scale = 0.0;
+};
+struct ClosedForm {
+  Terms tp, tq;
+  Vec2 v = Vec2::Zero(), r = Vec2::Zero();  ///< f(t) = v.u(t) - r.(cos 2t, sin 2t)
+  double margin = 0.0;                      ///< bound of its rounding
+};
+
+/// Cheap bounds: both bridge centres lie in their regions' bounding circles; over the
+/// interval the offset between the circles' centres turns by at most its width. True when
+/// there is no common delta, or the aperture is above the opening everywhere: no butterfly.
+bool RegionsTooFar(const ButterflyPair& b) {
+  const Box2& r1 = b.gp.region;
+  const Box2& r2 = b.gq.region;
+  const Vec2 c = 0.5 * (r1.lo + r1.hi) - 0.5 * (r2.lo + r2.hi);
+  const double reach = 0.5 * ((r1.hi - r1.lo).norm() + (r2.hi - r2.lo).norm()) +
+                       c.norm() * 0.5 * b.common.Width() + b.ctx.eps;
+  if (std::abs(c.dot(b.mid.u)) > reach) return true;
+  return std::abs(c.dot(b.mid.n)) > reach + b.ctx.grasper.max_opening;
+}
+
+/// In exact arithmetic a primitive's bridge centre at phi is A.u(phi) - (L / X) (P cos 2 phi +
+/// Q sin 2 phi), A the leg lines' intersection, X = Cross(b1, b2), P = (b1x b2y + b1y b2x) / 2,
+/// Q = (b1y b2y - b1x b2x) / 2 (whether or not the ends fall within the legs), so f(t) =
+/// V.u(t) - R.(cos 2t, sin 2t) with V = A_p - A_q and R the sum of both (L / X) (P, Q).
+/// Legs prepared.
+ClosedForm ClosedFormOf(const PrimitiveGeometry& gp, const PrimitiveGeometry& gq, double L) {
+  const auto terms = [L](const PrimitiveGeometry& g) {
+    const Vec2& b1 = g.unit1;
+    const Vec2& b2 = g.unit2;
+    const Vec2 d = g.leg2.a - g.leg1.a;
+    const double x = Cross(b1, b2);
+    const double k1 = Cross(d, b2), k2 = Cross(d, b1);
+    const double lx = L / x;
+    return Terms{
+        g.leg1.a + (k1 / x) * b1,
+        {lx * 0.5 * (b1.x() * b2.y() + b1.y() * b2.x()),
+         lx * 0.5 * (b1.y() * b2.y() - b1.x() * b2.x())},
+        g.leg1.a.norm() + g.leg2.a.norm() + L + (std::abs(k1) + std::abs(k2) + L) / std::abs(x)};
+  };
+  ClosedForm cf;
+  cf.tp = terms(gp);
+  cf.tq = terms(gq);
+  cf.v = cf.tp.apex - cf.tq.apex;
+  cf.r = cf.tp.r + cf.tq.r;
+  cf.margin = 1e-9 * (cf.tp.scale + cf.tq.scale + cf.v.norm() + cf.r.norm());
+  return cf;
+}
+
+/// Exact sign test: the solver evaluates f only within the sample brackets that meet
+/// `feasible` (samples are at most 0.098 of the width apart); true when f keeps one sign
+/// there by more than the bound of the rounding, so that no bracket changes sign.
+bool ClosedFormKeepsSign(const ButterflyPair& b, const ClosedForm& cf) {
+  const double gap = 0.1 * b.common.Width();
+  const double lo = std::max(b.common.lo, b.feasible.lo - gap);
+  const double hi = std::min(b.common.hi, b.feasible.hi + gap);
+  const double h = 0.5 * (hi - lo) * (1.0 + 1e-9) + 1e-12;
+  if (!(lo <= hi && h < 0.25 * M_PI)) return false;
+  const Frame m = FrameAt(0.5 * (lo + hi));
+  double ch = 1.0, sh = 0.0;  // h < pi / 4: within a few ulps, far below the margin
+  CosSinSmall(h, &ch, &sh);
+  const Vec2& v = cf.v;
+  const Vec2& r = cf.r;
+  // The range of X cos d + Y sin d = |(X, Y)| cos(d - psi) over |d| <= w (w < pi/2).
+  const auto range = [](double x, double y, double c, double s, double* mn, double* mx) {
+    const double side = std::abs(y) * c;
+    *mx = (x > 0.0 && side <= x * s) ? std::hypot(x, y) : x * c + std::abs(y) * s;
+    *mn = (x < 0.0 && side <= -x * s) ? -std::hypot(x, y) : x * c - std::abs(y) * s;
+  };
+  double v_lo = 0.0, v_hi = 0.0, r_lo = 0.0, r_hi = 0.0;
+  range(v.dot(m.u), v.dot(m.n), ch, sh, &v_lo, &v_hi);
+  const Vec2 e(m.u.x() * m.u.x() - m.u.y() * m.u.y(), 2.0 * m.u.x() * m.u.y());
+  const Vec2 e_n(-e.y(), e.x());
+  range(r.dot(e), r.dot(e_n), ch * ch - sh * sh, 2.0 * sh * ch, &r_lo, &r_hi);
+  return v_lo - r_hi > cf.margin || v_hi - r_lo < -cf.margin;
+}
+
+/// f(theta) = delta of finger 1's bridge - delta of finger 2's (BridgeCenter of both);
+/// `defined` false where either bridge is not.
+double CenterOffset(const ButterflyPair& b, double t, bool* defined) {
+  double c1 = 0.0, c2 = 0.0;
+  *defined = BridgeCenter(b.gp, t, b.L, &c1) && BridgeCenter(b.gq, t + M_PI, b.L, &c2);
+  return c1 + c2;
+}
+
+/// A sample's f: `ok` and the value of f(t, &ok), or (exact false) only its sign.
+struct SampleValue {
+  bool ok = false, exact = true;
+  double f = 0.0;
+};
+
+constexpr double kSure = 1e-12;
+
+/// The lean tests of a C's bridge at u = (cp, sp) (sign -1: at -u): 1 sure to lean, 0 sure
+/// not to, -1 within kSure of a limit.
+int LeanTest(const PrimitiveGeometry& g, double sign, double cp, double sp) {
+  const Vec2& b1 = g.unit1;
+  const Vec2& b2 = g.unit2;
+  const double b1n = sign * (b1.y() * cp - b1.x() * sp);
+  const double b1u = sign * (b1.x() * cp + b1.y() * sp);
+  const double b2n = sign * (b2.y() * cp - b2.x() * sp);
+  const double b2u = sign * (b2.x() * cp + b2.y() * sp);
+  if (b1n < kLean - kSure || b1u < kLean - kSure || b2n > -kLean + kSure || b2u < kLean - kSure) {
+    return 0;
+  }
+  return b1n > kLean + kSure && b1u > kLean + kSure && b2n < -kLean - kSure && b2u > kLean + kSure
+             ? 1
+             : -1;
+}
+
+/// f at a sample t, from one sincos instead of two: finger 1's bridge centre as BridgeCenter
+/// computes it, finger 2's (at t + pi) from the closed form with cos and sin of t, used only
+/// where that decides as f would by far more than the rounding (the closed form, its lean
+/// tests at -u(t), within 1e-12 of the limits, and the sum more than the sign test's margin
+/// from 0); elsewhere f itself.
+SampleValue SampleAt(const ButterflyPair& b, const ClosedForm& cf, double t) {
+  SampleValue sv;
+  const double offset = t - b.mid.phi;
+  if (b.prepared && std::abs(offset) <= 0.8) {
+    // First without any library call: u(t) from u(mid) turned by the offset (CosSinSmall,
+    // within 1e-15 of u(t)); both fingers' lean tests and the whole closed form of f from
+    // it, used where every lean test is decided by more than 1e-12 and the closed form is
+    // farther from 0 than the margin (as the sign test on the interval). Either finger
+    // surely not leaning: f(t) is not defined.
+    double cd = 1.0, sd = 0.0;
+    CosSinSmall(offset, &cd, &sd);
+    const Vec2& mu = b.mid.u;
+    const double cp = mu.x() * cd - mu.y() * sd, sp = mu.y() * cd + mu.x() * sd;
+    const int lean_p = LeanTest(b.gp, 1.0, cp, sp);
+    if (lean_p == 0) return sv;  // f(t) is not defined
+    const int lean_q = LeanTest(b.gq, -1.0, cp, sp);
+    if (lean_q == 0) return sv;
+    if (lean_p == 1 && lean_q == 1) {
+      const Vec2 e(cp * cp - sp * sp, 2.0 * cp * sp);
+      const double closed = cf.v.x() * cp + cf.v.y() * sp - cf.r.dot(e);
+      if (std::abs(closed) > cf.margin) {
+        sv.ok = true;
+        sv.exact = false;
+        sv.f = closed;
+        return sv;
+      }
+    }
+  }
+  if (b.prepared) {
+    const double cp = std::cos(t), sp = std::sin(t);
+    double c1 = 0.0;
+    if (!BridgeCenterAt(b.gp, cp, sp, b.L, &c1)) return sv;  // f(t) is not defined either
+    // Finger 2's leg tests at u(t + pi) ~ -u(t), n(t + pi) ~ -n(t).
+    const Vec2& b1 = b.gq.unit1;
+    const Vec2& b2 = b.gq.unit2;
+    const double b1n = -(b1.x() * -sp + b1.y() * cp), b1u = -(b1.x() * cp + b1.y() * sp);
+    const double b2n = -(b2.x() * -sp + b2.y() * cp), b2u = -(b2.x() * cp + b2.y() * sp);
+    const bool lean =
+        b1n > kLean + kSure && b1u > kLean + kSure && b2n < -kLean - kSure && b2u > kLean + kSure;
+    const bool no_lean =
+        b1n < kLean - kSure || b1u < kLean - kSure || b2n > -kLean + kSure || b2u < kLean - kSure;
+    if (no_lean) return sv;  // f(t) is not defined
+    if (lean) {
+      const Vec2 e(cp * cp - sp * sp, 2.0 * cp * sp);
+      const double c2 = -cf.tq.apex.x() * cp - cf.tq.apex.y() * sp - cf.tq.r.dot(e);
+      const double closed = c1 + c2;
+      if (std::abs(closed) > cf.margin) {
+        sv.ok = true;
+        sv.exact = false;
+        sv.f = closed;
+        return sv;
+      }
+    }
+  }
+  sv.f = CenterOffset(b, t, &sv.ok);
+  return sv;
+}
+
+/// The orientation tolerance of the butterfly at theta: the reach (as SymmetricReach) of both
+/// bridges valid at theta -+ h, each decided from u(theta) turned by h (one sincos per step,
+/// not per bridge and side) where BridgeValidFrom is sure, else by BridgeAt. It is searched
+/// within what is left of `feasible` (where both bridges can be valid, often far narrower
+/// than `common`) on the nearer side, less kReachMargin beyond the slack of its ends: in
+/// eighths of `common`, the 20 butterflies of a 100-vertex gear rim had a tolerance of 0 where
+/// their bridges hold over 4.7 mrad.
+double ButterflyReach(const ButterflyPair& b, double theta, const Frame& fr1) {
+  constexpr double kReachMargin = 1e-7;  // rad
+  const double h_max = std::min(theta - std::max(b.common.lo, b.feasible.lo + kReachMargin),
+                                std::min(b.common.hi, b.feasible.hi - kReachMargin) - theta);
+  ValidMargins margins_p, margins_q;
+  if (b.prepared) {
+    margins_p = ValidMarginsOf(b.gp, b.L);
+    margins_q = ValidMarginsOf(b.gq, b.L);
+  }
+  const auto valid_at = [&](double angle, const Vec2& u) {
+    const int sure_p = b.prepared ? BridgeValidFrom(b.gp, u, b.L, margins_p) : -1;
+    if (sure_p == 0) return false;
+    if (sure_p < 0 && !BridgeFor(b.ctx, b.p, angle, false).valid) return false;
+    const int sure_q = b.prepared ? BridgeValidFrom(b.gq, -u, b.L, margins_q) : -1;
+    if (sure_q >= 0) return sure_q == 1;
+    return BridgeFor(b.ctx, b.q, angle, true).valid;
+  };
+  // Without chain vertices a bridge holds on one interval of orientations (each lean test
+  // holds on a half circle, each end's bound on its leg on one interval within it:
+  // EndsWithinLegs), and so do both bridges together.
+  const bool chainless = b.gp.chain.empty() && b.gq.chain.empty();
+  return Reach(
+      h_max,
+      [&](double h) {
+        // h <= h_max <= half the width of `common` <= pi / 4: no library call (u within
+        // 1e-15 of u(theta -+ h), as BridgeValidFrom needs).
+        double ch = 1.0, sh = 0.0;
+        if (h <= 0.8) {
+          CosSinSmall(h, &ch, &sh);
+        } else {
+          ch = std::cos(h);
+          sh = std::sin(h);
+        }
+        const Vec2& u0 = fr1.u;
+        const Vec2 u_minus(u0.x() * ch + u0.y() * sh, u0.y() * ch - u0.x() * sh);
+        const Vec2 u_plus(u0.x() * ch - u0.y() * sh, u0.y() * ch + u0.x() * sh);
+        return valid_at(theta - h, u_minus) && valid_at(theta + h, u_plus);
+      },
+      chainless);
+}
+
+/// The butterfly at root theta of f, if both bridges are valid there, the two gradient
+/// segments cross (equilibrium), the aperture is admissible and both finger bodies are free.
+void FinishButterfly(const ButterflyPair& b, double theta, std::vector<Grasp>* out) {
+  // BridgeFor(p, theta) and BridgeFor(q, theta, true) from the frames' cosines and sines.
+  const Frame fr1 = FrameAt(theta), fr2 = FrameAt(theta + M_PI);
+  const Bridge b1 = BridgeAtCosSin(b.gp, fr1.u.x(), fr1.u.y(), b.L);
+  const Bridge b2 = BridgeAtCosSin(b.gq, fr2.u.x(), fr2.u.y(), b.L);
+  if (!b1.valid || !b2.valid) return;
+  const PrimitiveGeometry& g1 = b.gp;
+  const PrimitiveGeometry& g2 = b.gq;
+  const Vec2 p1 = Gradient(b1.end1, g1.leg1.b - g1.leg1.a, fr1);
+  const Vec2 p2 = Gradient(b1.end2, g1.leg2.b - g1.leg2.a, fr1);
+  const Vec2 q1 = Gradient(b2.end1, g2.leg1.b - g2.leg1.a, fr1);
+  const Vec2 q2 = Gradient(b2.end2, g2.leg2.b - g2.leg2.a, fr1);
+  const double delta = b1.center;
+  const Context& ctx = b.ctx;
+  if (!(ProperlyCross(p1, p2, q1, q2) && ApertureAdmissible(ctx, -b2.height - b1.height) &&
+        FingerFree(ctx, fr1, b1.height, delta) && FingerFree(ctx, fr2, b2.height, b2.center))) {
+    return;
+  }
+  Pose pose;
+  pose.theta = theta;
+  pose.theta_half = ButterflyReach(b, theta, fr1);
+  const double r =
+      std::min(CaptureHalfWidth(ctx, b.p, fr1, b1), CaptureHalfWidth(ctx, b.q, fr2, b2));
+  pose.delta = delta;
+  pose.delta_range = {delta - r, delta + r};
+  Finish(ctx, GraspType::kButterfly, b.p, b.q, pose, fr1, b1.height, -b2.height, {b1.end1, b1.end2},
+         {b2.end1, b2.end2}, out);
+}
+
 }  // namespace
 
 void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
@@ -213,100 +482,35 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
       ctx.orientation[p], {ctx.orientation[q].lo - M_PI, ctx.orientation[q].hi - M_PI});
   if (!(common.Width() > 0.0)) return;
   // Both bridges valid at the root: theta within both ends-within-legs sets (a superset).
-  const Interval& wp = ctx.set.geometry[p].ends_within;
-  const Interval& wq = ctx.set.geometry[q].ends_within;
+  const PrimitiveGeometry& gp = ctx.set.geometry[p];
+  const PrimitiveGeometry& gq = ctx.set.geometry[q];
+  const Interval& wp = gp.ends_within;
+  const Interval& wq = gq.ends_within;
   if (wp.Empty() || wq.Empty()) return;
   const Interval both = IntersectCircular(wp, {wq.lo - M_PI, wq.hi - M_PI});
   if (both.Empty()) return;
   // `both` in the branch of `common` (both are expressed near orientation[p]).
   const double branch = kTwoPi * Round((common.Mid() - both.Mid()) / kTwoPi);
-  const Interval feasible{both.lo + branch, both.hi + branch};
-  const Frame mid = FrameAt(common.Mid());
-  {
-    // Cheap bounds first: both bridge centres lie in their regions' bounding circles; over
-    // the interval the offset between the circles' centres turns by at most its width. No
-    // common delta, or an aperture above the opening everywhere: no butterfly.
-    const Box2& r1 = ctx.set.geometry[p].region;
-    const Box2& r2 = ctx.set.geometry[q].region;
-    const Vec2 c = 0.5 * (r1.lo + r1.hi) - 0.5 * (r2.lo + r2.hi);
-    const double reach = 0.5 * ((r1.hi - r1.lo).norm() + (r2.hi - r2.lo).norm()) +
-                         c.norm() * 0.5 * common.Width() + ctx.eps;
-    if (std::abs(c.dot(mid.u)) > reach) return;
-    if (std::abs(c.dot(mid.n)) > reach + ctx.grasper.max_opening) return;
+  const ButterflyPair b{ctx,
+                        p,
+                        q,
+                        gp,
+                        gq,
+                        ctx.grasper.finger_length,
+                        common,
+                        {both.lo + branch, both.hi + branch},
+                        FrameAt(common.Mid()),
+                        gp.len1 > 0.0 && gq.len1 > 0.0};
+  if (RegionsTooFar(b)) return;
+  ClosedForm cf;
+  if (b.prepared) {
+    cf = ClosedFormOf(gp, gq, b.L);
+    if (ClosedFormKeepsSign(b, cf)) return;
   }
-  const double L = ctx.grasper.finger_length;
-  const PrimitiveGeometry& gp = ctx.set.geometry[p];
-  const PrimitiveGeometry& gq = ctx.set.geometry[q];
-  // Legs prepared by BuildPrimitives: the closed form of f below applies.
-  const bool prepared = gp.len1 > 0.0 && gq.len1 > 0.0;
-  struct Terms {
-    Vec2 apex = Vec2::Zero(), r = Vec2::Zero();
-    double scale = 0.0;
-  };
-  Terms tp, tq;
-  Vec2 closed_v = Vec2::Zero(), closed_r = Vec2::Zero();
-  double closed_margin = 0.0;
-  if (prepared) {
-    // Exact sign test. In exact arithmetic a primitive's bridge centre at phi is
-    // A.u(phi) - (L / X) (P cos 2 phi + Q sin 2 phi), A the leg lines' intersection, X =
-    // Cross(b1, b2), P = (b1x b2y + b1y b2x) / 2, Q = (b1y b2y - b1x b2x) / 2 (whether or not
-    // the ends fall within the legs), so f(t) = V.u(t) - R.(cos 2t, sin 2t) with V = A_p - A_q
-    // and R the sum of both (L / X) (P, Q). The solver evaluates f only within the sample
-    // brackets that meet `feasible` (samples are at most 0.098 of the width apart): if f
-    // keeps one sign there by more than a bound of the rounding, no bracket changes sign.
-    const auto terms = [L](const PrimitiveGeometry& g) {
-      const Vec2& b1 = g.unit1;
-      const Vec2& b2 = g.unit2;
-      const Vec2 d = g.leg2.a - g.leg1.a;
-      const double x = Cross(b1, b2);
-      const double k1 = Cross(d, b2), k2 = Cross(d, b1);
-      const double lx = L / x;
-      return Terms{
-          g.leg1.a + (k1 / x) * b1,
-          {lx * 0.5 * (b1.x() * b2.y() + b1.y() * b2.x()),
-           lx * 0.5 * (b1.y() * b2.y() - b1.x() * b2.x())},
-          g.leg1.a.norm() + g.leg2.a.norm() + L + (std::abs(k1) + std::abs(k2) + L) / std::abs(x)};
-    };
-    tp = terms(gp);
-    tq = terms(gq);
-    closed_v = tp.apex - tq.apex;
-    closed_r = tp.r + tq.r;
-    closed_margin = 1e-9 * (tp.scale + tq.scale + closed_v.norm() + closed_r.norm());
-    const double gap = 0.1 * common.Width();
-    const double lo = std::max(common.lo, feasible.lo - gap);
-    const double hi = std::min(common.hi, feasible.hi + gap);
-    const double h = 0.5 * (hi - lo) * (1.0 + 1e-9) + 1e-12;
-    if (lo <= hi && h < 0.25 * M_PI) {
-      const Frame m = FrameAt(0.5 * (lo + hi));
-      double ch = 1.0, sh = 0.0;  // h < pi / 4: within a few ulps, far below the margin
-      CosSinSmall(h, &ch, &sh);
-      const Vec2& v = closed_v;
-      const Vec2& r = closed_r;
-      // The range of X cos d + Y sin d = |(X, Y)| cos(d - psi) over |d| <= w (w < pi/2).
-      const auto range = [](double x, double y, double c, double s, double* mn, double* mx) {
-        const double side = std::abs(y) * c;
-        *mx = (x > 0.0 && side <= x * s) ? std::hypot(x, y) : x * c + std::abs(y) * s;
-        *mn = (x < 0.0 && side <= -x * s) ? -std::hypot(x, y) : x * c - std::abs(y) * s;
-      };
-      double v_lo = 0.0, v_hi = 0.0, r_lo = 0.0, r_hi = 0.0;
-      range(v.dot(m.u), v.dot(m.n), ch, sh, &v_lo, &v_hi);
-      const Vec2 e(m.u.x() * m.u.x() - m.u.y() * m.u.y(), 2.0 * m.u.x() * m.u.y());
-      const Vec2 e_n(-e.y(), e.x());
-      range(r.dot(e), r.dot(e_n), ch * ch - sh * sh, 2.0 * sh * ch, &r_lo, &r_hi);
-      const double margin = closed_margin;
-      if (v_lo - r_hi > margin || v_hi - r_lo < -margin) return;
-    }
-  }
-  // f(theta) = delta of finger 1's bridge - delta of finger 2's; roots by sampling and
-  // bisection over the open common interval.
-  const auto f = [&](double t, bool* defined) {
-    double c1 = 0.0, c2 = 0.0;
-    *defined = BridgeCenter(gp, t, L, &c1) && BridgeCenter(gq, t + M_PI, L, &c2);
-    return c1 + c2;
-  };
-  // Samples whose neighbouring brackets both miss `feasible` are not evaluated (a root
-  // there gives no butterfly); a bracket with a sign change is solved by the Illinois
-  // variant of regula falsi (superlinear, bracketing) down to a few ulps.
+  // Roots of f by sampling over the open common interval: samples whose neighbouring
+  // brackets both miss `feasible` are not evaluated (a root there gives no butterfly); a
+  // bracket with a sign change is solved by RootNewton (legs prepared) or the Illinois
+  // variant of regula falsi, down to a few ulps.
   static const std::array<double, kButterflySamples + 1> factors = [] {
     std::array<double, kButterflySamples + 1> table{};
     for (int k = 0; k <= kButterflySamples; ++k) {
@@ -316,93 +520,9 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
   }();
   const auto sample = [&](int i) { return ChebyshevSample(common.lo, common.hi, factors[i]); };
   const auto bracket_feasible = [&](double a, double c) {
-    return c >= feasible.lo && a <= feasible.hi;
+    return c >= b.feasible.lo && a <= b.feasible.hi;
   };
-  // A sample's f: `ok` and the value of f(t, &ok), or (exact false) only its sign, from one
-  // sincos instead of two: finger 1's bridge centre as BridgeCenter computes it, finger 2's
-  // (at t + pi) from the closed form above with cos and sin of t, used only where that
-  // decides as f would by far more than the rounding (the closed form, its lean tests at
-  // -u(t), within 1e-12 of the limits, and the sum more than the sign test's margin from
-  // 0); elsewhere f itself.
-  struct SampleValue {
-    bool ok = false, exact = true;
-    double f = 0.0;
-  };
-  constexpr double kSure = 1e-12;
-  const auto sample_value = [&](double t) {
-    SampleValue sv;
-    const double offset = t - mid.phi;
-    if (prepared && std::abs(offset) <= 0.8) {
-      // First without any library call: u(t) from u(mid) turned by the offset (CosSinSmall,
-      // within 1e-15 of u(t)); both fingers' lean tests and the whole closed form of f from
-      // it, used where every lean test is decided by more than 1e-12 and the closed form is
-      // farther from 0 than the margin (as the sign test on the interval above). Either
-      // finger surely not leaning: f(t) is not defined.
-      double cd = 1.0, sd = 0.0;
-      CosSinSmall(offset, &cd, &sd);
-      const double cp = mid.u.x() * cd - mid.u.y() * sd, sp = mid.u.y() * cd + mid.u.x() * sd;
-      bool sure = true;
-      const auto lean_test = [&](const PrimitiveGeometry& g, double sign) {  // 1, 0, or -1
-        const Vec2& b1 = g.unit1;
-        const Vec2& b2 = g.unit2;
-        const double b1n = sign * (b1.y() * cp - b1.x() * sp);
-        const double b1u = sign * (b1.x() * cp + b1.y() * sp);
-        const double b2n = sign * (b2.y() * cp - b2.x() * sp);
-        const double b2u = sign * (b2.x() * cp + b2.y() * sp);
-        if (b1n < kLean - kSure || b1u < kLean - kSure || b2n > -kLean + kSure ||
-            b2u < kLean - kSure) {
-          return 0;
-        }
-        return b1n > kLean + kSure && b1u > kLean + kSure && b2n < -kLean - kSure &&
-                       b2u > kLean + kSure
-                   ? 1
-                   : -1;
-      };
-      const int lean_p = lean_test(gp, 1.0);
-      if (lean_p == 0) return sv;  // f(t) is not defined
-      const int lean_q = lean_test(gq, -1.0);
-      if (lean_q == 0) return sv;
-      sure = lean_p == 1 && lean_q == 1;
-      if (sure) {
-        const Vec2 e(cp * cp - sp * sp, 2.0 * cp * sp);
-        const double closed = closed_v.x() * cp + closed_v.y() * sp - closed_r.dot(e);
-        if (std::abs(closed) > closed_margin) {
-          sv.ok = true;
-          sv.exact = false;
-          sv.f = closed;
-          return sv;
-        }
-      }
-    }
-    if (prepared) {
-      const double cp = std::cos(t), sp = std::sin(t);
-      double c1 = 0.0;
-      if (!BridgeCenterAt(gp, cp, sp, L, &c1)) return sv;  // f(t) is not defined either
-      // Finger 2's leg tests at u(t + pi) ~ -u(t), n(t + pi) ~ -n(t).
-      const Vec2& b1 = gq.unit1;
-      const Vec2& b2 = gq.unit2;
-      const double b1n = -(b1.x() * -sp + b1.y() * cp), b1u = -(b1.x() * cp + b1.y() * sp);
-      const double b2n = -(b2.x() * -sp + b2.y() * cp), b2u = -(b2.x() * cp + b2.y() * sp);
-      const bool lean =
-          b1n > kLean + kSure && b1u > kLean + kSure && b2n < -kLean - kSure && b2u > kLean + kSure;
-      const bool no_lean =
-          b1n < kLean - kSure || b1u < kLean - kSure || b2n > -kLean + kSure || b2u < kLean - kSure;
-      if (no_lean) return sv;  // f(t) is not defined
-      if (lean) {
-        const Vec2 e(cp * cp - sp * sp, 2.0 * cp * sp);
-        const double c2 = -tq.apex.x() * cp - tq.apex.y() * sp - tq.r.dot(e);
-        const double closed = c1 + c2;
-        if (std::abs(closed) > closed_margin) {
-          sv.ok = true;
-          sv.exact = false;
-          sv.f = closed;
-          return sv;
-        }
-      }
-    }
-    sv.f = f(t, &sv.ok);
-    return sv;
-  };
+  const auto f = [&b](double t, bool* defined) { return CenterOffset(b, t, defined); };
   double prev_t = 0.0, prev_f = 0.0;
   bool prev_ok = false, prev_exact = true;
   for (int i = 1; i < kButterflySamples; ++i) {
@@ -414,84 +534,16 @@ void SolveButterfly(const Context& ctx, int p, int q, std::vector<Grasp>* out) {
       prev_ok = false;
       continue;
     }
-    const SampleValue value = sample_value(t);
+    const SampleValue value = SampleAt(b, cf, t);
     const bool ok = value.ok;
-    double v = value.f;
+    const double v = value.f;
     // A sign value is non-zero and has the sign of f, so the bracket test decides as on f;
     // the root finder starts from f's values.
     if (ok && prev_ok && ((prev_f < 0.0) != (v < 0.0) || v == 0.0) && bracket_feasible(prev_t, t)) {
-      const double theta =
-          prepared ? RootNewton(gp, gq, L, mid, closed_v, closed_r, prev_t, prev_f, t, v)
-                   : RootIllinois(f, prev_t, prev_f, prev_exact, t, v, value.exact);
-      // BridgeFor(p, theta) and BridgeFor(q, theta, true) from the frames' cosines and sines.
-      const Frame fr1 = FrameAt(theta), fr2 = FrameAt(theta + M_PI);
-      const Bridge b1 = BridgeAtCosSin(gp, fr1.u.x(), fr1.u.y(), L);
-      const Bridge b2 = BridgeAtCosSin(gq, fr2.u.x(), fr2.u.y(), L);
-      if (b1.valid && b2.valid) {
-        const PrimitiveGeometry& g1 = ctx.set.geometry[p];
-        const PrimitiveGeometry& g2 = ctx.set.geometry[q];
-        const Vec2 p1 = Gradient(b1.end1, g1.leg1.b - g1.leg1.a, fr1);
-        const Vec2 p2 = Gradient(b1.end2, g1.leg2.b - g1.leg2.a, fr1);
-        const Vec2 q1 = Gradient(b2.end1, g2.leg1.b - g2.leg1.a, fr1);
-        const Vec2 q2 = Gradient(b2.end2, g2.leg2.b - g2.leg2.a, fr1);
-        const double delta = b1.center;
-        if (ProperlyCross(p1, p2, q1, q2) && ApertureAdmissible(ctx, -b2.height - b1.height) &&
-            FingerFree(ctx, fr1, b1.height, delta) && FingerFree(ctx, fr2, b2.height, b2.center)) {
-          Pose pose;
-          pose.theta = theta;
-          // The reach (as SymmetricReach) of both bridges valid at theta -+ h, each decided
-          // from u(theta) turned by h (one sincos per step, not per bridge and side) where
-          // BridgeValidFrom is sure, else by BridgeAt. It is searched within what is left of
-          // `feasible` (where both bridges can be valid, often far narrower than `common`) on
-          // the nearer side, less kReachMargin beyond the slack of its ends: in eighths of
-          // `common`, the 20 butterflies of a 100-vertex gear rim had a tolerance of 0 where
-          // their bridges hold over 4.7 mrad.
-          constexpr double kReachMargin = 1e-7;  // rad
-          const double h_max = std::min(theta - std::max(common.lo, feasible.lo + kReachMargin),
-                                        std::min(common.hi, feasible.hi - kReachMargin) - theta);
-          ValidMargins margins_p, margins_q;
-          if (prepared) {
-            margins_p = ValidMarginsOf(gp, L);
-            margins_q = ValidMarginsOf(gq, L);
-          }
-          const auto valid_at = [&](double angle, const Vec2& u) {
-            const int sure_p = prepared ? BridgeValidFrom(gp, u, L, margins_p) : -1;
-            if (sure_p == 0) return false;
-            if (sure_p < 0 && !BridgeFor(ctx, p, angle, false).valid) return false;
-            const int sure_q = prepared ? BridgeValidFrom(gq, -u, L, margins_q) : -1;
-            if (sure_q >= 0) return sure_q == 1;
-            return BridgeFor(ctx, q, angle, true).valid;
-          };
-          // Without chain vertices a bridge holds on one interval of orientations (each lean
-          // test holds on a half circle, each end's bound on its leg on one interval within
-          // it: EndsWithinLegs), and so do both bridges together.
-          const bool chainless = gp.chain.empty() && gq.chain.empty();
-          pose.theta_half = Reach(
-              h_max,
-              [&](double h) {
-                // h <= h_max <= half the width of `common` <= pi / 4: no library call (u within
-                // 1e-15 of u(theta -+ h), as BridgeValidFrom needs).
-                double ch = 1.0, sh = 0.0;
-                if (h <= 0.8) {
-                  CosSinSmall(h, &ch, &sh);
-                } else {
-                  ch = std::cos(h);
-                  sh = std::sin(h);
-                }
-                const Vec2& u0 = fr1.u;
-                const Vec2 u_minus(u0.x() * ch + u0.y() * sh, u0.y() * ch - u0.x() * sh);
-                const Vec2 u_plus(u0.x() * ch - u0.y() * sh, u0.y() * ch + u0.x() * sh);
-                return valid_at(theta - h, u_minus) && valid_at(theta + h, u_plus);
-              },
-              chainless);
-          const double r =
-              std::min(CaptureHalfWidth(ctx, p, fr1, b1), CaptureHalfWidth(ctx, q, fr2, b2));
-          pose.delta = delta;
-          pose.delta_range = {delta - r, delta + r};
-          Finish(ctx, GraspType::kButterfly, p, q, pose, fr1, b1.height, -b2.height,
-                 {b1.end1, b1.end2}, {b2.end1, b2.end2}, out);
-        }
-      }
+      const double theta = b.prepared
+                               ? RootNewton(gp, gq, b.L, b.mid, cf.v, cf.r, prev_t, prev_f, t, v)
+                               : RootIllinois(f, prev_t, prev_f, prev_exact, t, v, value.exact);
+      FinishButterfly(b, theta, out);
     }
     prev_t = t;
     prev_f = v;

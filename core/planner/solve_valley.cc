@@ -50,11 +50,13 @@ void NoteValleyFailure(const Context& ctx, int k) {
   if (state >= 0 && state < kValleyFailuresBeforeCheck) ++state;
 }
 
-}  // namespace
-
-void SolveValley(const Context& ctx, GraspType type, int p, int q, double theta, double theta_half,
-                 std::vector<Grasp>* out, const Frame* frame1) {
-  const Frame fr1 = frame1 != nullptr ? *frame1 : FrameAt(theta), fr2 = FrameAt(theta + M_PI);
+/// The windows delta (frame of finger 1) at which both fingers touch their primitives and
+/// their contacts overlap as the configuration needs (triangle: the vertex strictly inside
+/// the S contact; trapezoid: the two contact intervals overlap with positive length); empty
+/// if none.
+Interval ValleyOverlap(const Context& ctx, GraspType type, int p, int q, const Frame& fr1,
+                       const Frame& fr2) {
+  const Interval kNone{1.0, 0.0};
   const Interval r1 = ValleyRange(ctx, p, fr1);
   const Interval r2c = ValleyRange(ctx, q, fr2);
   Interval range{std::max(r1.lo, -r2c.hi), std::min(r1.hi, -r2c.lo)};
@@ -69,17 +71,26 @@ void SolveValley(const Context& ctx, GraspType type, int p, int q, double theta,
     // window (the V's valley range).
     const Vec2 v = 0.5 * (Q.segment.a + Q.segment.b);
     const double s = v.dot(u);
-    if (!(s > s_p0 + ctx.eps && s < s_p1 - ctx.eps)) return;
+    if (!(s > s_p0 + ctx.eps && s < s_p1 - ctx.eps)) return kNone;
   } else {
     // The two contact intervals overlap with positive length: the window meets the common
     // part of the two edges' projections.
     const double q0 = std::min(Q.segment.a.dot(u), Q.segment.b.dot(u));
     const double q1 = std::max(Q.segment.a.dot(u), Q.segment.b.dot(u));
     const double lo = std::max(s_p0, q0), hi = std::min(s_p1, q1);
-    if (!(hi - lo > ctx.eps)) return;
+    if (!(hi - lo > ctx.eps)) return kNone;
     range.lo = std::max(range.lo, lo - 0.5 * L + ctx.eps);
     range.hi = std::min(range.hi, hi + 0.5 * L - ctx.eps);
   }
+  return range;
+}
+
+}  // namespace
+
+void SolveValley(const Context& ctx, GraspType type, int p, int q, double theta, double theta_half,
+                 std::vector<Grasp>* out, const Frame* frame1) {
+  const Frame fr1 = frame1 != nullptr ? *frame1 : FrameAt(theta), fr2 = FrameAt(theta + M_PI);
+  const Interval range = ValleyOverlap(ctx, type, p, q, fr1, fr2);
   if (range.Empty()) return;
 
   // Trim by the collision of both finger bodies (flush fingers: the valley is flat, so
