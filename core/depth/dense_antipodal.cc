@@ -6,6 +6,7 @@
 #include <limits>
 #include <numeric>
 #include <string>
+#include <utility>
 
 #include "core/checks.h"
 #include "core/errors.h"
@@ -270,22 +271,15 @@ void ValidateDenseAntipodalParams(const DenseAntipodalParams& p) {
               "dense-antipodal: sigmas, margins and clearances must be >= 0");
 }
 
-std::vector<DenseGrasp> PlanDenseAntipodal(const DepthImage& image, const DenseAntipodalParams& p,
-                                           std::uint64_t seed, DenseAntipodalStats* stats) {
-  ValidateDenseAntipodalParams(p);
-  const auto start = std::chrono::steady_clock::now();
-  DenseAntipodalStats st;
-  std::vector<DenseGrasp> out;
-  if (image.width() < 3 || image.height() < 3) {
-    if (stats != nullptr) *stats = st;
-    return out;
-  }
-  const Prepared prep(image, p.edge_jump);
-  const Evaluator eval(prep, p);
+namespace {
 
-  // A seeded subsample of the edge pixels (a partial Fisher-Yates shuffle).
+/// Edge points (world) and their normals of a seeded subsample of the edge pixels (a partial
+/// Fisher-Yates shuffle, then sorted: independent of the shuffle's details).
+void SampleEdges(const Prepared& prep, const DenseAntipodalParams& p, std::uint64_t seed,
+                 DenseAntipodalStats* st, std::vector<Eigen::Vector3d>* points,
+                 std::vector<Eigen::Vector2d>* normals) {
   std::vector<int> edges = prep.edges();
-  st.edge_pixels = static_cast<int>(edges.size());
+  st->edge_pixels = static_cast<int>(edges.size());
   const size_t keep = std::min(edges.size(), static_cast<size_t>(p.max_edge_pixels));
   for (size_t i = 0; i < keep; ++i) {
     const size_t j = i + static_cast<size_t>(Draw(seed, 1, i) % (edges.size() - i));
@@ -293,14 +287,23 @@ std::vector<DenseGrasp> PlanDenseAntipodal(const DepthImage& image, const DenseA
   }
   edges.resize(keep);
   std::sort(edges.begin(), edges.end());  // order-independent of the shuffle's details
-  std::vector<Eigen::Vector3d> points(keep);
-  std::vector<Eigen::Vector2d> normals(keep);
+  points->resize(keep);
+  normals->resize(keep);
   for (size_t i = 0; i < keep; ++i) {
-    points[i] = prep.PointW(edges[i]);
-    normals[i] = prep.NormalW(edges[i]);
+    (*points)[i] = prep.PointW(edges[i]);
+    (*normals)[i] = prep.NormalW(edges[i]);
   }
+}
 
-  // Antipodal pairs: the axis from i to j; i's normal points along -axis, j's along +axis.
+/// Antipodal pairs (i, j), i < j: the axis from i to j; i's normal points along -axis, j's
+/// along +axis, within the friction cone, the width admissible and the midpoint in the
+/// region; then a seeded sample of at most max_candidates of them (a grasp and its reverse
+/// are the same: pairs are unordered).
+std::vector<std::pair<int, int>> CandidatePairs(const std::vector<Eigen::Vector3d>& points,
+                                                const std::vector<Eigen::Vector2d>& normals,
+                                                const DenseAntipodalParams& p, std::uint64_t seed,
+                                                DenseAntipodalStats* st) {
+  const size_t keep = points.size();
   const double cos_cone = std::cos(std::atan(p.friction));
   const double max_width = p.max_opening - 2.0 * p.opening_clearance;
   std::vector<std::pair<int, int>> pairs;
@@ -308,7 +311,7 @@ std::vector<DenseGrasp> PlanDenseAntipodal(const DepthImage& image, const DenseA
     if (normals[i].isZero()) continue;
     for (size_t j = i + 1; j < keep; ++j) {
       if (normals[j].isZero()) continue;
-      ++st.pairs_tested;
+      ++st->pairs_tested;
       const Eigen::Vector2d d = points[j].head<2>() - points[i].head<2>();
       const double w = d.norm();
       if (w < p.min_opening || w > max_width) continue;
@@ -319,68 +322,74 @@ std::vector<DenseGrasp> PlanDenseAntipodal(const DepthImage& image, const DenseA
       pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
     }
   }
-  st.antipodal_pairs = static_cast<long long>(pairs.size());
-  // Sample the candidates (a grasp and its reverse are the same: pairs are unordered).
+  st->antipodal_pairs = static_cast<long long>(pairs.size());
   const size_t take = std::min(pairs.size(), static_cast<size_t>(p.max_candidates));
   for (size_t i = 0; i < take; ++i) {
     const size_t j = i + static_cast<size_t>(Draw(seed, 2, i) % (pairs.size() - i));
     std::swap(pairs[i], pairs[j]);
   }
   pairs.resize(take);
-  st.candidates = static_cast<int>(take);
+  st->candidates = static_cast<int>(take);
+  return pairs;
+}
 
-  for (size_t c = 0; c < pairs.size(); ++c) {
-    const Eigen::Vector3d& a = points[static_cast<size_t>(pairs[c].first)];
-    const Eigen::Vector3d& b = points[static_cast<size_t>(pairs[c].second)];
-    const Eigen::Vector2d d = b.head<2>() - a.head<2>();
-    const double width = d.norm();
-    const Eigen::Vector2d n = d / width;
-    Pose pose{0.5 * (a.head<2>() + b.head<2>()), std::atan2(-n.x(), n.y()), 0.0};
-    const double grip = std::min(a.z(), b.z());
-    // Fingertips insertion_depth below the lower contact, raised until the fingers fit.
-    Check nominal;
-    for (double tip = grip - p.insertion_depth; tip <= grip - p.min_overlap + 1e-12;
-         tip += kRaiseStep) {
-      pose.tip_z = tip;
-      if (eval.FingersFit(pose, width)) {
-        nominal = eval.Close(pose, width);
-        break;
-      }
+/// Candidate number c on contacts a and b: the grasp with its robustness (the share of
+/// robustness_samples perturbed poses that still hold), or false when the fingers fit at no
+/// height or the nominal close fails.
+bool EvaluateCandidate(const Evaluator& eval, const DenseAntipodalParams& p, std::uint64_t seed,
+                       size_t c, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                       DenseGrasp* out) {
+  const Eigen::Vector2d d = b.head<2>() - a.head<2>();
+  const double width = d.norm();
+  const Eigen::Vector2d n = d / width;
+  Pose pose{0.5 * (a.head<2>() + b.head<2>()), std::atan2(-n.x(), n.y()), 0.0};
+  const double grip = std::min(a.z(), b.z());
+  // Fingertips insertion_depth below the lower contact, raised until the fingers fit.
+  Check nominal;
+  for (double tip = grip - p.insertion_depth; tip <= grip - p.min_overlap + 1e-12;
+       tip += kRaiseStep) {
+    pose.tip_z = tip;
+    if (eval.FingersFit(pose, width)) {
+      nominal = eval.Close(pose, width);
+      break;
     }
-    if (!nominal.ok) continue;
-    ++st.collision_free;
-    int passed = 0;
-    for (int k = 0; k < p.robustness_samples; ++k) {
-      const std::uint64_t base =
-          (static_cast<std::uint64_t>(c) << 20) + static_cast<std::uint64_t>(k) * 8;
-      Pose q = pose;
-      q.center.x() += p.position_sigma * Normal(Draw(seed, 3, base), Draw(seed, 3, base + 1));
-      q.center.y() += p.position_sigma * Normal(Draw(seed, 3, base + 2), Draw(seed, 3, base + 3));
-      q.theta += p.angle_sigma * Normal(Draw(seed, 3, base + 4), Draw(seed, 3, base + 5));
-      q.tip_z += p.depth_sigma * Normal(Draw(seed, 3, base + 6), Draw(seed, 3, base + 7));
-      passed += eval.Evaluate(q, width).ok ? 1 : 0;
-    }
-    DenseGrasp g;
-    g.center_W = Eigen::Vector3d(pose.center.x(), pose.center.y(), pose.tip_z);
-    g.theta = pose.theta;
-    g.opening = nominal.opening;
-    g.top_z = std::max(a.z(), b.z());
-    g.contact1_W = a;
-    g.contact2_W = b;
-    g.robustness =
-        p.robustness_samples > 0 ? static_cast<double>(passed) / p.robustness_samples : 1.0;
-    out.push_back(g);
   }
-  // Best first: robustness, then height (the top of the pile), then position (a total
-  // order, so the ranking does not depend on the sort's stability).
-  std::sort(out.begin(), out.end(), [](const DenseGrasp& x, const DenseGrasp& y) {
+  if (!nominal.ok) return false;
+  int passed = 0;
+  for (int k = 0; k < p.robustness_samples; ++k) {
+    const std::uint64_t base =
+        (static_cast<std::uint64_t>(c) << 20) + static_cast<std::uint64_t>(k) * 8;
+    Pose q = pose;
+    q.center.x() += p.position_sigma * Normal(Draw(seed, 3, base), Draw(seed, 3, base + 1));
+    q.center.y() += p.position_sigma * Normal(Draw(seed, 3, base + 2), Draw(seed, 3, base + 3));
+    q.theta += p.angle_sigma * Normal(Draw(seed, 3, base + 4), Draw(seed, 3, base + 5));
+    q.tip_z += p.depth_sigma * Normal(Draw(seed, 3, base + 6), Draw(seed, 3, base + 7));
+    passed += eval.Evaluate(q, width).ok ? 1 : 0;
+  }
+  DenseGrasp& g = *out;
+  g.center_W = Eigen::Vector3d(pose.center.x(), pose.center.y(), pose.tip_z);
+  g.theta = pose.theta;
+  g.opening = nominal.opening;
+  g.top_z = std::max(a.z(), b.z());
+  g.contact1_W = a;
+  g.contact2_W = b;
+  g.robustness =
+      p.robustness_samples > 0 ? static_cast<double>(passed) / p.robustness_samples : 1.0;
+  return true;
+}
+
+/// Best first: robustness, then height (the top of the pile), then position (a total order,
+/// so the ranking does not depend on the sort's stability); near-duplicates of a better
+/// grasp dropped; at most max_grasps.
+std::vector<DenseGrasp> RankDistinct(std::vector<DenseGrasp> found, int max_grasps) {
+  std::sort(found.begin(), found.end(), [](const DenseGrasp& x, const DenseGrasp& y) {
     if (x.robustness != y.robustness) return x.robustness > y.robustness;
     if (x.top_z != y.top_z) return x.top_z > y.top_z;
     if (x.center_W.x() != y.center_W.x()) return x.center_W.x() < y.center_W.x();
     return x.center_W.y() < y.center_W.y();
   });
   std::vector<DenseGrasp> ranked;
-  for (const DenseGrasp& g : out) {
+  for (const DenseGrasp& g : found) {
     bool duplicate = false;
     for (const DenseGrasp& r : ranked) {
       double dtheta = std::fmod(std::abs(g.theta - r.theta), kPi);
@@ -392,8 +401,40 @@ std::vector<DenseGrasp> PlanDenseAntipodal(const DepthImage& image, const DenseA
       }
     }
     if (!duplicate) ranked.push_back(g);
-    if (static_cast<int>(ranked.size()) >= p.max_grasps) break;
+    if (static_cast<int>(ranked.size()) >= max_grasps) break;
   }
+  return ranked;
+}
+
+}  // namespace
+
+std::vector<DenseGrasp> PlanDenseAntipodal(const DepthImage& image, const DenseAntipodalParams& p,
+                                           std::uint64_t seed, DenseAntipodalStats* stats) {
+  ValidateDenseAntipodalParams(p);
+  const auto start = std::chrono::steady_clock::now();
+  DenseAntipodalStats st;
+  if (image.width() < 3 || image.height() < 3) {
+    if (stats != nullptr) *stats = st;
+    return {};
+  }
+  const Prepared prep(image, p.edge_jump);
+  const Evaluator eval(prep, p);
+  // Edge points, antipodal candidate pairs, each evaluated, the survivors ranked.
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Vector2d> normals;
+  SampleEdges(prep, p, seed, &st, &points, &normals);
+  const std::vector<std::pair<int, int>> pairs = CandidatePairs(points, normals, p, seed, &st);
+  std::vector<DenseGrasp> out;
+  for (size_t c = 0; c < pairs.size(); ++c) {
+    DenseGrasp g;
+    if (!EvaluateCandidate(eval, p, seed, c, points[static_cast<size_t>(pairs[c].first)],
+                           points[static_cast<size_t>(pairs[c].second)], &g)) {
+      continue;
+    }
+    ++st.collision_free;
+    out.push_back(g);
+  }
+  std::vector<DenseGrasp> ranked = RankDistinct(std::move(out), p.max_grasps);
   st.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (stats != nullptr) *stats = st;
   return ranked;

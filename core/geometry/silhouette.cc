@@ -132,6 +132,65 @@ bool ContourContains(const Contour& contour, const Vec2& q) {
   return inside;
 }
 
+namespace {
+
+// Throws naming the two edges when polylines of `out` cross: every pair of non-adjacent
+// edges tested through a grid.
+void ThrowOnCrossing(const Silhouette& out) {
+  std::vector<Segment2> edges;
+  std::vector<std::pair<int, int>> owner;  // (contour, first vertex)
+  for (size_t c = 0; c < out.contours.size(); ++c) {
+    const auto& p = out.contours[c].points;
+    const size_t n = p.size();
+    const size_t m = out.contours[c].closed ? n : n - 1;
+    for (size_t i = 0; i < m; ++i) {
+      edges.push_back({p[i], p[(i + 1) % n]});
+      owner.emplace_back(static_cast<int>(c), static_cast<int>(i));
+    }
+  }
+  const SegmentGrid grid(edges, SegmentGrid::SuggestCellSize(edges));
+  for (int e = 0; e < static_cast<int>(edges.size()); ++e) {
+    // Plain locals, not a structured binding: C++17 lambdas cannot capture bindings.
+    const int ce = owner[e].first, ie = owner[e].second;
+    const auto& contour = out.contours[ce];
+    const int n = static_cast<int>(contour.points.size());
+    grid.ForEachCandidate(SegmentBox(edges[e]), [&](int f) {
+      if (f <= e) return;
+      const auto [cf, jf] = owner[f];
+      if (cf == ce) {
+        // Consecutive edges share a vertex (collinear overlaps were rejected above).
+        if (jf == ie + 1) return;
+        if (contour.closed && ie == 0 && jf == n - 1) return;
+      }
+      if (!SegmentsIntersect(edges[e], edges[f])) return;
+      throw InputError("silhouette: contour " + std::to_string(ce) + " edge " + std::to_string(ie) +
+                       " " + PointText(edges[e].a) + "-" + PointText(edges[e].b) +
+                       " crosses contour " + std::to_string(cf) + " edge " + std::to_string(jf) +
+                       " " + PointText(edges[f].a) + "-" + PointText(edges[f].b));
+    });
+  }
+}
+
+// A closed contour inside an odd number of others is a hole (clockwise), else counter-
+// clockwise: reversed where it runs the other way.
+void OrientContours(Silhouette* out) {
+  for (size_t c = 0; c < out->contours.size(); ++c) {
+    Contour& contour = out->contours[c];
+    if (!contour.closed) continue;
+    int depth = 0;
+    for (size_t k = 0; k < out->contours.size(); ++k) {
+      if (k == c || !out->contours[k].closed) continue;
+      if (ContourContains(out->contours[k], contour.points[0])) ++depth;
+    }
+    const bool want_ccw = depth % 2 == 0;
+    if ((SignedArea(contour) > 0.0) != want_ccw) {
+      std::reverse(contour.points.begin(), contour.points.end());
+    }
+  }
+}
+
+}  // namespace
+
 Silhouette NormalizeSilhouette(const Silhouette& input) {
   ThrowUnless(!input.contours.empty(), "silhouette: no contours");
   // 1. Finite coordinates and the overall scale (for the duplicate tolerance).
@@ -165,39 +224,8 @@ Silhouette NormalizeSilhouette(const Silhouette& input) {
     out.contours.push_back(std::move(contour));
   }
 
-  // 3. Crossing polylines: every pair of non-adjacent edges tested through a grid.
-  std::vector<Segment2> edges;
-  std::vector<std::pair<int, int>> owner;  // (contour, first vertex)
-  for (size_t c = 0; c < out.contours.size(); ++c) {
-    const auto& p = out.contours[c].points;
-    const size_t n = p.size();
-    const size_t m = out.contours[c].closed ? n : n - 1;
-    for (size_t i = 0; i < m; ++i) {
-      edges.push_back({p[i], p[(i + 1) % n]});
-      owner.emplace_back(static_cast<int>(c), static_cast<int>(i));
-    }
-  }
-  const SegmentGrid grid(edges, SegmentGrid::SuggestCellSize(edges));
-  for (int e = 0; e < static_cast<int>(edges.size()); ++e) {
-    // Plain locals, not a structured binding: C++17 lambdas cannot capture bindings.
-    const int ce = owner[e].first, ie = owner[e].second;
-    const auto& contour = out.contours[ce];
-    const int n = static_cast<int>(contour.points.size());
-    grid.ForEachCandidate(SegmentBox(edges[e]), [&](int f) {
-      if (f <= e) return;
-      const auto [cf, jf] = owner[f];
-      if (cf == ce) {
-        // Consecutive edges share a vertex (collinear overlaps were rejected above).
-        if (jf == ie + 1) return;
-        if (contour.closed && ie == 0 && jf == n - 1) return;
-      }
-      if (!SegmentsIntersect(edges[e], edges[f])) return;
-      throw InputError("silhouette: contour " + std::to_string(ce) + " edge " + std::to_string(ie) +
-                       " " + PointText(edges[e].a) + "-" + PointText(edges[e].b) +
-                       " crosses contour " + std::to_string(cf) + " edge " + std::to_string(jf) +
-                       " " + PointText(edges[f].a) + "-" + PointText(edges[f].b));
-    });
-  }
+  // 3. Crossing polylines (ThrowOnCrossing).
+  ThrowOnCrossing(out);
 
   // 4. Zero area (after the crossing test, which explains a figure-eight better).
   for (size_t c = 0; c < out.contours.size(); ++c) {
@@ -206,20 +234,8 @@ Silhouette NormalizeSilhouette(const Silhouette& input) {
                 "silhouette contour " + std::to_string(c) + ": zero area");
   }
 
-  // 5. Orientation: a closed contour inside an odd number of others is a hole (clockwise).
-  for (size_t c = 0; c < out.contours.size(); ++c) {
-    Contour& contour = out.contours[c];
-    if (!contour.closed) continue;
-    int depth = 0;
-    for (size_t k = 0; k < out.contours.size(); ++k) {
-      if (k == c || !out.contours[k].closed) continue;
-      if (ContourContains(out.contours[k], contour.points[0])) ++depth;
-    }
-    const bool want_ccw = depth % 2 == 0;
-    if ((SignedArea(contour) > 0.0) != want_ccw) {
-      std::reverse(contour.points.begin(), contour.points.end());
-    }
-  }
+  // 5. Orientation: a closed contour inside an odd number of others is a hole (OrientContours).
+  OrientContours(&out);
   return out;
 }
 

@@ -8,8 +8,8 @@
 
 #include "core/checks.h"
 #include "core/errors.h"
-#include "core/silhouette/heightmap.h"
 #include "core/geometry/polyline_approximation.h"
+#include "core/silhouette/heightmap.h"
 
 namespace binpick::core {
 namespace {
@@ -246,6 +246,17 @@ class Follower {
   double RayLimitAtChains(double angle) const;
   Arc ChainArc(const BreakChain& chain) const;
   void NoWorkpiece(const std::string& reason);
+  // Steps ii)-vi) around the origin o: marches until the observed sectors cover the circle;
+  // a higher part met on the way is left in higher_.
+  void MarchAround(const Vec2& o);
+  // Step iv) on the break a march in direction `angle` found: its chain, followed both
+  // ways, appended to the chains and its sector to `observed`. False when a higher part was
+  // met while following (higher_ set).
+  bool FollowBreak(const MarchResult& march, double angle, const Vec2& o,
+                   std::vector<Arc>* observed);
+  // The chains sorted (closed first, largest first) and turned into the silhouette's
+  // contours; chains without a usable contour are dropped.
+  void ChainsToSilhouette();
 
   RangeSensor& sensor_;
   SearchRegion region_;
@@ -531,104 +542,71 @@ Arc Follower::ChainArc(const BreakChain& chain) const {
   return {lo, hi - lo};
 }
 
-BreakpointResult Follower::Run() {
-  ValidateBreakpointParams(params_);
-  ThrowUnless(region_.min_W.allFinite() && region_.max_W.allFinite() &&
-                  (region_.max_W - region_.min_W).minCoeff() >= 0.0,
-              "search region must be finite with min <= max");
-
-  if (!ChooseOrigin()) {
-    NoWorkpiece("no return from any of the " + std::to_string(params_.num_random_points) +
-                " random points");
-    return result_;
+void Follower::MarchAround(const Vec2& o) {
+  std::vector<Arc> observed;    // sectors covered by chains and single directions
+  std::vector<Arc> directions;  // the marched directions alone
+  double angle = kTwoPi * Random01();
+  for (int marches = 0; marches < params_.max_directions && !Exhausted(); ++marches) {
+    const double limit = RayLimitAtChains(angle);
+    const MarchResult march = March(angle, limit);
+    if (march.outcome == Outcome::kHigher && result_.restarts < params_.max_restarts) {
+      higher_ = march.higher;
+      break;
+    }
+    observed.push_back({angle, 0.0});
+    directions.push_back({angle, 0.0});
+    if (march.outcome != Outcome::kBreak && result_.chains.empty() &&
+        marches + 1 >= params_.empty_directions) {
+      break;  // nothing within d this many times: a surface larger than any part
+    }
+    if (march.outcome == Outcome::kBreak && !FollowBreak(march, angle, o, &observed)) break;
+    // Step vi): enough directions observed?
+    const Arc gap = LargestGap(observed);
+    if (gap.length <= params_.max_unobserved_sector) {
+      if (marches + 1 >= params_.min_directions) break;
+      const Arc dir_gap = LargestGap(directions);  // look between the marches
+      angle = dir_gap.start + 0.5 * dir_gap.length;
+    } else {
+      angle = gap.start + 0.5 * gap.length;
+    }
   }
-  for (;;) {
-    result_.origin_W = origin_;
-    result_.chains.clear();
-    higher_.reset();
-    const Vec2 o = origin_.head<2>();
-    if (region_.floor_z && origin_.z() < *region_.floor_z + params_.dz) {
-      NoWorkpiece("the origin is at floor height (z = " + ReasonNumber(origin_.z()) + ")");
-      return result_;
-    }
-    if (OutsideInterior(o)) {
-      NoWorkpiece("the origin (" + ReasonNumber(o.x()) + ", " + ReasonNumber(o.y()) + ") is on the bin wall");
-      return result_;
-    }
+}
 
-    // Steps ii)-vi).
-    std::vector<Arc> observed;    // sectors covered by chains and single directions
-    std::vector<Arc> directions;  // the marched directions alone
-    double angle = kTwoPi * Random01();
-    for (int marches = 0; marches < params_.max_directions && !Exhausted(); ++marches) {
-      const double limit = RayLimitAtChains(angle);
-      const MarchResult march = March(angle, limit);
-      if (march.outcome == Outcome::kHigher && result_.restarts < params_.max_restarts) {
-        higher_ = march.higher;
-        break;
-      }
-      observed.push_back({angle, 0.0});
-      directions.push_back({angle, 0.0});
-      if (march.outcome != Outcome::kBreak && result_.chains.empty() &&
-          marches + 1 >= params_.empty_directions) {
-        break;  // nothing within d this many times: a surface larger than any part
-      }
-      if (march.outcome == Outcome::kBreak) {
-        const Located first = Bisect(march.top, march.top_z, march.bottom, march.top_z);
-        if (!NearKnownChain(first.point, params_.follow_step) &&
-            (first.point - o).norm() <= params_.max_distance) {
-          // Step iv): the break, part on the left: heading = march direction turned left.
-          bool closed = false;
-          const double heading = angle + 0.5 * M_PI;
-          std::vector<Vec2> fwd = FollowOneWay(first, heading, +1, {}, &closed);
-          BreakChain chain;
-          if (!higher_ && !closed) {
-            std::vector<Vec2> with_start{first.point};
-            with_start.insert(with_start.end(), fwd.begin(), fwd.end());
-            bool unused = false;
-            std::vector<Vec2> back = FollowOneWay(first, heading + M_PI, -1, with_start, &unused);
-            chain.points.assign(back.rbegin(), back.rend());
-          }
-          if (higher_) break;
-          chain.points.push_back(first.point);
-          chain.points.insert(chain.points.end(), fwd.begin(), fwd.end());
-          // Two ends that almost meet (a sharp corner the turn could not take) close too.
-          if (!closed && chain.points.size() >= 4 &&
-              (chain.points.front() - chain.points.back()).norm() < 2.0 * params_.follow_step) {
-            closed = true;
-          }
-          chain.closed = closed;
-          if (chain.points.size() >= 2) {
-            observed.push_back(ChainArc(chain));
-            result_.chains.push_back(std::move(chain));
-          }
-        }
-      }
-      // Step vi): enough directions observed?
-      const Arc gap = LargestGap(observed);
-      if (gap.length <= params_.max_unobserved_sector) {
-        if (marches + 1 >= params_.min_directions) break;
-        const Arc dir_gap = LargestGap(directions);  // look between the marches
-        angle = dir_gap.start + 0.5 * dir_gap.length;
-      } else {
-        angle = gap.start + 0.5 * gap.length;
-      }
+bool Follower::FollowBreak(const MarchResult& march, double angle, const Vec2& o,
+                           std::vector<Arc>* observed) {
+  const Located first = Bisect(march.top, march.top_z, march.bottom, march.top_z);
+  if (!NearKnownChain(first.point, params_.follow_step) &&
+      (first.point - o).norm() <= params_.max_distance) {
+    // Step iv): the break, part on the left: heading = march direction turned left.
+    bool closed = false;
+    const double heading = angle + 0.5 * M_PI;
+    std::vector<Vec2> fwd = FollowOneWay(first, heading, +1, {}, &closed);
+    BreakChain chain;
+    if (!higher_ && !closed) {
+      std::vector<Vec2> with_start{first.point};
+      with_start.insert(with_start.end(), fwd.begin(), fwd.end());
+      bool unused = false;
+      std::vector<Vec2> back = FollowOneWay(first, heading + M_PI, -1, with_start, &unused);
+      chain.points.assign(back.rbegin(), back.rend());
     }
-    if (higher_ && result_.restarts < params_.max_restarts) {
-      // A part lies over this one: move onto it and start again.
-      ++result_.restarts;
-      origin_ = *higher_;
-      continue;
+    if (higher_) return false;
+    chain.points.push_back(first.point);
+    chain.points.insert(chain.points.end(), fwd.begin(), fwd.end());
+    // Two ends that almost meet (a sharp corner the turn could not take) close too.
+    if (!closed && chain.points.size() >= 4 &&
+        (chain.points.front() - chain.points.back()).norm() < 2.0 * params_.follow_step) {
+      closed = true;
     }
-    break;
+    chain.closed = closed;
+    if (chain.points.size() >= 2) {
+      observed->push_back(ChainArc(chain));
+      result_.chains.push_back(std::move(chain));
+    }
   }
+  return true;
+}
 
-  if (result_.chains.empty()) {
-    NoWorkpiece("no break within d = " + ReasonNumber(params_.max_distance) +
-                " m of the origin: it lies on a surface larger than any part");
-    return result_;
-  }
-  result_.status = BreakpointStatus::kOk;
+void Follower::ChainsToSilhouette() {
   // Closed chains first, largest first (the outer contour leads), then open ones.
   auto area = [](const BreakChain& c) {
     double a = 0.0;
@@ -657,6 +635,51 @@ BreakpointResult Follower::Run() {
     kept_chains.push_back(std::move(chain));
   }
   result_.chains = std::move(kept_chains);
+}
+
+BreakpointResult Follower::Run() {
+  ValidateBreakpointParams(params_);
+  ThrowUnless(region_.min_W.allFinite() && region_.max_W.allFinite() &&
+                  (region_.max_W - region_.min_W).minCoeff() >= 0.0,
+              "search region must be finite with min <= max");
+
+  if (!ChooseOrigin()) {
+    NoWorkpiece("no return from any of the " + std::to_string(params_.num_random_points) +
+                " random points");
+    return result_;
+  }
+  for (;;) {
+    result_.origin_W = origin_;
+    result_.chains.clear();
+    higher_.reset();
+    const Vec2 o = origin_.head<2>();
+    if (region_.floor_z && origin_.z() < *region_.floor_z + params_.dz) {
+      NoWorkpiece("the origin is at floor height (z = " + ReasonNumber(origin_.z()) + ")");
+      return result_;
+    }
+    if (OutsideInterior(o)) {
+      NoWorkpiece("the origin (" + ReasonNumber(o.x()) + ", " + ReasonNumber(o.y()) +
+                  ") is on the bin wall");
+      return result_;
+    }
+
+    MarchAround(o);  // steps ii)-vi)
+    if (higher_ && result_.restarts < params_.max_restarts) {
+      // A part lies over this one: move onto it and start again.
+      ++result_.restarts;
+      origin_ = *higher_;
+      continue;
+    }
+    break;
+  }
+
+  if (result_.chains.empty()) {
+    NoWorkpiece("no break within d = " + ReasonNumber(params_.max_distance) +
+                " m of the origin: it lies on a surface larger than any part");
+    return result_;
+  }
+  result_.status = BreakpointStatus::kOk;
+  ChainsToSilhouette();
   if (result_.chains.empty()) {
     NoWorkpiece("the break chains found do not form a usable silhouette");
     return result_;
