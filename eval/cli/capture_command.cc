@@ -10,6 +10,7 @@
 
 #include "core/errors.h"
 #include "eval/cli/command_registry.h"
+#include "eval/cli/options.h"
 #include "sim/sensor/capture_io.h"
 #include "sim/sensor/depth_camera.h"
 #include "sim/pick/pick_trial.h"
@@ -21,31 +22,28 @@ namespace binpick::eval::cli {
 namespace {
 
 struct CaptureOptions {
-  std::string scenario;
-  std::uint64_t seed = 1;
-  std::int64_t index = 0;
+  SceneOptions scene;
   std::string out;
 };
 
 void RunCapture(const CaptureOptions& o) {
-  core::ThrowUnless(o.index >= 0,
-                    "option --index: expected a trial index >= 0, got " + std::to_string(o.index));
-  core::ThrowUnless(!o.out.empty(), "option --out: expected a folder");
-  const std::string file = o.scenario.empty() ? sim::DefaultScenarioPath() : o.scenario;
+  const std::uint64_t seed = o.scene.seed;
+  const std::int64_t index = o.scene.index;
+  const std::string file = ScenarioFile(o.scene);
   const sim::Scenario scenario = sim::LoadScenario(file);
   sim::PickTrial trial(scenario);
-  const sim::PileResult pile = trial.SettledPile(o.seed, o.index);
+  const sim::PileResult pile = trial.SettledPile(seed, index);
   if (pile.status == sim::PileStatus::kExploded) {
     throw std::runtime_error("pile exploded: " + pile.detail + " (nothing written)");
   }
-  const std::uint64_t camera_seed = sim::TrialStreamSeed(o.seed, o.index, sim::kDepthCameraStream);
+  const std::uint64_t camera_seed = sim::TrialStreamSeed(seed, index, sim::kDepthCameraStream);
   const sim::DepthCamera camera(trial.scene().model(), scenario.depth_camera);
   const sim::DepthFrame frame = camera.Capture(*pile.data, camera_seed);
 
   nlohmann::ordered_json extra;
   extra["scenario"] = file;
-  extra["seed"] = o.seed;
-  extra["index"] = o.index;
+  extra["seed"] = seed;
+  extra["index"] = index;
   extra["camera_seed"] = camera_seed;
   extra["pile_status"] = sim::PileStatusName(pile.status);
   extra["points"] = frame.points;
@@ -63,8 +61,8 @@ void RunCapture(const CaptureOptions& o) {
                       {"ply", files.ply},
                       {"pcd", files.pcd}};
   summary["pile_status"] = sim::PileStatusName(pile.status);
-  summary["seed"] = o.seed;
-  summary["index"] = o.index;
+  summary["seed"] = seed;
+  summary["index"] = index;
   summary["width"] = frame.image.width();
   summary["height"] = frame.image.height();
   summary["points"] = frame.points;
@@ -76,10 +74,10 @@ void RunCapture(const CaptureOptions& o) {
 
 void SetupCapture(CLI::App& app) {
   auto options = std::make_shared<CaptureOptions>();
-  app.add_option("--scenario", options->scenario, "Scenario JSON (default: scenarios/paper.json)");
-  app.add_option("--seed", options->seed, "Master seed of the run (default 1)");
-  app.add_option("--index", options->index, "Trial index: whose pile is captured (default 0)");
-  app.add_option("--out", options->out, "Output folder (created if missing)")->required();
+  SceneOptionsHelp help;
+  help.index = "Trial index: whose pile is captured (default 0)";
+  AddSceneOptions(app, &options->scene, help);
+  AddOutputFolder(app, &options->out, "Output folder (created if missing)")->required();
   app.callback([options] { RunCapture(*options); });
 }
 

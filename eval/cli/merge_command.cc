@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "eval/cli/command_registry.h"
+#include "eval/cli/options.h"
 #include "eval/run/merge.h"
 #include "eval/stats/summary.h"
 
@@ -22,8 +23,7 @@ void SetupMerge(CLI::App& app) {
   app.add_option("inputs", args->inputs,
                  "Run folders of the shards (each with run.json and trials.jsonl)")
       ->required();
-  app.add_option("--out", args->out,
-                 "Folder for the merged trials.jsonl, summary.json, summary.csv")
+  AddOutputFolder(app, &args->out, "Folder for the merged trials.jsonl, summary.json, summary.csv")
       ->required();
   app.callback([args] {
     const nlohmann::ordered_json summary = MergeRuns(args->inputs, args->out);

@@ -7,6 +7,7 @@
 
 #include "core/errors.h"
 #include "eval/cli/command_registry.h"
+#include "eval/cli/options.h"
 #include "eval/io/output_file.h"
 #include "eval/run/pick_trial_worker.h"
 #include "sim/pick/grasp_source.h"
@@ -17,9 +18,7 @@ namespace binpick::eval::cli {
 namespace {
 
 struct PickOptions {
-  std::string scenario;
-  std::uint64_t seed = 1;
-  std::int64_t index = 0;
+  SceneOptions scene;
   std::string criterion;
   std::string planner;
   double planner_timeout = 30.0;
@@ -27,15 +26,13 @@ struct PickOptions {
 };
 
 void RunPick(const PickOptions& options) {
-  const std::string file = options.scenario.empty() ? sim::DefaultScenarioPath() : options.scenario;
+  const std::string file = ScenarioFile(options.scene);
   const sim::Scenario scenario = sim::LoadScenario(file);
   core::ThrowUnless(options.planner.empty() || options.criterion.empty(),
                     "--planner and --criterion both given: a pick uses one");
   core::ThrowUnless(
       options.planner.empty() || sim::IsGraspSourceName(options.planner),
       "--planner: expected dense-antipodal or exec:COMMAND, got '" + options.planner + "'");
-  core::ThrowUnless(options.index >= 0,
-                    "--index: expected a trial index >= 0, got " + std::to_string(options.index));
   const std::string criterion = !options.planner.empty()    ? options.planner
                                 : options.criterion.empty() ? scenario.planner.criterion
                                                             : options.criterion;
@@ -43,11 +40,11 @@ void RunPick(const PickOptions& options) {
   sim::PickTrial trial(scenario);
   trial.set_planner_timeout(options.planner_timeout);
   const std::vector<sim::PickTrialResult> results =
-      trial.Run(options.seed, options.index, {criterion});
+      trial.Run(options.scene.seed, options.scene.index, {criterion});
   nlohmann::ordered_json record = sim::PickTrialResultToJson(results.at(0));
   record["scenario"] = file;
-  record["seed"] = options.seed;
-  record["index"] = options.index;
+  record["seed"] = options.scene.seed;
+  record["index"] = options.scene.index;
   const std::string text = record.dump(2) + "\n";
   if (!options.json_out.empty()) WriteFileAtomically(options.json_out, text);
   std::fputs(text.c_str(), stdout);
@@ -55,16 +52,16 @@ void RunPick(const PickOptions& options) {
 
 void SetupPick(CLI::App& app) {
   auto options = std::make_shared<PickOptions>();
-  app.add_option("--scenario", options->scenario, "Scenario JSON (default: scenarios/paper.json)");
-  app.add_option("--seed", options->seed, "Seed of the pile and the sensor noise (default 1)");
+  SceneOptionsHelp help;
+  help.seed = "Seed of the pile and the sensor noise (default 1)";
+  help.index = "Trial index: the pile of trial I of a trials run with the same seed (default 0)";
+  AddSceneOptions(app, &options->scene, help);
   app.add_option("--criterion", options->criterion,
                  "Ranking criterion (default: the scenario's planner.criterion)");
-  app.add_option("--index", options->index,
-                 "Trial index: the pile of trial I of a trials run with the same seed (default 0)");
   app.add_option("--planner", options->planner,
                  "Pick with a grasp source instead: dense-antipodal or exec:COMMAND");
-  app.add_option("--planner-timeout", options->planner_timeout,
-                 "Seconds an exec: planner may take to reply (default 30)");
+  AddNumberOption(app, "--planner-timeout", &options->planner_timeout, Above(0.0, "seconds"),
+                  "Seconds an exec: planner may take to reply (default 30)");
   app.add_option("--json", options->json_out, "Also write the record to this file");
   app.callback([options] { RunPick(*options); });
 }

@@ -17,6 +17,7 @@
 #include "core/errors.h"
 #include "core/planner/ranking.h"
 #include "eval/cli/command_registry.h"
+#include "eval/cli/options.h"
 #include "eval/report/snapshots.h"
 #include "sim/pick/pick_trial.h"
 #include "sim/scene/scenario.h"
@@ -25,9 +26,7 @@ namespace binpick::eval::cli {
 namespace {
 
 struct RenderArgs {
-  std::string scenario;
-  std::uint64_t seed = 1;
-  std::int64_t index = 0;
+  SceneOptions scene;
   std::vector<std::string> criteria;
   std::string out;
   int width = 1280;
@@ -78,24 +77,15 @@ std::optional<sim::RenderCamera> ParseCamera(const std::string& option, const st
 }
 
 void RunRender(const RenderArgs& args) {
-  if (args.out.empty()) throw core::InputError("--out: an output folder is required");
-  if (args.index < 0)
-    throw core::InputError("--index: expected >= 0, got " + std::to_string(args.index));
   SnapshotOptions options;
   options.width = args.width;
   options.height = args.height;
   options.shadows = args.shadows;
-  if (args.width < 1 || args.height < 1 || args.width > sim::kMaxRenderSize ||
-      args.height > sim::kMaxRenderSize) {
-    throw core::InputError("--width/--height: expected 1 to " +
-                           std::to_string(sim::kMaxRenderSize) + " pixels, got " +
-                           std::to_string(args.width) + " x " + std::to_string(args.height));
-  }
   options.top = ParseCamera("--top-camera", args.top_camera);
   options.oblique = ParseCamera("--oblique-camera", args.oblique_camera);
   options.table = ParseCamera("--table-camera", args.table_camera);
 
-  const std::string file = args.scenario.empty() ? sim::DefaultScenarioPath() : args.scenario;
+  const std::string file = ScenarioFile(args.scene);
   const sim::Scenario scenario = sim::LoadScenario(file);
   std::vector<std::string> criteria = args.criteria;
   if (criteria.empty()) criteria.push_back(scenario.planner.criterion);
@@ -105,12 +95,12 @@ void RunRender(const RenderArgs& args) {
   sim::PickTrial trial(scenario);
   TrialSnapshotter snapshotter(trial.scene().model(), trial.scene().scenario(), options);
   const std::vector<sim::PickTrialResult> results =
-      RenderTrial(&trial, &snapshotter, args.out, args.seed, args.index, criteria);
+      RenderTrial(&trial, &snapshotter, args.out, args.scene.seed, args.scene.index, criteria);
 
   nlohmann::ordered_json out;
   out["scenario"] = file;
-  out["seed"] = args.seed;
-  out["index"] = args.index;
+  out["seed"] = args.scene.seed;
+  out["index"] = args.scene.index;
   out["out"] = args.out;
   nlohmann::ordered_json outcomes = nlohmann::ordered_json::object();
   for (const sim::PickTrialResult& r : results)
@@ -129,16 +119,17 @@ void RunRender(const RenderArgs& args) {
 
 void SetupRender(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
-  app.add_option("--scenario", args->scenario, "Scenario JSON (default: scenarios/paper.json)");
-  app.add_option("--seed", args->seed, "Master seed of the run (default 1)");
-  app.add_option("--index", args->index, "Trial index (default 0: the trial of binpick pick)");
+  SceneOptionsHelp help;
+  help.index = "Trial index (default 0: the trial of binpick pick)";
+  AddSceneOptions(app, &args->scene, help);
   app.add_option("--criterion,--criteria", args->criteria,
                  "Ranking criterion; a comma list replays a multi-criterion run in its order "
                  "(default: the scenario's planner.criterion)")
       ->delimiter(',');
-  app.add_option("--out", args->out, "Output folder (created)")->required();
-  app.add_option("--width", args->width, "Picture width, pixels (default 1280)");
-  app.add_option("--height", args->height, "Picture height, pixels (default 960)");
+  AddOutputFolder(app, &args->out, "Output folder (created)")->required();
+  const IntRange size = IntBetween(1, sim::kMaxRenderSize);
+  AddIntOption(app, "--width", &args->width, size, "Picture width, pixels (default 1280)");
+  AddIntOption(app, "--height", &args->height, size, "Picture height, pixels (default 960)");
   app.add_option("--top-camera", args->top_camera,
                  "Top view: EX,EY,EZ,TX,TY,TZ[,FOVY] (default: straight down over the bin)");
   app.add_option(

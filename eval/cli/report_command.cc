@@ -5,6 +5,7 @@
 #include <string>
 
 #include "eval/cli/command_registry.h"
+#include "eval/cli/options.h"
 #include "eval/report/report.h"
 
 namespace binpick::eval::cli {
@@ -22,7 +23,8 @@ void SetupReport(CLI::App& app) {
       ->required();
   app.add_flag("--embed-images", args->embed,
                "Embed the snapshot pictures as data URIs (one self-contained file)");
-  app.add_option("--failures", args->failures, "Failed trials listed per outcome (default 12)");
+  AddIntOption(app, "--failures", &args->failures, NonNegative(),
+               "Failed trials listed per outcome (default 12)");
   app.callback([args] {
     ReportOptions options;
     options.embed_images = args->embed;

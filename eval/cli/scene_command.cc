@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "eval/cli/command_registry.h"
+#include "eval/cli/options.h"
 #include "eval/io/output_file.h"
 #include "sim/scene/pile.h"
 #include "sim/scene/scenario.h"
@@ -16,10 +17,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct SceneOptions {
-  std::string scenario;
-  std::uint64_t seed = 1;
-  int trial = 0;
+struct SceneCommandOptions {
+  SceneOptions scene;  // --trial is its index
   std::string out;
 };
 
@@ -44,13 +43,15 @@ nlohmann::json TruthJson(const sim::PileResult& pile) {
           {"topmost_outline", {{"contours", outline}}}};
 }
 
-void RunScene(const SceneOptions& options) {
-  const std::string path = options.scenario.empty() ? sim::DefaultScenarioPath() : options.scenario;
+void RunScene(const SceneCommandOptions& options) {
+  const std::string path = ScenarioFile(options.scene);
   const sim::Scenario scenario = sim::LoadScenario(path);
   const sim::Scene scene = sim::Scene::Build(scenario);
   for (const std::string& w : scene.warnings())
     std::fprintf(stderr, "binpick: warning: %s\n", w.c_str());
-  const sim::PileResult pile = sim::GeneratePile(scene, options.seed, options.trial);
+  // TrialIndex() keeps the index an int.
+  const int trial = static_cast<int>(options.scene.index);
+  const sim::PileResult pile = sim::GeneratePile(scene, options.scene.seed, trial);
 
   // Meshes go in <stem>_meshes/ next to the XML, which names them relatively.
   const fs::path out(options.out);
@@ -67,8 +68,8 @@ void RunScene(const SceneOptions& options) {
   WriteFileAtomically(options.out, exported.xml);
 
   nlohmann::json report = {{"scenario", path},
-                           {"seed", options.seed},
-                           {"trial", options.trial},
+                           {"seed", options.scene.seed},
+                           {"trial", trial},
                            {"pile_seed", pile.pile_seed},
                            {"draw", pile.draw},
                            {"discarded", pile.discarded},
@@ -86,13 +87,15 @@ void RunScene(const SceneOptions& options) {
 }
 
 void SetupScene(CLI::App& app) {
-  auto options = std::make_shared<SceneOptions>();
-  app.add_option("--scenario", options->scenario,
-                 "Scenario JSON (default: scenarios/paper.json, found via BINPICK_SOURCE_DIR, the "
-                 "executable's location, or the current directory)");
-  app.add_option("--seed", options->seed, "Master seed (default 1)");
-  app.add_option("--trial", options->trial, "Trial index: the pile of trial I of a run (default 0)")
-      ->check(CLI::NonNegativeNumber);
+  auto options = std::make_shared<SceneCommandOptions>();
+  SceneOptionsHelp help;
+  help.scenario =
+      "Scenario JSON (default: scenarios/paper.json, found via BINPICK_SOURCE_DIR, the "
+      "executable's location, or the current directory)";
+  help.seed = "Master seed (default 1)";
+  help.index_names = "--trial";
+  help.index = "Trial index: the pile of trial I of a run (default 0)";
+  AddSceneOptions(app, &options->scene, help);
   app.add_option("--out", options->out, "Output MJCF file; meshes go to <stem>_meshes/ beside it")
       ->required();
   app.callback([options] { RunScene(*options); });

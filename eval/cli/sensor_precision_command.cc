@@ -9,6 +9,7 @@
 
 #include "core/errors.h"
 #include "eval/cli/command_registry.h"
+#include "eval/cli/options.h"
 #include "eval/io/ply_writer.h"
 #include "sim/scene/scenario.h"
 #include "sim/sensor/sensor_def.h"
@@ -18,8 +19,7 @@ namespace binpick::eval::cli {
 namespace {
 
 struct Options {
-  std::string scenario;
-  std::uint64_t seed = 1;
+  SceneOptions scene;  // no scenario: the paper's cell
   int grid = 15;
   std::string ply;
   std::string ply_format = "binary";
@@ -58,24 +58,21 @@ nlohmann::json LevelJson(const sim::FlatTargetLevel& l, bool with_height) {
 void Run(const Options& o) {
   sim::SensorDef sensor;
   sim::FlatTargetOptions targets;
-  if (!o.scenario.empty()) {
-    const sim::Scenario scenario = sim::LoadScenario(o.scenario);
+  const std::string& file = o.scene.scenario;
+  if (!file.empty()) {
+    const sim::Scenario scenario = sim::LoadScenario(file);
     sensor = scenario.sensor;
     TargetsFromScenario(scenario, targets);
   }
-  if (o.grid < 1 || o.grid > 1000) {
-    throw core::InputError("--grid: expected an integer in [1, 1000], got " +
-                           std::to_string(o.grid));
-  }
   const PlyFormat ply_format = ParsePlyFormat(o.ply_format);
   targets.grid = o.grid;
-  targets.seed = o.seed;
+  targets.seed = o.scene.seed;
   targets.record_points = !o.ply.empty();
   const sim::FlatTargetResult result = sim::MeasureFlatTargets(sensor, targets);
 
   nlohmann::json out = LevelJson(result.overall, false);
-  out["scenario"] = o.scenario.empty() ? "(paper defaults)" : o.scenario;
-  out["seed"] = o.seed;
+  out["scenario"] = file.empty() ? "(paper defaults)" : file;
+  out["seed"] = o.scene.seed;
   out["grid"] = o.grid;
   out["paper"] = {{"sigma_z_mm", 0.7}, {"sigma_xy_mm", 0.3}};
   out["by_height"] = nlohmann::json::array();
@@ -99,7 +96,7 @@ void Run(const Options& o) {
       points.push_back({p.p_WS, static_cast<std::uint8_t>(p.cameras_used), p.depth_spread});
     }
     WritePlyFile(o.ply, points, ply_format,
-                 {"binpick sensor-precision", "seed " + std::to_string(o.seed),
+                 {"binpick sensor-precision", "seed " + std::to_string(o.scene.seed),
                   "scenario " + out["scenario"].get<std::string>()});
     out["ply"] = o.ply;
   }
@@ -108,10 +105,13 @@ void Run(const Options& o) {
 
 void Setup(CLI::App& app) {
   auto o = std::make_shared<Options>();
-  app.add_option("--scenario", o->scenario,
-                 "Scenario file: its sensor section and bin size (default: the paper's cell)");
-  app.add_option("--seed", o->seed, "Seed of the sensor noise (default 1)");
-  app.add_option("--grid", o->grid, "Aims per plate: grid x grid (default 15)");
+  SceneOptionsHelp help;
+  help.scenario = "Scenario file: its sensor section and bin size (default: the paper's cell)";
+  help.seed = "Seed of the sensor noise (default 1)";
+  help.index_names = "";  // no pile: flat plates
+  AddSceneOptions(app, &o->scene, help);
+  AddIntOption(app, "--grid", &o->grid, IntBetween(1, 1000),
+               "Aims per plate: grid x grid (default 15)");
   app.add_option("--ply", o->ply, "Also write every measured point to this PLY file");
   app.add_option("--ply-format", o->ply_format, "binary (default) or ascii");
   app.callback([o] { Run(*o); });

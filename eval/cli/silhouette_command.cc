@@ -6,12 +6,11 @@
 // trial --index of seed --seed is settled exactly as `binpick pick` / `binpick trials`
 // settle it, the search uses the same streams (sim/silhouette_trial.h), and the result is
 // scored against the pile's ground truth: the top-view outline of its topmost part.
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,7 +19,7 @@
 #include "core/errors.h"
 #include "core/silhouette/heightmap.h"
 #include "eval/cli/command_registry.h"
-#include "eval/cli/number_option.h"
+#include "eval/cli/options.h"
 #include "eval/io/heightmap_io.h"
 #include "eval/io/output_file.h"
 #include "eval/io/ply_writer.h"
@@ -37,39 +36,27 @@
 namespace binpick::eval::cli {
 namespace {
 
+// Numbers not given are std::nullopt, lists "": height-map options are refused, not
+// ignored, with --scenario.
 struct SilhouetteOptions {
   std::string heightmap;
   std::string depth_png;
-  std::string depth_scale;
-  std::string cell;
+  std::optional<double> depth_scale;
+  std::optional<double> cell;
   std::string origin;
-  std::string sensor_height;
-  std::string seed = "1";
-  std::string noise_mm;  // "" = 0 (height maps only)
-  std::string dropout;
-  std::string spot_mm;
+  std::optional<double> sensor_height;
+  std::optional<double> noise_mm;  // none = 0
+  std::optional<double> dropout;
+  std::optional<double> spot_mm;
   std::string region;
-  std::string floor_z;
+  std::optional<double> floor_z;
   std::string interior;
   std::vector<std::string> set;
   std::string svg;
-  std::string scenario;
-  std::string index;  // "" = 0 (scenarios only)
+  SceneOptions scene;  // scenario "": a height map; index only with a scenario
   std::string ply;
   std::string ply_format = "binary";
 };
-
-double ParseNonNegative(const std::string& option, const std::string& text) {
-  const double v = ParseNumberOption(option, text);
-  core::ThrowUnless(v >= 0.0, "option " + option + ": expected a number >= 0, got '" + text + "'");
-  return v;
-}
-
-double ParsePositive(const std::string& option, const std::string& text) {
-  const double v = ParseNumberOption(option, text);
-  core::ThrowUnless(v > 0.0, "option " + option + ": expected a number > 0, got '" + text + "'");
-  return v;
-}
 
 std::vector<double> ParseList(const std::string& option, const std::string& text, size_t count,
                               const std::string& form) {
@@ -80,15 +67,6 @@ std::vector<double> ParseList(const std::string& option, const std::string& text
   core::ThrowUnless(out.size() == count && !text.empty() && text.back() != ',',
                     "option " + option + ": expected " + form + ", got '" + text + "'");
   return out;
-}
-
-std::uint64_t ParseSeed(const std::string& text) {
-  errno = 0;
-  char* end = nullptr;
-  const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
-  core::ThrowUnless(!text.empty() && text[0] != '-' && end && *end == '\0' && errno == 0,
-                    "option --seed: expected a non-negative integer, got '" + text + "'");
-  return static_cast<std::uint64_t>(v);
 }
 
 // --set NAME=VALUE: any BreakpointParams field, by the names the scenario JSON uses.
@@ -159,19 +137,19 @@ Input MakeInput(const SilhouetteOptions& o, std::uint64_t seed) {
       "give exactly one of --heightmap FILE.json, --depth-png FILE or --scenario FILE.json");
   if (json) {
     core::ThrowUnless(
-        o.depth_scale.empty() && o.cell.empty() && o.origin.empty() && o.sensor_height.empty(),
+        !o.depth_scale && !o.cell && o.origin.empty() && !o.sensor_height,
         "--depth-scale, --cell, --origin and --sensor-height go with --depth-png");
   }
   core::HeightMap map;
   if (json) {
     map = ReadHeightMapFile(o.heightmap);
   } else {
-    core::ThrowUnless(!o.depth_scale.empty() && !o.cell.empty() && !o.sensor_height.empty(),
+    core::ThrowUnless(o.depth_scale && o.cell && o.sensor_height,
                       "--depth-png needs --depth-scale, --cell and --sensor-height");
     DepthPngOptions d;
-    d.depth_scale = ParsePositive("--depth-scale", o.depth_scale);
-    d.cell = ParsePositive("--cell", o.cell);
-    d.sensor_height = ParseNumberOption("--sensor-height", o.sensor_height);
+    d.depth_scale = *o.depth_scale;
+    d.cell = *o.cell;
+    d.sensor_height = *o.sensor_height;
     if (!o.origin.empty()) {
       const auto xy = ParseList("--origin", o.origin, 2, "X,Y");
       d.origin_W = core::Vec2(xy[0], xy[1]);
@@ -179,16 +157,9 @@ Input MakeInput(const SilhouetteOptions& o, std::uint64_t seed) {
     map = ReadDepthPng(o.depth_png, d);
   }
   core::HeightMapSensorOptions sensor_options;
-  if (!o.noise_mm.empty()) {
-    sensor_options.noise_sigma = 0.001 * ParseNonNegative("--noise-mm", o.noise_mm);
-  }
-  if (!o.dropout.empty()) {
-    sensor_options.dropout_probability = ParseNonNegative("--dropout", o.dropout);
-  }
-  core::ThrowUnless(sensor_options.dropout_probability < 1.0,
-                    "option --dropout: expected a probability in [0, 1), got '" + o.dropout + "'");
-  if (!o.spot_mm.empty())
-    sensor_options.spot_radius = 0.001 * ParseNonNegative("--spot-mm", o.spot_mm);
+  if (o.noise_mm) sensor_options.noise_sigma = 0.001 * *o.noise_mm;
+  if (o.dropout) sensor_options.dropout_probability = *o.dropout;
+  if (o.spot_mm) sensor_options.spot_radius = 0.001 * *o.spot_mm;
   // The sensor's stream is not the algorithm's: derived from the seed, distinct.
   sensor_options.seed = core::SplitMix64(seed ^ 0x5e4502ULL);
 
@@ -204,7 +175,7 @@ Input MakeInput(const SilhouetteOptions& o, std::uint64_t seed) {
     input.region.min_W = core::Vec2(r[0], r[1]);
     input.region.max_W = core::Vec2(r[2], r[3]);
   }
-  if (!o.floor_z.empty()) input.region.floor_z = ParseNumberOption("--floor-z", o.floor_z);
+  if (o.floor_z) input.region.floor_z = *o.floor_z;
   if (!o.interior.empty()) {
     const auto r = ParseList("--interior", o.interior, 4, "X0,Y0,X1,Y1");
     core::ThrowUnless(r[0] < r[2] && r[1] < r[3],
@@ -314,7 +285,7 @@ nlohmann::json ResultJson(const core::BreakpointResult& r) {
 }
 
 void RunHeightMap(const SilhouetteOptions& o, std::uint64_t seed, const PlyFormat ply_format) {
-  core::ThrowUnless(o.index.empty(), "option --index goes with --scenario");
+  core::ThrowUnless(!o.scene.index_given, "option --index goes with --scenario");
   core::BreakpointParams params;
   for (const std::string& s : o.set) ApplySetting(s, &params);
   core::ValidateBreakpointParams(params);
@@ -354,26 +325,26 @@ void RunScenario(const SilhouetteOptions& o, std::uint64_t seed, const PlyFormat
   // Options that only make sense for height maps are refused, not ignored.
   const struct {
     const char* name;
-    const std::string& value;
-  } height_map_only[] = {{"--depth-scale", o.depth_scale}, {"--cell", o.cell},
-                         {"--origin", o.origin},           {"--sensor-height", o.sensor_height},
-                         {"--noise-mm", o.noise_mm},       {"--dropout", o.dropout},
-                         {"--spot-mm", o.spot_mm},         {"--region", o.region},
-                         {"--floor-z", o.floor_z},         {"--interior", o.interior}};
+    bool given;
+  } height_map_only[] = {{"--depth-scale", o.depth_scale.has_value()},
+                         {"--cell", o.cell.has_value()},
+                         {"--origin", !o.origin.empty()},
+                         {"--sensor-height", o.sensor_height.has_value()},
+                         {"--noise-mm", o.noise_mm.has_value()},
+                         {"--dropout", o.dropout.has_value()},
+                         {"--spot-mm", o.spot_mm.has_value()},
+                         {"--region", !o.region.empty()},
+                         {"--floor-z", o.floor_z.has_value()},
+                         {"--interior", !o.interior.empty()}};
   for (const auto& option : height_map_only) {
-    core::ThrowUnless(option.value.empty(), std::string("option ") + option.name +
+    core::ThrowUnless(!option.given, std::string("option ") + option.name +
                                                 " goes with --heightmap or --depth-png, not "
                                                 "--scenario (the sensor and the bin are the "
                                                 "scenario's)");
   }
-  std::int64_t index = 0;
-  if (!o.index.empty()) {
-    const double v = ParseNumberOption("--index", o.index);
-    core::ThrowUnless(v >= 0.0 && v == std::floor(v) && v < 2147483647.0,
-                      "option --index: expected a trial index >= 0, got '" + o.index + "'");
-    index = static_cast<std::int64_t>(v);
-  }
-  const sim::Scenario scenario = sim::LoadScenario(o.scenario);
+  const std::int64_t index = o.scene.index;
+  const std::string& file = o.scene.scenario;
+  const sim::Scenario scenario = sim::LoadScenario(file);
   core::BreakpointParams params = scenario.planner.silhouette;
   for (const std::string& s : o.set) ApplySetting(s, &params);
   core::ValidateBreakpointParams(params);
@@ -401,7 +372,7 @@ void RunScenario(const SilhouetteOptions& o, std::uint64_t seed, const PlyFormat
     out = ResultJson(extracted.result);
   }
   const core::BreakpointResult& r = extracted.result;
-  out["scenario"] = o.scenario;
+  out["scenario"] = file;
   out["seed"] = seed;
   out["index"] = index;
   out["pile_status"] = sim::PileStatusName(pile.status);
@@ -436,7 +407,7 @@ void RunScenario(const SilhouetteOptions& o, std::uint64_t seed, const PlyFormat
 
   if (!o.ply.empty()) {
     WritePlyFile(o.ply, LaserPoints(extracted.points), ply_format,
-                 {"binpick silhouette", "scenario " + o.scenario, "seed " + std::to_string(seed),
+                 {"binpick silhouette", "scenario " + file, "seed " + std::to_string(seed),
                   "index " + std::to_string(index)});
     out["ply"] = o.ply;
   }
@@ -458,9 +429,9 @@ void RunScenario(const SilhouetteOptions& o, std::uint64_t seed, const PlyFormat
 
 void Run(const SilhouetteOptions& o) {
   // Options and input first, then the extraction; outputs only once all succeeded.
-  const std::uint64_t seed = ParseSeed(o.seed);
+  const std::uint64_t seed = o.scene.seed;
   const PlyFormat ply_format = ParsePlyFormat(o.ply_format);
-  if (o.scenario.empty()) {
+  if (o.scene.scenario.empty()) {
     RunHeightMap(o, seed, ply_format);
     return;
   }
@@ -476,27 +447,37 @@ void SetupSilhouette(CLI::App& app) {
                  "height map JSON {\"cell\",\"origin\":[x0,y0],\"cols\",\"rows\",\"z\":[...]}");
   app.add_option("--depth-png", o->depth_png,
                  "16-bit PNG depth image: z = sensor_height - value * depth_scale, 0 = no return");
-  app.add_option("--depth-scale", o->depth_scale, "metres per PNG depth unit (--depth-png)");
-  app.add_option("--cell", o->cell, "PNG pixel size on the ground, m (--depth-png)");
+  AddNumberOption(app, "--depth-scale", &o->depth_scale, Above(0.0),
+                  "metres per PNG depth unit (--depth-png)");
+  AddNumberOption(app, "--cell", &o->cell, Above(0.0),
+                  "PNG pixel size on the ground, m (--depth-png)");
   app.add_option("--origin", o->origin,
                  "X,Y of the bottom-left PNG pixel, m (--depth-png; default 0,0)");
-  app.add_option("--sensor-height", o->sensor_height, "z of the depth sensor, m (--depth-png)");
-  app.add_option("--seed", o->seed, "seed of the random points, directions and noise (1)");
-  app.add_option("--noise-mm", o->noise_mm, "Gaussian noise sigma on z, mm (0)");
-  app.add_option("--dropout", o->dropout, "probability of no return per measurement (0)");
-  app.add_option("--spot-mm", o->spot_mm, "laser spot radius, mm: mixed returns at edges (0)");
+  AddNumberOption(app, "--sensor-height", &o->sensor_height, AnyFinite(),
+                  "z of the depth sensor, m (--depth-png)");
+  SceneOptionsHelp help;
+  help.seed = "seed of the random points, directions and noise (1)";
+  help.scenario =
+      "scenario JSON: settle its pile and follow on the simulated laser sensor; "
+      "scores the silhouette against the topmost part's true outline";
+  help.index_names = "--index,--trial";
+  help.index = "trial index of the pile (--scenario; default 0)";
+  AddSceneOptions(app, &o->scene, help);
+  AddNumberOption(app, "--noise-mm", &o->noise_mm, AtLeast(0.0),
+                  "Gaussian noise sigma on z, mm (0)");
+  AddNumberOption(app, "--dropout", &o->dropout, ClosedOpen(0.0, 1.0, "a probability"),
+                  "probability of no return per measurement (0)");
+  AddNumberOption(app, "--spot-mm", &o->spot_mm, AtLeast(0.0),
+                  "laser spot radius, mm: mixed returns at edges (0)");
   app.add_option("--region", o->region,
                  "X0,Y0,X1,Y1: rectangle of the random points (default: the whole map)");
-  app.add_option("--floor-z", o->floor_z, "bin floor height: an origin on it is no workpiece");
+  AddNumberOption(app, "--floor-z", &o->floor_z, AnyFinite(),
+                  "bin floor height: an origin on it is no workpiece");
   app.add_option("--interior", o->interior,
                  "X0,Y0,X1,Y1: bin inner rectangle: an origin outside it is on the wall");
   app.add_option("--set", o->set,
                  "NAME=VALUE: a break-point parameter (dz, follow_step, ...), repeatable");
   app.add_option("--svg", o->svg, "also draw measured points, laser path and silhouette");
-  app.add_option("--scenario", o->scenario,
-                 "scenario JSON: settle its pile and follow on the simulated laser sensor; "
-                 "scores the silhouette against the topmost part's true outline");
-  app.add_option("--index,--trial", o->index, "trial index of the pile (--scenario; default 0)");
   app.add_option("--ply", o->ply, "also write every returned point to this PLY file");
   app.add_option("--ply-format", o->ply_format, "binary (default) or ascii");
   app.callback([o] { Run(*o); });

@@ -17,6 +17,7 @@
 
 #include "core/errors.h"
 #include "eval/cli/command_registry.h"
+#include "eval/cli/options.h"
 #include "eval/run/evaluate_all.h"
 #include "eval/stats/offline_ranking.h"
 #include "eval/io/output_file.h"
@@ -31,10 +32,8 @@ namespace binpick::eval::cli {
 namespace {
 
 struct TrialsArgs {
-  std::string scenario;
+  SceneOptions scene;        // seed_given false: the scenario's trials.seed
   std::int64_t trials = -1;  // -1: the scenario's trials.count
-  std::uint64_t seed = 0;
-  bool seed_given = false;
   int threads = -1;  // -1: the scenario's trials.threads; 0: one per hardware thread
   std::string out = "binpick-trials";
   std::string criteria;  // "": the scenario's planner.criterion
@@ -87,7 +86,7 @@ T ScenarioValue(const nlohmann::json& scenario, const char* section, const char*
 
 void RunTrialsCommand(const TrialsArgs& args) {
   // The scenario (as JSON: the trial's factory validates it) and the sweep.
-  const std::string file = args.scenario.empty() ? sim::DefaultScenarioPath() : args.scenario;
+  const std::string file = ScenarioFile(args.scene);
   nlohmann::json scenario = nlohmann::json::parse(ReadFileOrThrow(file), nullptr, false);
   core::ThrowUnless(!scenario.is_discarded() && scenario.is_object(), file + ": not a JSON object");
   std::vector<SetOption> sets;
@@ -100,8 +99,8 @@ void RunTrialsCommand(const TrialsArgs& args) {
   options.trials = args.trials >= 0
                        ? args.trials
                        : ScenarioValue<std::int64_t>(scenario, "trials", "count", 200, file);
-  options.seed = args.seed_given
-                     ? args.seed
+  options.seed = args.scene.seed_given
+                     ? args.scene.seed
                      : ScenarioValue<std::uint64_t>(scenario, "trials", "seed", 1, file);
   int threads =
       args.threads >= 0 ? args.threads : ScenarioValue<int>(scenario, "trials", "threads", 0, file);
@@ -120,12 +119,8 @@ void RunTrialsCommand(const TrialsArgs& args) {
                       "--planner: '" + planner + "' is already among the criteria");
     options.criteria.push_back(planner);
   }
-  core::ThrowUnless(
-      std::isfinite(args.planner_timeout) && args.planner_timeout > 0.0,
-      "--planner-timeout: expected seconds > 0, got " + std::to_string(args.planner_timeout));
-  core::ThrowUnless(args.snapshots >= 0,
-                    "--snapshots: K must be >= 0, got " + std::to_string(args.snapshots));
-  core::ThrowUnless(args.snapshots == 0 || (args.clear == 0 && args.evaluate_all == 0),
+  const int clear = args.clear;
+  core::ThrowUnless(args.snapshots == 0 || (clear == 0 && args.evaluate_all == 0),
                     "--snapshots: plain trials only (not with --clear or --evaluate-all)");
   options.shard = ParseShard(args.shard);
   options.resume = args.resume;
@@ -133,18 +128,15 @@ void RunTrialsCommand(const TrialsArgs& args) {
   core::ThrowUnless(options.threads >= 1, "--threads must be >= 0");
   CheckCriteriaExist(options.criteria);
 
-  core::ThrowUnless(args.clear >= 0, "--clear: K must be >= 1, got " + std::to_string(args.clear));
   // A clearing run is a different experiment: run.json records it with the overrides, so
   // --resume and merge refuse to mix it with plain trials or another K.
-  if (args.clear > 0) options.overrides.push_back("--clear=" + std::to_string(args.clear));
-  core::ThrowUnless(args.evaluate_all >= 0,
-                    "--evaluate-all: K must be >= 1, got " + std::to_string(args.evaluate_all));
-  core::ThrowUnless(args.evaluate_all == 0 || args.clear == 0,
+  if (clear > 0) options.overrides.push_back("--clear=" + std::to_string(clear));
+  core::ThrowUnless(args.evaluate_all == 0 || clear == 0,
                     "--evaluate-all and --clear are different experiments: give one");
   if (args.evaluate_all > 0) {
     options.overrides.push_back("--evaluate-all=" + std::to_string(args.evaluate_all));
   }
-  const TrialWorkerFactory factory = args.clear > 0 ? ClearingWorkers(file, args.clear)
+  const TrialWorkerFactory factory = clear > 0 ? ClearingWorkers(file, clear)
                                      : args.evaluate_all > 0
                                          ? EvaluateAllWorkers(file, args.evaluate_all)
                                          : PickTrialWorkers(file, args.planner_timeout);
@@ -196,18 +188,16 @@ void RunTrialsCommand(const TrialsArgs& args) {
 
 void SetupTrials(CLI::App& app) {
   auto args = std::make_shared<TrialsArgs>();
-  app.add_option("--scenario", args->scenario, "Scenario file (default scenarios/paper.json)");
-  app.add_option("--trials", args->trials,
-                 "Trials N over all shards (default: scenario's trials.count)");
-  app.add_option_function<std::uint64_t>(
-      "--seed",
-      [args](std::uint64_t seed) {
-        args->seed = seed;
-        args->seed_given = true;
-      },
-      "Master seed; trial i's randomness comes from (seed, i) alone");
-  app.add_option("--threads", args->threads, "Threads (0: one per hardware thread)");
-  app.add_option("--out", args->out, "Output folder (default binpick-trials)");
+  SceneOptionsHelp help;
+  help.scenario = "Scenario file (default scenarios/paper.json)";
+  help.seed = "Master seed; trial i's randomness comes from (seed, i) alone";
+  help.index_names = "";  // a run covers trials 0 .. N-1
+  AddSceneOptions(app, &args->scene, help);
+  AddIntOption(app, "--trials", &args->trials, NonNegative(),
+               "Trials N over all shards (default: scenario's trials.count)");
+  AddIntOption(app, "--threads", &args->threads, NonNegative(),
+               "Threads (0: one per hardware thread)");
+  AddOutputFolder(app, &args->out, "Output folder (default binpick-trials)");
   app.add_option("--criteria", args->criteria,
                  "Ranking criteria A,B,...; every one picks from the same pile (paired)");
   app.add_option("--shard", args->shard, "Run only trials with index % K == I (I/K)");
@@ -215,20 +205,20 @@ void SetupTrials(CLI::App& app) {
   app.add_option("--set", args->sets,
                  "PATH=V1,V2,...: set a scenario value; several values sweep it")
       ->allow_extra_args(false);
-  app.add_flag("--clear{" + std::to_string(sim::kDefaultClearFailures) + "}", args->clear,
-               "Clear each pile: pick until the bin is empty or K picks in a row fail "
-               "(--clear=K; default K " +
-                   std::to_string(sim::kDefaultClearFailures) + ")");
+  AddIntFlag(app, "--clear", sim::kDefaultClearFailures, &args->clear, NonNegative(),
+             "Clear each pile: pick until the bin is empty or K picks in a row fail "
+             "(--clear=K; default K " +
+                 std::to_string(sim::kDefaultClearFailures) + ")");
   app.add_option("--planner", args->planners,
                  "Grasp source picking from the same piles as the criteria: dense-antipodal or "
                  "exec:COMMAND (repeatable)")
       ->allow_extra_args(false);
-  app.add_option("--planner-timeout", args->planner_timeout,
-                 "Seconds an exec: planner may take to reply (default 30)");
-  app.add_option("--snapshots", args->snapshots,
+  AddNumberOption(app, "--planner-timeout", &args->planner_timeout, Above(0.0, "seconds"),
+                  "Seconds an exec: planner may take to reply (default 30)");
+  AddIntOption(app, "--snapshots", &args->snapshots, NonNegative(),
                  "Keep PNG snapshots of the first K trials and of the first 2 failures of each "
                  "outcome in DIR/snapshots/ (rendered after the run by replaying them)");
-  app.add_option("--evaluate-all", args->evaluate_all,
+  AddIntOption(app, "--evaluate-all", &args->evaluate_all, NonNegative(),
                  "Execute each criterion's K best grasps (deduplicated) from the same settled "
                  "pile; score criteria offline (rank.json, binpick rank)");
   app.callback([args] { RunTrialsCommand(*args); });
