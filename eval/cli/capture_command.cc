@@ -11,12 +11,12 @@
 #include "core/errors.h"
 #include "eval/cli/command_registry.h"
 #include "eval/cli/options.h"
-#include "sim/sensor/capture_io.h"
-#include "sim/sensor/depth_camera.h"
 #include "sim/pick/pick_trial.h"
+#include "sim/pick/silhouette_trial.h"
 #include "sim/scene/pile.h"
 #include "sim/scene/scenario.h"
-#include "sim/pick/silhouette_trial.h"
+#include "sim/sensor/capture_io.h"
+#include "sim/sensor/depth_camera.h"
 
 namespace binpick::eval::cli {
 namespace {

@@ -3,15 +3,15 @@
 #include <string>
 
 #include "core/errors.h"
+#include "core/geometry/silhouette.h"
 #include "core/planner/grasp.h"
 #include "core/planner/ranking.h"
-#include "core/geometry/silhouette.h"
 #include "eval/cli/command_registry.h"
 #include "eval/cli/options.h"
 #include "eval/io/grasp_json.h"
 #include "eval/io/output_file.h"
-#include "io/silhouette_io.h"
 #include "eval/report/svg_grasps.h"
+#include "io/silhouette_io.h"
 
 namespace binpick::eval::cli {
 namespace {

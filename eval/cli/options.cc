@@ -26,8 +26,7 @@ bool IsDecimalInteger(const std::string& text) {
 
 std::string DescribeInts(const IntRange& r) {
   if (r.max == IntRange::kUnbounded) return std::string(r.what) + " >= " + std::to_string(r.min);
-  return std::string(r.what) + " in [" + std::to_string(r.min) + ", " + std::to_string(r.max) +
-         "]";
+  return std::string(r.what) + " in [" + std::to_string(r.min) + ", " + std::to_string(r.max) + "]";
 }
 
 std::string FormatBound(double v) {
@@ -71,8 +70,8 @@ double ParseNumberOption(const std::string& option, const std::string& text) {
 double ParseNumberOption(const std::string& option, const std::string& text,
                          const NumberRange& range) {
   const double v = ParseNumberOption(option, text);
-  core::ThrowUnless(InRange(v, range), "option " + option + ": expected " +
-                                           DescribeNumbers(range) + ", got '" + text + "'");
+  core::ThrowUnless(InRange(v, range), "option " + option + ": expected " + DescribeNumbers(range) +
+                                           ", got '" + text + "'");
   return v;
 }
 
@@ -132,7 +131,8 @@ CLI::Option* AddIntFlag(CLI::App& app, const std::string& name, int default_valu
   // CLI11 hands each value, the default for the bare flag, to `each` as text.
   return app.add_flag(name + "{" + std::to_string(default_value) + "}", help)
       ->each([=](const std::string& text) {
-        *value = static_cast<int>(ParseIntOption(name, text, range, std::numeric_limits<int>::max()));
+        *value =
+            static_cast<int>(ParseIntOption(name, text, range, std::numeric_limits<int>::max()));
       });
 }
 
@@ -141,19 +141,18 @@ CLI::Option* AddNumberOption(CLI::App& app, const std::string& names, double* va
   const std::string option = FirstName(names);
   return app
       .add_option_function<std::string>(
-          names,
-          [=](const std::string& text) { *value = ParseNumberOption(option, text, range); }, help)
+          names, [=](const std::string& text) { *value = ParseNumberOption(option, text, range); },
+          help)
       ->type_name("FLOAT");
 }
 
-CLI::Option* AddNumberOption(CLI::App& app, const std::string& names,
-                             std::optional<double>* value, const NumberRange& range,
-                             const std::string& help) {
+CLI::Option* AddNumberOption(CLI::App& app, const std::string& names, std::optional<double>* value,
+                             const NumberRange& range, const std::string& help) {
   const std::string option = FirstName(names);
   return app
       .add_option_function<std::string>(
-          names,
-          [=](const std::string& text) { *value = ParseNumberOption(option, text, range); }, help)
+          names, [=](const std::string& text) { *value = ParseNumberOption(option, text, range); },
+          help)
       ->type_name("FLOAT");
 }
 

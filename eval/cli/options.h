@@ -8,7 +8,6 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -27,9 +26,7 @@ inline IntRange NonNegative() { return {0, IntRange::kUnbounded, "an integer"}; 
 inline IntRange Positive() { return {1, IntRange::kUnbounded, "an integer"}; }
 inline IntRange IntBetween(std::int64_t min, std::int64_t max) { return {min, max, "an integer"}; }
 /// A trial index: an int in the pile's stream derivation (sim::GeneratePile).
-inline IntRange TrialIndex() {
-  return {0, std::numeric_limits<int>::max(), "a trial index"};
-}
+inline IntRange TrialIndex() { return {0, std::numeric_limits<int>::max(), "a trial index"}; }
 
 /// The finite numbers an option accepts; each bound closed or open.
 struct NumberRange {
@@ -64,8 +61,7 @@ double ParseNumberOption(const std::string& option, const std::string& text,
 /// The decimal integer `text` in `range` (kUnbounded: up to `type_max`). Throws
 /// core::InputError "option --top: expected an integer >= 1, got '2.5'".
 std::int64_t ParseIntOption(const std::string& option, const std::string& text,
-                            const IntRange& range,
-                            std::int64_t type_max = IntRange::kUnbounded);
+                            const IntRange& range, std::int64_t type_max = IntRange::kUnbounded);
 
 /// A seed: any decimal integer in [0, 2^64 - 1]. Throws core::InputError
 /// "option --seed: expected a non-negative integer, got 'abc'".
@@ -81,9 +77,8 @@ CLI::Option* AddIntOption(CLI::App& app, const std::string& names, int* value,
 CLI::Option* AddNumberOption(CLI::App& app, const std::string& names, double* value,
                              const NumberRange& range, const std::string& help);
 /// As above; std::nullopt stays when the option is not given.
-CLI::Option* AddNumberOption(CLI::App& app, const std::string& names,
-                             std::optional<double>* value, const NumberRange& range,
-                             const std::string& help);
+CLI::Option* AddNumberOption(CLI::App& app, const std::string& names, std::optional<double>* value,
+                             const NumberRange& range, const std::string& help);
 /// A flag with an optional value: `name` alone sets `default_value`, `name=K` sets K.
 CLI::Option* AddIntFlag(CLI::App& app, const std::string& name, int default_value, int* value,
                         const IntRange& range, const std::string& help);

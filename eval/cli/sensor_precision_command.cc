@@ -12,8 +12,8 @@
 #include "eval/cli/options.h"
 #include "eval/io/ply_writer.h"
 #include "sim/scene/scenario.h"
-#include "sim/sensor/sensor_def.h"
 #include "sim/sensor/flat_targets.h"
+#include "sim/sensor/sensor_def.h"
 
 namespace binpick::eval::cli {
 namespace {

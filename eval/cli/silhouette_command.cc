@@ -15,22 +15,22 @@
 #include <string>
 #include <vector>
 
-#include "core/silhouette/breakpoint_follower.h"
 #include "core/errors.h"
+#include "core/silhouette/breakpoint_follower.h"
 #include "core/silhouette/heightmap.h"
 #include "eval/cli/command_registry.h"
 #include "eval/cli/options.h"
 #include "eval/io/heightmap_io.h"
 #include "eval/io/output_file.h"
 #include "eval/io/ply_writer.h"
-#include "io/silhouette_io.h"
-#include "eval/stats/silhouette_score.h"
 #include "eval/report/svg.h"
+#include "eval/stats/silhouette_score.h"
+#include "io/silhouette_io.h"
 #include "sim/pick/gripper_model.h"
 #include "sim/pick/pick_trial.h"
+#include "sim/pick/silhouette_trial.h"
 #include "sim/scene/pile.h"
 #include "sim/scene/scenario.h"
-#include "sim/pick/silhouette_trial.h"
 #include "sim/scene/workpiece.h"
 
 namespace binpick::eval::cli {
@@ -136,9 +136,8 @@ Input MakeInput(const SilhouetteOptions& o, std::uint64_t seed) {
       json != png,
       "give exactly one of --heightmap FILE.json, --depth-png FILE or --scenario FILE.json");
   if (json) {
-    core::ThrowUnless(
-        !o.depth_scale && !o.cell && o.origin.empty() && !o.sensor_height,
-        "--depth-scale, --cell, --origin and --sensor-height go with --depth-png");
+    core::ThrowUnless(!o.depth_scale && !o.cell && o.origin.empty() && !o.sensor_height,
+                      "--depth-scale, --cell, --origin and --sensor-height go with --depth-png");
   }
   core::HeightMap map;
   if (json) {
@@ -338,9 +337,9 @@ void RunScenario(const SilhouetteOptions& o, std::uint64_t seed, const PlyFormat
                          {"--interior", !o.interior.empty()}};
   for (const auto& option : height_map_only) {
     core::ThrowUnless(!option.given, std::string("option ") + option.name +
-                                                " goes with --heightmap or --depth-png, not "
-                                                "--scenario (the sensor and the bin are the "
-                                                "scenario's)");
+                                         " goes with --heightmap or --depth-png, not "
+                                         "--scenario (the sensor and the bin are the "
+                                         "scenario's)");
   }
   const std::int64_t index = o.scene.index;
   const std::string& file = o.scene.scenario;

@@ -18,13 +18,13 @@
 #include "core/errors.h"
 #include "eval/cli/command_registry.h"
 #include "eval/cli/options.h"
-#include "eval/run/evaluate_all.h"
-#include "eval/stats/offline_ranking.h"
 #include "eval/io/output_file.h"
-#include "eval/run/pick_trial_worker.h"
 #include "eval/report/snapshots.h"
-#include "eval/stats/summary.h"
+#include "eval/run/evaluate_all.h"
+#include "eval/run/pick_trial_worker.h"
 #include "eval/run/trial_runner.h"
+#include "eval/stats/offline_ranking.h"
+#include "eval/stats/summary.h"
 #include "sim/pick/grasp_source.h"
 #include "sim/scene/scenario.h"
 
@@ -216,11 +216,11 @@ void SetupTrials(CLI::App& app) {
   AddNumberOption(app, "--planner-timeout", &args->planner_timeout, Above(0.0, "seconds"),
                   "Seconds an exec: planner may take to reply (default 30)");
   AddIntOption(app, "--snapshots", &args->snapshots, NonNegative(),
-                 "Keep PNG snapshots of the first K trials and of the first 2 failures of each "
-                 "outcome in DIR/snapshots/ (rendered after the run by replaying them)");
+               "Keep PNG snapshots of the first K trials and of the first 2 failures of each "
+               "outcome in DIR/snapshots/ (rendered after the run by replaying them)");
   AddIntOption(app, "--evaluate-all", &args->evaluate_all, NonNegative(),
-                 "Execute each criterion's K best grasps (deduplicated) from the same settled "
-                 "pile; score criteria offline (rank.json, binpick rank)");
+               "Execute each criterion's K best grasps (deduplicated) from the same settled "
+               "pile; score criteria offline (rank.json, binpick rank)");
   app.callback([args] { RunTrialsCommand(*args); });
 }
 
