@@ -191,6 +191,11 @@ class PickTrial {
   /// The longest an external planner (exec:COMMAND) may take to reply, s (default 30).
   void set_planner_timeout(double seconds);
 
+  /// Adds an in-process grasp source (a planner of a language binding, say): a criterion
+  /// named source->name() picks with it, as with the built-in sources. Not cleared by
+  /// set_planner_timeout.
+  void AddGraspSource(std::unique_ptr<GraspSource> source);
+
   /// Watches the following trials (nullptr: none). Not owned.
   void set_observer(PickTrialObserver* observer) { observer_ = observer; }
 
@@ -262,6 +267,7 @@ class PickTrial {
   PickTrialObserver* observer_ = nullptr;
   double planner_timeout_s_ = 30.0;
   std::vector<std::pair<std::string, std::unique_ptr<GraspSource>>> sources_;
+  std::vector<std::unique_ptr<GraspSource>> added_sources_;
 };
 
 /// The record `binpick pick` prints: outcome, slip, points, times, the grasp, details.

@@ -15,7 +15,15 @@ void PickTrial::set_planner_timeout(double seconds) {
   sources_.clear();
 }
 
+void PickTrial::AddGraspSource(std::unique_ptr<GraspSource> source) {
+  core::ThrowUnless(source != nullptr, "AddGraspSource: expected a grasp source, got null");
+  added_sources_.push_back(std::move(source));
+}
+
 GraspSource* PickTrial::Source(const std::string& name) {
+  for (const auto& added : added_sources_) {
+    if (added->name() == name) return added.get();
+  }
   if (!IsGraspSourceName(name)) return nullptr;
   for (auto& [known, source] : sources_) {
     if (known == name) return source.get();
