@@ -6,6 +6,7 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev libfmt-dev libboost-dev
   libmujoco-dev libmujoco-samples libosmesa6-dev libassimp-dev
   libstb-dev libtbb-dev libpng-dev python3
+  pybind11-dev python3-dev python3-numpy python3-pytest
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev ccache
 )
