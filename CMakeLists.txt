@@ -19,7 +19,13 @@ find_package(Python3 COMPONENTS Interpreter Development NumPy QUIET)
 if(Python3_FOUND)
   find_package(pybind11 CONFIG QUIET)
 endif()
-option(BINPICK_PYTHON "Build the Python module (pybind11)" ${pybind11_FOUND})
+# Off by default in sanitizer and fuzz builds: the interpreter would need the sanitizer
+# runtime preloaded to load the module.
+set(binpick_python_default OFF)
+if(pybind11_FOUND AND NOT BINPICK_SANITIZE AND NOT BINPICK_FUZZ)
+  set(binpick_python_default ON)
+endif()
+option(BINPICK_PYTHON "Build the Python module (pybind11)" ${binpick_python_default})
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(BinpickWarnings)

@@ -23,7 +23,8 @@ class PickEnv:
     intrinsics (width, height, fx, fy, cx, cy), camera_pose (4 x 4, camera to world,
     OpenCV axes), and with ``laser=True`` also laser, a function measuring an N x 2 array
     of (x, y) with the laser sensor (returning points N x 3, valid, time_s).
-    Everything is deterministic for a seed.
+    reset's info holds the pile's status, the parts in the bin, and the scenario's bin
+    and gripper sections. Everything is deterministic for a seed.
     """
 
     metadata = {"render_modes": ["rgb_array"]}
@@ -39,6 +40,9 @@ class PickEnv:
         self.laser = bool(laser)
         self.render_mode = render_mode
         self.pile = None
+        scenario_dict = self.cell.scenario.to_dict()
+        self._bin = scenario_dict["bin"]  # inner_size, height, ... (floor at z = 0)
+        self._gripper = scenario_dict["gripper"]
         self._seed = 0
         self._steps = 0
         self._failures = 0
@@ -68,7 +72,8 @@ class PickEnv:
         self._failures = 0
         self.pile = self.cell.settle(self._seed, self._index)
         info = {"pile_status": self.pile.status, "parts_in_bin": self._parts_in_bin(),
-                "seed": self._seed, "index": self._index}
+                "seed": self._seed, "index": self._index, "bin": self._bin,
+                "gripper": self._gripper}
         return self._observe(), info
 
     def step(self, action):

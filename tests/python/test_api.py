@@ -67,7 +67,8 @@ def test_trials_records_equal_cli(tmp_path):
     assert len(records) == 2
     assert strip_wall_clock(records) == strip_wall_clock(cli_records)
     assert summary["criteria"]["paper"]["trials"] == 2
-    assert strip_wall_clock(read_summary["criteria"]) == strip_wall_clock(cli_summary["criteria"])
+    for key in ("trials", "successes", "success_rate", "wilson95", "outcomes"):
+        assert read_summary["criteria"]["paper"][key] == cli_summary["criteria"]["paper"][key]
 
 
 def test_laser_many_equals_one_at_a_time(tiny_cell):

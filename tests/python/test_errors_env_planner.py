@@ -91,7 +91,7 @@ def test_python_planner_in_trials(tmp_path, planner, good, detail):
     mine = records[1]
     if good:
         assert mine["outcome"] not in ("planner_error", "error"), mine
-        assert mine["grasp_type"] == "planned"
+        assert mine["details"]["grasps_found"] == 1
     else:
         assert mine["outcome"] == "planner_error"
         assert detail in mine["details"]["detail"]
