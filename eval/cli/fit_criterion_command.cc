@@ -8,6 +8,7 @@
 
 #include "core/errors.h"
 #include "eval/cli/command_registry.h"
+#include "eval/cli/options.h"
 #include "eval/io/output_file.h"
 #include "eval/stats/learned_model.h"
 
@@ -28,8 +29,6 @@ struct FitArgs {
 };
 
 void RunFit(const FitArgs& args) {
-  core::ThrowUnless(args.l2 >= 0.0, "fit-criterion: --l2 must be >= 0, got " +
-                                        std::to_string(args.l2));
   const std::vector<CandidateSample> samples = CollectCandidateSamples(args.dirs);
   const nlohmann::ordered_json cv = CrossValidateByPile(samples, args.folds, args.l2);
   const core::LogisticModel model = FitLogisticModel(samples, args.l2);
@@ -47,8 +46,10 @@ void SetupFit(CLI::App& app) {
   app.add_option("dirs", args->dirs, "Folders of --evaluate-all runs (trials.jsonl)")
       ->required();
   app.add_option("--out", args->out, "Model file to write (JSON)")->required();
-  app.add_option("--folds", args->folds, "Cross-validation folds by pile (default 5)");
-  app.add_option("--l2", args->l2, "L2 penalty on the standardised weights (default 1)");
+  AddIntOption(app, "--folds", &args->folds, IntBetween(2, 1000),
+               "Cross-validation folds by pile (default 5)");
+  AddNumberOption(app, "--l2", &args->l2, AtLeast(0.0),
+                  "L2 penalty on the standardised weights (default 1)");
   app.callback([args] { RunFit(*args); });
 }
 

@@ -6,6 +6,8 @@
 #     folder that mirrors the source tree (scenarios/, models/, examples/, scripts/), with
 #     `binpick` on PATH (and build/eval/binpick pointing at it); trial counts are capped at
 #     2 (`--trials N` runs min(N, 2)) so the suite stays short;
+#   - the ```python blocks of one page run in order as one program (later blocks use what
+#     earlier ones made), with build/python (the module) on PYTHONPATH;
 #   - a block whose first line is `# not runnable here: REASON` is skipped and listed.
 # $1 = binpick executable, $2 = source dir.
 set -u
@@ -33,6 +35,8 @@ WRAP
 chmod +x "$tmp/bin/binpick"
 ln -s "$tmp/bin/binpick" "$tmp/work/build/eval/binpick"
 for d in scenarios models examples scripts tests; do ln -s "$src/$d" "$tmp/work/$d"; done
+build_dir="$(dirname "$(dirname "$binpick")")"
+[ ! -d "$build_dir/python" ] || ln -s "$build_dir/python" "$tmp/work/build/python"
 export PATH="$tmp/bin:$PATH" BINPICK_SOURCE_DIR="$src"
 
 "$py" - "$src" "$tmp/blocks" <<'PY'
@@ -49,6 +53,15 @@ for f in files:
         line = text[:m.start()].count("\n") + 1
         if not lang:
             bad.append(f"{rel}:{line}: a fenced block without a language (sh, text, json, ...)")
+            continue
+        if lang == "python":
+            if body.startswith("# not runnable here:"):
+                continue
+            py = os.path.join(out, os.path.basename(f) + ".py")
+            first = not os.path.exists(py)
+            with open(py, "a") as o:
+                o.write(f"# {rel}:{line}\n" if first else f"\n# {rel}:{line}\n")
+                o.write(body)
             continue
         if lang not in ("sh", "bash"):
             continue
@@ -78,6 +91,18 @@ for block in "$tmp"/blocks/*.sh; do
     ran=$((ran + 1)); echo "ran $where"
   else
     failed=$((failed + 1)); echo "FAIL: $where" >&2; tail -15 "$tmp/log" >&2
+  fi
+done
+for program in "$tmp"/blocks/*.md.py; do
+  [ -e "$program" ] || continue
+  where=$(head -1 "$program" | cut -c3-)
+  if [ ! -e "$tmp/work/build/python" ]; then
+    skipped=$((skipped + 1)); echo "skipped the Python blocks of ${where%%:*}: no module built"; continue
+  fi
+  if (cd "$tmp/work" && PYTHONPATH="$tmp/work/build/python" /usr/bin/python3 "$program" >"$tmp/log" 2>&1); then
+    ran=$((ran + 1)); echo "ran the Python blocks of ${where%%:*}"
+  else
+    failed=$((failed + 1)); echo "FAIL: the Python blocks of ${where%%:*}" >&2; tail -15 "$tmp/log" >&2
   fi
 done
 echo "doc examples: $ran ran, $skipped not runnable here, $failed failed"

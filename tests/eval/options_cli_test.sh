@@ -126,6 +126,14 @@ bad fractional "option --clear: .*got '1.5'" trials --scenario "$SC" --out {w}/r
 bad range "option --trials: .*got '99999999999999999999' \(at most 9223372036854775807\)" trials --scenario "$SC" --out {w}/run --trials 99999999999999999999
 bad empty "option --out: expected a folder" trials --scenario "$SC" --out ""
 
+bad unknown "not expected: --bogus" fit-criterion "$TMP/in" --out {w}/m.json --bogus
+bad number "option --l2: .*got 'abc'" fit-criterion "$TMP/in" --out {w}/m.json --l2 abc
+bad negative "option --folds: .*got '-1'" fit-criterion "$TMP/in" --out {w}/m.json --folds -1
+bad fractional "option --folds: .*got '2.5'" fit-criterion "$TMP/in" --out {w}/m.json --folds 2.5
+bad range "option --l2: .*got '-0.5'" fit-criterion "$TMP/in" --out {w}/m.json --l2 -0.5
+
+bad unknown "not expected: --bogus" status "$TMP/in" --bogus
+
 bad unknown "not expected: --bogus" version --bogus
 bad extra "not expected: extra" version extra
 
@@ -144,7 +152,7 @@ done
 bad required "a subcommand is required" ""
 
 # Every command has each kind of case; the ones without numeric options only the first.
-no_numbers=" criteria merge rank version "
+no_numbers=" criteria merge rank status version "
 for command in $commands; do
   kinds="unknown"
   [[ "$no_numbers" == *" $command "* ]] || kinds="unknown number negative fractional"
