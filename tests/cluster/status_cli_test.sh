@@ -95,5 +95,5 @@ echo '{"index": "x"}' >>"$tmp/bad/trials.jsonl"
 expect 2 "$tmp/bad/trials.jsonl" -- "$binpick" status "$tmp/bad"
 [ "$(wc -l <"$tmp/err")" -eq 1 ] || fail "more than one error line: $(cat "$tmp/err")"
 [ ! -s "$tmp/out" ] || fail "an error printed output: $(cat "$tmp/out")"
-expect 106 "dirs is required" -- "$binpick" status
+expect 2 "dirs is required" -- "$binpick" status
 echo "status_cli_test: ok"
