@@ -18,13 +18,12 @@
 #include <sstream>
 #include <string>
 
+#include "core/checks.h"
 #include "sim/sensor/laser_sensor.h"
 #include "sim/sensor/study_scenes.h"
 
 namespace binpick::sim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // UV ellipsoid with about `triangles` triangles, as inline MJCF mesh attributes.
 std::string EllipsoidMesh(const std::string& name, int triangles) {
@@ -35,9 +34,9 @@ std::string EllipsoidMesh(const std::string& name, int triangles) {
   std::ostringstream v, f;
   v << "0 0 0.025 ";
   for (int j = 1; j < nv; ++j) {
-    const double th = kPi * j / nv;
+    const double th = core::kPi * j / nv;
     for (int i = 0; i < nu; ++i) {
-      const double ph = 2 * kPi * i / nu;
+      const double ph = 2 * core::kPi * i / nu;
       v << 0.1 * std::sin(th) * std::cos(ph) << ' ' << 0.05 * std::sin(th) * std::sin(ph) << ' '
         << 0.025 * std::cos(th) << ' ';
     }

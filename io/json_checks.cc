@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/checks.h"
 #include "core/errors.h"
 
 namespace binpick::io {
@@ -16,6 +17,27 @@ void ThrowJsonError(const std::string& file, const std::string& path, const std:
   if (shown.size() > kMaxShown) shown = shown.substr(0, kMaxShown) + "...";
   throw core::InputError(file + ": " + (path.empty() ? std::string("(root)") : path) + ": " + what +
                          ", got " + shown);
+}
+
+namespace {
+
+std::string Bound(double x, BoundStyle style) {
+  return style == BoundStyle::kJson ? nlohmann::json(x).dump() : core::FormatNumber(x, 6);
+}
+
+}  // namespace
+
+double RequireNumberIn(const nlohmann::json& j, const std::string& file, const std::string& path,
+                       double lo, double hi, bool lo_open, BoundStyle style) {
+  const double value = RequireFiniteNumber(j, file, path);
+  if (value > hi || value < lo || (lo_open && value == lo)) {
+    const bool open_hi = style == BoundStyle::kSixDigits && std::isinf(hi);
+    ThrowJsonError(file, path,
+                   "expected a number in " + std::string(lo_open ? "(" : "[") + Bound(lo, style) +
+                       ", " + Bound(hi, style) + (open_hi ? ")" : "]"),
+                   j);
+  }
+  return value;
 }
 
 nlohmann::json ParseJsonOrThrow(const std::string& text, const std::string& file) {

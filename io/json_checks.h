@@ -23,6 +23,18 @@ void RequireObjectWithKeys(const nlohmann::json& j, std::initializer_list<const 
 double RequireFiniteNumber(const nlohmann::json& j, const std::string& file,
                            const std::string& path);
 
+/// How RequireNumberIn writes the bounds of its range in a message.
+enum class BoundStyle {
+  kSixDigits,  ///< "%.6g" (core::FormatNumber(x, 6)); an infinite upper bound reads "inf)"
+  kJson,       ///< as JSON writes them: "0.0", "1000.0", "0.7853981633974483"
+};
+
+/// A finite number in [lo, hi], or (lo, hi] when `lo_open`; else throws
+/// "<file>: <path>: expected a number in [lo, hi], got <value>".
+double RequireNumberIn(const nlohmann::json& j, const std::string& file, const std::string& path,
+                       double lo, double hi, bool lo_open = false,
+                       BoundStyle style = BoundStyle::kSixDigits);
+
 /// Appends an object key or array index to a JSON path: "a" + "b" -> "a.b", "a" + 3 -> "a[3]".
 std::string JsonPath(const std::string& parent, const std::string& key);
 std::string JsonPath(const std::string& parent, size_t index);

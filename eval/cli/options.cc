@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "core/checks.h"
 #include "core/errors.h"
 #include "sim/scene/scenario.h"
 
@@ -29,11 +30,8 @@ std::string DescribeInts(const IntRange& r) {
   return std::string(r.what) + " in [" + std::to_string(r.min) + ", " + std::to_string(r.max) + "]";
 }
 
-std::string FormatBound(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
+// 6 significant digits (the help text and messages are pinned by tests).
+std::string FormatBound(double v) { return core::FormatNumber(v, 6); }
 
 std::string DescribeNumbers(const NumberRange& r) {
   const bool has_min = std::isfinite(r.min), has_max = std::isfinite(r.max);

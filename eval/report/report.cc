@@ -45,6 +45,7 @@ std::string OutcomeColour(const std::string& outcome) {
 
 std::string Esc(const std::string& s) { return XmlEscape(s); }
 
+// 1 decimal and a % sign for the report's tables: display text, not core::FormatNumber.
 std::string Percent(double x) {
   if (!std::isfinite(x)) return "-";
   char buf[32];

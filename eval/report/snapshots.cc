@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core/checks.h"
 #include "core/errors.h"
 #include "core/planner/grasp.h"
 #include "eval/io/output_file.h"
@@ -24,8 +25,6 @@
 
 namespace binpick::eval {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Line thickness of the overlays in pixels (converted to metres at the view's depth).
 constexpr double kLinePixels = 1.5;
@@ -42,7 +41,7 @@ constexpr double kSilhouetteLift = 0.004;
 sim::RenderCamera LookingAt(const Eigen::Vector3d& target, double distance, double elevation_deg,
                             double fovy_deg) {
   sim::RenderCamera c;
-  const double el = elevation_deg * kPi / 180.0;
+  const double el = elevation_deg * core::kPi / 180.0;
   c.target_W = target;
   c.eye_W = target + distance * Eigen::Vector3d(0.0, -std::cos(el), std::sin(el));
   c.up_W = Eigen::Vector3d::UnitZ();
@@ -120,7 +119,7 @@ sim::OverlayScale TrialSnapshotter::ScaleFor(const sim::RenderCamera& camera, do
   const Eigen::Vector3d at(camera.target_W.x(), camera.target_W.y(), z);
   const double depth = std::max(0.05, (at - camera.eye_W).dot(forward));
   const double per_pixel =
-      2.0 * depth * std::tan(0.5 * camera.fovy_deg * kPi / 180.0) / options_.height;
+      2.0 * depth * std::tan(0.5 * camera.fovy_deg * core::kPi / 180.0) / options_.height;
   sim::OverlayScale scale;
   scale.line_radius = std::max(kMinLineRadius, kLinePixels * per_pixel);
   return scale;
@@ -197,7 +196,7 @@ void TrialSnapshotter::OnRanked(const std::string& criterion, int k,
   camera.target_W = Eigen::Vector3d(mid.x(), mid.y(), top_z);
   camera.eye_W = Eigen::Vector3d(mid.x(), mid.y(),
                                  top_z + scenario_.gripper.finger_depth +
-                                     1.1 * half / std::tan(0.5 * kCloseUpFovy * kPi / 180.0));
+                                     1.1 * half / std::tan(0.5 * kCloseUpFovy * core::kPi / 180.0));
   camera.up_W = Eigen::Vector3d::UnitY();
   // The outline over the fingers' tops, so that it shows through nothing.
   const double tip = sim::FingertipDrawHeight(p.search, scenario_.gripper);

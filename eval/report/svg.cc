@@ -75,6 +75,7 @@ void SvgDocument::Text(const core::Vec2& p, const std::string& text, double size
 }
 
 namespace {
+// Fixed 3 decimals: drawing coordinates for display, not a round-trip number.
 std::string Num(double v) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.3f", v);

@@ -15,6 +15,7 @@ namespace {
 constexpr double kWidth = 520.0, kHeight = 260.0;
 constexpr double kLeft = 56.0, kRight = 16.0, kTop = 28.0, kBottom = 48.0;
 
+// Fixed 2 decimals: pixel coordinates for display, not a round-trip number.
 std::string Num(double x) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.2f", x);
@@ -95,6 +96,7 @@ std::string NoData(const std::string& title) {
 
 }  // namespace
 
+// 4 significant digits and "-" for NaN: a table cell for reading, not core::FormatNumber.
 std::string FormatNumber(double x) {
   if (std::isnan(x)) return "-";
   char buf[32];

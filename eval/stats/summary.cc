@@ -175,6 +175,7 @@ void FlattenRows(const std::string& section, const std::string& criterion, const
   }
 }
 
+// A percentage with 1 decimal for the summary table: display text, not core::FormatNumber.
 std::string Percent(const OrderedJson& value) {
   if (!value.is_number()) return "-";
   char buffer[32];

@@ -93,8 +93,8 @@ bool WatchRestWindow(PickState& s) {
   const auto track = [&]() {
     for (size_t i = 0; i < bodies.size(); ++i) {
       moved[i] = std::max(moved[i], (run.BodyCom(bodies[i]) - com0[i]).norm());
-      turned[i] =
-          std::max(turned[i], RotationDegrees(q0[i], run.BodyOrientation(bodies[i])) * kPi / 180.0);
+      turned[i] = std::max(
+          turned[i], RotationDegrees(q0[i], run.BodyOrientation(bodies[i])) * core::kPi / 180.0);
     }
     return false;
   };

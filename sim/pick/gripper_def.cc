@@ -24,12 +24,7 @@ class SectionReader {
   void Number(const char* key, double* out, double lo, double hi, bool lo_open = false) {
     const auto it = j_.find(key);
     if (it == j_.end()) return;
-    const std::string path = io::JsonPath(path_, key);
-    const double value = io::RequireFiniteNumber(*it, file_, path);
-    if (value > hi || value < lo || (lo_open && value == lo)) {
-      io::ThrowJsonError(file_, path, "expected a number in " + Range(lo, hi, lo_open), *it);
-    }
-    *out = value;
+    *out = io::RequireNumberIn(*it, file_, io::JsonPath(path_, key), lo, hi, lo_open);
   }
 
   // An integer in [lo, hi].
@@ -64,10 +59,7 @@ class SectionReader {
     for (int i = 0; i < N; ++i) {
       const json& e = (*it)[static_cast<size_t>(i)];
       const std::string ep = io::JsonPath(path, static_cast<size_t>(i));
-      v[i] = io::RequireFiniteNumber(e, file_, ep);
-      if (v[i] > hi || v[i] < lo || (lo_open && v[i] == lo)) {
-        io::ThrowJsonError(file_, ep, "expected a number in " + Range(lo, hi, lo_open), e);
-      }
+      v[i] = io::RequireNumberIn(e, file_, ep, lo, hi, lo_open);
     }
     *out = v;
   }
@@ -79,16 +71,6 @@ class SectionReader {
   std::string ChildPath(const char* key) const { return io::JsonPath(path_, key); }
 
  private:
-  static std::string Range(double lo, double hi, bool lo_open) {
-    std::ostringstream s;
-    s << (lo_open ? "(" : "[") << lo << ", ";
-    if (hi == kInf) {
-      s << "inf)";
-    } else {
-      s << hi << "]";
-    }
-    return s.str();
-  }
 
   const json& j_;
   const std::string& file_;

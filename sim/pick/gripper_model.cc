@@ -5,17 +5,15 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/checks.h"
 #include "core/errors.h"
 
 namespace binpick::sim {
 namespace {
 
-// Shortest round-trip text for a double, so that the MJCF reproduces the definition.
-std::string Num(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.17g", x);
-  return buffer;
-}
+// 17 significant digits, so that the MJCF reproduces the definition (text pinned by
+// recorded scenes).
+std::string Num(double x) { return core::FormatNumber(x, 17); }
 
 std::string Vec(std::initializer_list<double> values) {
   std::string s;

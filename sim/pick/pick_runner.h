@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/checks.h"
 #include "sim/pick/execution.h"
 
 namespace binpick::sim::pick_internal {
@@ -45,12 +46,10 @@ constexpr double kRetreat = 0.1;
 // Slack below the fingertips assumed for a held part's lowest point when placing, m.
 constexpr double kHangSlack = 0.02;
 
-constexpr double kPi = 3.14159265358979323846;
-
 inline double WrapPi(double a) {
-  a = std::fmod(a + kPi, 2.0 * kPi);
-  if (a < 0.0) a += 2.0 * kPi;
-  return a - kPi;
+  a = std::fmod(a + core::kPi, 2.0 * core::kPi);
+  if (a < 0.0) a += 2.0 * core::kPi;
+  return a - core::kPi;
 }
 
 // Minimum-jerk profile s(tau), tau in [0, 1].
@@ -61,7 +60,7 @@ inline double MinJerk(double tau) {
 
 inline double RotationDegrees(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   const double w = std::min(1.0, std::abs((a.conjugate() * b).w()));
-  return 2.0 * std::acos(w) * 180.0 / kPi;
+  return 2.0 * std::acos(w) * 180.0 / core::kPi;
 }
 
 enum class MoveEnd { kDone, kStopped, kFailed };
@@ -161,7 +160,7 @@ class PickRunner {
       // Amplitude ramps over the first and last half period (no velocity jumps).
       const double envelope = std::min({1.0, 2.0 * t / period, 2.0 * (duration - t) / period});
       cmd_pos_ = center + axis * (shake.amplitude * std::max(0.0, envelope) *
-                                  std::sin(2.0 * kPi * t / period));
+                                  std::sin(2.0 * core::kPi * t / period));
       if (!Step()) return MoveEnd::kFailed;
     }
     cmd_pos_ = center;

@@ -6,6 +6,7 @@
 #include <mutex>
 #include <string>
 
+#include "core/checks.h"
 #include "core/errors.h"
 #include "sim/render/gl_context.h"
 #include "sim/pick/gripper_model.h"
@@ -18,8 +19,6 @@
 
 namespace binpick::sim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Overlays: mostly emissive, no specular highlight, so their colours stay what they are
 // (pure colours stay pure under white lights: a zero channel stays zero).
@@ -74,7 +73,7 @@ RenderCamera TopBinCamera(const BinDef& bin, double aspect) {
   c.fovy_deg = 15.0;
   const double half_x = 0.5 * bin.inner_size[0] + bin.wall_thickness;
   const double half_y = 0.5 * bin.inner_size[1] + bin.wall_thickness;
-  const double half_fov = 0.5 * c.fovy_deg * kPi / 180.0;
+  const double half_fov = 0.5 * c.fovy_deg * core::kPi / 180.0;
   // The rim is the nearest plane: fit it, with a 5% margin.
   const double need = std::max(half_y, half_x / std::max(aspect, 1e-6));
   const double above_rim = 1.05 * need / std::tan(half_fov);
@@ -89,8 +88,8 @@ RenderCamera ObliqueBinCamera(const BinDef& bin) {
   c.fovy_deg = 45.0;
   const double radius = std::hypot(0.5 * bin.inner_size[0] + bin.wall_thickness,
                                    0.5 * bin.inner_size[1] + bin.wall_thickness, bin.height);
-  const double elevation = 55.0 * kPi / 180.0;
-  const double distance = 0.8 * radius / std::sin(0.5 * c.fovy_deg * kPi / 180.0);
+  const double elevation = 55.0 * core::kPi / 180.0;
+  const double distance = 0.8 * radius / std::sin(0.5 * c.fovy_deg * core::kPi / 180.0);
   c.target_W = Eigen::Vector3d(0.0, 0.0, 0.2 * bin.height);
   c.eye_W = c.target_W + distance * Eigen::Vector3d(0.0, -std::cos(elevation), std::sin(elevation));
   return c;
@@ -100,8 +99,8 @@ RenderCamera TableCamera(const GripperDef& gripper) {
   RenderCamera c;
   c.fovy_deg = 45.0;
   const double radius = 0.5 * gripper.table_size.norm() + 0.1;
-  const double elevation = 45.0 * kPi / 180.0;
-  const double distance = 1.2 * radius / std::sin(0.5 * c.fovy_deg * kPi / 180.0);
+  const double elevation = 45.0 * core::kPi / 180.0;
+  const double distance = 1.2 * radius / std::sin(0.5 * c.fovy_deg * core::kPi / 180.0);
   c.target_W = Eigen::Vector3d(gripper.table_center.x(), gripper.table_center.y(),
                                gripper.table_height + 0.03);
   c.eye_W = c.target_W + distance * Eigen::Vector3d(0.0, -std::cos(elevation), std::sin(elevation));
@@ -220,7 +219,7 @@ void SetGlCameras(const mjModel& model, const RenderCamera& camera, mjvScene* sc
   const CameraFrame f = Frame(camera);
   const double znear = static_cast<double>(model.vis.map.znear) * model.stat.extent;
   const double zfar = static_cast<double>(model.vis.map.zfar) * model.stat.extent;
-  const double top = znear * std::tan(0.5 * camera.fovy_deg * kPi / 180.0);
+  const double top = znear * std::tan(0.5 * camera.fovy_deg * core::kPi / 180.0);
   for (mjvGLCamera& c : scn->camera) {
     for (int k = 0; k < 3; ++k) {
       c.pos[k] = static_cast<float>(camera.eye_W[k]);
@@ -335,7 +334,7 @@ std::optional<Eigen::Vector2d> Renderer::Project(const RenderCamera& camera,
   const Eigen::Vector3d v = p_W - camera.eye_W;
   const double z = v.dot(f.forward);
   if (z <= 0.0) return std::nullopt;
-  const double t = std::tan(0.5 * camera.fovy_deg * kPi / 180.0);
+  const double t = std::tan(0.5 * camera.fovy_deg * core::kPi / 180.0);
   const double aspect = static_cast<double>(width_) / static_cast<double>(height_);
   // mjr_render's frustum: half-height t, half-width t * aspect at unit distance.
   const double x_ndc = v.dot(f.right) / z / (t * aspect);

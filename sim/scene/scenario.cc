@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/checks.h"
 #include "core/errors.h"
 #include "io/json_checks.h"
 #include "sim/scene/workpiece.h"
@@ -86,14 +87,7 @@ class Section {
 
   double CheckNumber(const json& v, const std::string& path, double lo, double hi,
                      bool lo_open) const {
-    const double x = io::RequireFiniteNumber(v, file_, path);
-    if (x < lo || x > hi || (lo_open && x == lo)) {
-      io::ThrowJsonError(file_, path,
-                     "expected a number in " + std::string(lo_open ? "(" : "[") + Format(lo) +
-                         ", " + Format(hi) + "]",
-                     v);
-    }
-    return x;
+    return io::RequireNumberIn(v, file_, path, lo, hi, lo_open);
   }
   long long CheckInteger(const json& v, const std::string& path, long long lo, long long hi) const {
     if (!v.is_number_integer()) io::ThrowJsonError(file_, path, "expected an integer", v);
@@ -261,7 +255,6 @@ core::BreakpointParams ParseSilhouette(const json& j, const std::string& file) {
       {"num_random_points", "max_random_points", "dz", "march_step", "follow_step", "max_distance",
        "bisection_accuracy", "max_unobserved_sector", "min_directions", "max_directions",
        "max_turn", "turn_step", "polyline_tolerance", "max_restarts", "max_measurements"});
-  const double kPi = 3.14159265358979323846;
   s.Integer("num_random_points", &b.num_random_points, 1, 1000000);
   s.Integer("max_random_points", &b.max_random_points, 1, 1000000);
   s.Number("dz", &b.dz, 0.0, 10.0, true);
@@ -269,11 +262,11 @@ core::BreakpointParams ParseSilhouette(const json& j, const std::string& file) {
   s.Number("follow_step", &b.follow_step, 0.0, 10.0, true);
   s.Number("max_distance", &b.max_distance, 0.0, 100.0, true);
   s.Number("bisection_accuracy", &b.bisection_accuracy, 0.0, 10.0, true);
-  s.Number("max_unobserved_sector", &b.max_unobserved_sector, 0.0, 2 * kPi, true);
+  s.Number("max_unobserved_sector", &b.max_unobserved_sector, 0.0, 2 * core::kPi, true);
   s.Integer("min_directions", &b.min_directions, 1, 100000);
   s.Integer("max_directions", &b.max_directions, 1, 100000);
-  s.Number("max_turn", &b.max_turn, 0.0, kPi, true);
-  s.Number("turn_step", &b.turn_step, 0.0, kPi, true);
+  s.Number("max_turn", &b.max_turn, 0.0, core::kPi, true);
+  s.Number("turn_step", &b.turn_step, 0.0, core::kPi, true);
   s.Number("polyline_tolerance", &b.polyline_tolerance, 0.0, 10.0, true);
   s.Integer("max_restarts", &b.max_restarts, 0, 100000);
   s.Integer("max_measurements", &b.max_measurements, 1, 100000000);
@@ -372,11 +365,7 @@ TrialsDef ParseTrials(const json& j, const std::string& file) {
 }
 
 // A short decimal for messages (6 significant digits).
-std::string Num(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
-}
+std::string Num(double x) { return core::FormatNumber(x, 6); }
 
 // A lower bound on a part's smallest width: the least distance between two parallel
 // planes enclosing it, over all orientations. However the part lies, its extents along x

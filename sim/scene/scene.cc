@@ -6,6 +6,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "core/checks.h"
 #include "core/errors.h"
 
 namespace binpick::sim {
@@ -13,11 +14,8 @@ namespace {
 
 using core::Vec3;
 
-std::string Num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.17g", x);
-  return buf;
-}
+// 17 significant digits: the MJCF text is pinned by recorded scenes.
+std::string Num(double x) { return core::FormatNumber(x, 17); }
 
 std::string Vec(const Vec3& v) { return Num(v.x()) + " " + Num(v.y()) + " " + Num(v.z()); }
 

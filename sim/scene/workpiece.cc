@@ -18,6 +18,7 @@
 #include <map>
 #include <sstream>
 
+#include "core/checks.h"
 #include "core/errors.h"
 
 namespace binpick::sim {
@@ -451,12 +452,8 @@ void CheckHeaderCounts(const std::string& path) {
 
 constexpr double kMaxPartSize = 10.0;  // m, the largest extent of a workpiece
 
-std::string FormatDouble(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
+// 6 significant digits (as ostream prints): the wording of mesh errors is pinned by tests.
+std::string FormatDouble(double x) { return core::FormatNumber(x, 6); }
 
 // Reads the mesh file through `importer` (which owns the scene); throws for a bad unit
 // scale, a missing file, a malformed header or an import error.

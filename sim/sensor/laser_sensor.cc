@@ -6,12 +6,11 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/checks.h"
 #include "core/errors.h"
 
 namespace binpick::sim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // splitmix64: the project's way to derive independent streams from (seed, index).
 std::uint64_t SplitMix64(std::uint64_t& state) {
@@ -36,7 +35,7 @@ class NormalStream {
       return spare_;
     }
     const double r = std::sqrt(-2.0 * std::log(Uniform(state_)));
-    const double phi = 2.0 * kPi * Uniform(state_);
+    const double phi = 2.0 * core::kPi * Uniform(state_);
     spare_ = r * std::sin(phi);
     has_spare_ = true;
     return r * std::cos(phi);
@@ -84,7 +83,7 @@ std::vector<Eigen::Vector2d> SpotPattern(int n) {
     // Radius enclosing half of this ring's area share.
     const double radius = (m == 1) ? 0.0 : std::sqrt((before + 0.5 * m) / n);
     for (int i = 0; i < m; ++i) {
-      const double phi = 2.0 * kPi * (i + 0.5 * static_cast<double>(j % 2)) / m;
+      const double phi = 2.0 * core::kPi * (i + 0.5 * static_cast<double>(j % 2)) / m;
       pattern.emplace_back(radius * std::cos(phi), radius * std::sin(phi));
     }
     before += m;
@@ -417,7 +416,7 @@ void LaserSensor::ImageOnCamera(int c, std::uint64_t& rng, CameraReading& readin
     auto g = [blur](double u) {
       const double z = u / blur;
       return u * 0.5 * std::erfc(-z / std::sqrt(2.0)) +
-             blur * std::exp(-0.5 * z * z) / std::sqrt(2.0 * kPi);
+             blur * std::exp(-0.5 * z * z) / std::sqrt(2.0 * core::kPi);
     };
     return (g(x - a) - g(x - b)) / (b - a);
   };

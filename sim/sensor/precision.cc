@@ -1,3 +1,4 @@
+#include "core/checks.h"
 #include "sim/sensor/precision.h"
 
 #include <Eigen/LU>
@@ -8,12 +9,10 @@
 namespace binpick::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // Cumulative of the semicircle profile sqrt(1 - x^2) normalised to unit area, x in [-1, 1].
 double SemicircleCdf(double x) {
   x = std::clamp(x, -1.0, 1.0);
-  return (x * std::sqrt(1.0 - x * x) + std::asin(x)) / kPi + 0.5;
+  return (x * std::sqrt(1.0 - x * x) + std::asin(x)) / core::kPi + 0.5;
 }
 
 double NormalCdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "core/checks.h"
 #include "io/json_checks.h"
 
 namespace binpick::sim {
@@ -10,18 +11,10 @@ namespace {
 
 using nlohmann::json;
 
-// A number in [lo, hi] (or (lo, hi] when lo_open).
+// A number in [lo, hi] (or (lo, hi] when lo_open); bounds written as JSON writes them.
 double NumberIn(const json& j, const std::string& file, const std::string& path, double lo,
                 double hi, bool lo_open = false) {
-  const double value = io::RequireFiniteNumber(j, file, path);
-  const bool ok = (lo_open ? value > lo : value >= lo) && value <= hi;
-  if (!ok) {
-    io::ThrowJsonError(file, path,
-                   "expected a number in " + std::string(lo_open ? "(" : "[") + json(lo).dump() +
-                       ", " + json(hi).dump() + "]",
-                   j);
-  }
-  return value;
+  return io::RequireNumberIn(j, file, path, lo, hi, lo_open, io::BoundStyle::kJson);
 }
 
 int IntegerIn(const json& j, const std::string& file, const std::string& path, int lo, int hi) {
@@ -50,8 +43,6 @@ Eigen::Vector3d Vec3(const json& j, const std::string& file, const std::string& 
 
 json Vec3ToJson(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
-constexpr double kPi = 3.14159265358979323846;
-
 LineCameraDef ParseCamera(const json& j, const std::string& file, const std::string& path) {
   io::RequireObjectWithKeys(j, {"position", "look_at", "array_direction", "diodes", "field_of_view"},
                         file, path);
@@ -65,7 +56,7 @@ LineCameraDef ParseCamera(const json& j, const std::string& file, const std::str
     cam.diodes = IntegerIn(j["diodes"], file, io::JsonPath(path, "diodes"), 8, 1 << 20);
   if (j.contains("field_of_view")) {
     cam.field_of_view = NumberIn(j["field_of_view"], file, io::JsonPath(path, "field_of_view"), 0.0,
-                                 kPi / 2, /*lo_open=*/true);
+                                 core::kPi / 2, /*lo_open=*/true);
   }
   // Geometry that cannot define a reading.
   const Eigen::Vector3d axis = cam.look_at - cam.position;
@@ -90,7 +81,7 @@ std::vector<LineCameraDef> SensorDef::DefaultCameras() {
   // Three cameras 120 degrees apart on a 37.5 cm circle around the bin axis, 4 m up.
   std::vector<LineCameraDef> cams(3);
   for (int i = 0; i < 3; ++i) {
-    const double azimuth = kPi / 2 + 2.0 * kPi * i / 3.0;
+    const double azimuth = core::kPi / 2 + 2.0 * core::kPi * i / 3.0;
     cams[static_cast<size_t>(i)].position =
         Eigen::Vector3d(0.375 * std::cos(azimuth), 0.375 * std::sin(azimuth), 4.0);
   }
@@ -123,7 +114,7 @@ void ParseLaser(const SensorSection& s, SensorDef& def) {
   }
   if (s.Has("max_mirror_angle")) {
     def.max_mirror_angle =
-        NumberIn(j["max_mirror_angle"], file, s.Path("max_mirror_angle"), 0.0, kPi / 4, true);
+        NumberIn(j["max_mirror_angle"], file, s.Path("max_mirror_angle"), 0.0, core::kPi / 4, true);
   }
   if (s.Has("spot_diameter")) {
     def.spot_diameter = NumberIn(j["spot_diameter"], file, s.Path("spot_diameter"), 0.0, 0.1);

@@ -1,3 +1,4 @@
+#include "core/checks.h"
 #include "sim/pick/execution.h"
 
 #include <gtest/gtest.h>
@@ -16,8 +17,6 @@ using testing::BoxPart;
 using testing::LoadScene;
 using testing::SceneXml;
 using testing::TestPhysics;
-
-constexpr double kPi = 3.14159265358979323846;
 
 struct PickRun {
   PickResult result;
@@ -319,8 +318,8 @@ TEST(PickExecutionTest, SameStartGivesIdenticalResults) {
 }
 
 TEST(PickExecutionTest, ThetaPlusPiIsTheSameGrasp) {
-  const PickRun run = RunPick(BoxPart("part0", kBoxHalf, 0.0, 0.0, kPi / 2), "part0", {0.0, 0.0},
-                              -kPi / 2, 0.04, 0.03);
+  const PickRun run = RunPick(BoxPart("part0", kBoxHalf, 0.0, 0.0, core::kPi / 2), "part0", {0.0, 0.0},
+                              -core::kPi / 2, 0.04, 0.03);
   EXPECT_EQ(run.result.outcome, PickOutcome::kSuccess) << run.result.detail;
 }
 
@@ -347,7 +346,7 @@ TEST(PickExecutionTest, DescentHeightIsLimitedByTheLandingZones) {
 
 TEST(PickExecutionTest, LandingZonesCoverTheFingersAndTheirSweep) {
   GripperDef def;
-  const auto zones = FingerLandingZones(def, {0.1, 0.2}, kPi / 2, 0.04);
+  const auto zones = FingerLandingZones(def, {0.1, 0.2}, core::kPi / 2, 0.04);
   // theta = pi/2: u = +y, n = -x; finger 1 on -n (+x), finger 2 on +n (-x).
   const double inner = 0.5 * 0.04 + kLandingContactGap;
   const double outer =
