@@ -22,6 +22,7 @@ Evaluation ReadEvaluation(const TrialRecord& record, const std::string& file) {
       file + ": trial " + std::to_string(record.index) + ": details.evaluate_all";
   Evaluation e;
   e.index = record.index;
+  e.seed = record.seed;
   const Json& j = record.details.at("evaluate_all");
   const Json& grasper = Field(j, "grasper", where);
   const auto number = [&](const Json& o, const char* key) {

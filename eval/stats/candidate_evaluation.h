@@ -15,6 +15,7 @@ namespace binpick::eval {
 // One trial's evaluation, as read back.
 struct Evaluation {
   std::int64_t index = 0;
+  std::uint64_t seed = 0;  ///< the run's master seed (for core::RankingSeed).
   core::Silhouette silhouette;
   core::Grasper grasper;
   std::vector<core::Grasp> grasps;

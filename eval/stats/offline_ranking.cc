@@ -61,7 +61,8 @@ class CriterionTally {
       : k_(k), prec_trials_(static_cast<size_t>(k), 0), prec_sum_(static_cast<size_t>(k), 0.0) {}
 
   void Add(const Evaluation& e, const core::Criterion& criterion) {
-    const core::RankingContext context(e.silhouette, e.grasper);
+    core::RankingContext context(e.silhouette, e.grasper);
+    context.seed = core::RankingSeed(e.seed, e.index);  // as the trial ranked online
     std::vector<double> scores;
     for (const core::Grasp& g : e.grasps) scores.push_back(criterion.score(g, context));
     std::vector<size_t> order(scores.size());

@@ -443,8 +443,9 @@ void PickTrial::RankCheckExecute(const SensedPart& sensed, int k, const core::Cr
   }
   const auto rank_start = Clock::now();
   std::vector<core::Grasp> order = sensed.grasps;
-  core::RankGrasps(criterion, core::RankingContext(sensed.normalized, ToGrasper(scenario.gripper)),
-                   &order);
+  core::RankingContext context(sensed.normalized, ToGrasper(scenario.gripper));
+  context.seed = ranking_seed_;
+  core::RankGrasps(criterion, context, &order);
   r->planning_time_s += Seconds(rank_start);
   if (observer_ != nullptr) observer_->OnRanked(r->criterion, k, order);
 
@@ -533,6 +534,7 @@ PileResult PickTrial::SettledPile(std::uint64_t seed, std::int64_t index) {
 std::vector<PickTrialResult> PickTrial::Run(std::uint64_t seed, std::int64_t index,
                                             const std::vector<std::string>& criteria) {
   const auto trial_start = Clock::now();
+  ranking_seed_ = core::RankingSeed(seed, index);
   // Each criterion: a grasp source, or a ranking criterion of the paper's pipeline.
   std::vector<GraspSource*> sources;
   std::vector<const core::Criterion*> ranked;
@@ -603,6 +605,7 @@ CandidateEvaluation PickTrial::EvaluateAll(std::uint64_t seed, std::int64_t inde
   if (k < 1)
     throw core::InputError("--evaluate-all: K must be at least 1, got " + std::to_string(k));
   const auto trial_start = Clock::now();
+  ranking_seed_ = core::RankingSeed(seed, index);
   std::vector<const core::Criterion*> ranked;
   for (const std::string& name : criteria) {
     core::ThrowUnless(!IsGraspSourceName(name),
@@ -651,56 +654,68 @@ CandidateEvaluation PickTrial::EvaluateAll(std::uint64_t seed, std::int64_t inde
   out.silhouette = chosen->normalized;
   out.grasps = chosen->grasps;
 
-  // Every criterion's scores, and its k best grasps not ruled out by known geometry.
   const auto rank_start = Clock::now();
-  const core::RankingContext context(chosen->normalized, ToGrasper(scene_.scenario().gripper));
-  std::vector<bool> wanted(out.grasps.size(), false);
-  for (const core::Grasp& g : out.grasps) out.feasible.push_back(RuledOutByGeometry(g).empty());
+  const std::vector<bool> wanted = ScoreCandidates(ranked, k, &out);
+  common.planning_time_s += Seconds(rank_start);
+  ExecuteCandidates(*chosen, *pile.data, wanted, seed, index, &out);
+  return finish();
+}
+
+std::vector<bool> PickTrial::ScoreCandidates(const std::vector<const core::Criterion*>& ranked,
+                                             int k, CandidateEvaluation* out) {
+  // Every criterion's scores, and its k best grasps not ruled out by known geometry.
+  core::RankingContext context(out->silhouette, ToGrasper(scene_.scenario().gripper));
+  context.seed = ranking_seed_;
+  std::vector<bool> wanted(out->grasps.size(), false);
+  for (const core::Grasp& g : out->grasps) out->feasible.push_back(RuledOutByGeometry(g).empty());
   for (size_t c = 0; c < ranked.size(); ++c) {
     std::vector<double> scores;
-    for (const core::Grasp& g : out.grasps) scores.push_back(ranked[c]->score(g, context));
-    std::vector<size_t> order(out.grasps.size());
+    for (const core::Grasp& g : out->grasps) scores.push_back(ranked[c]->score(g, context));
+    std::vector<size_t> order(out->grasps.size());
     for (size_t g = 0; g < order.size(); ++g) order[g] = g;
     std::stable_sort(order.begin(), order.end(),
                      [&](size_t a, size_t b) { return scores[a] > scores[b]; });
     int taken = 0;
     for (size_t g : order) {
       if (taken == k) break;
-      if (!out.feasible[g]) continue;
+      if (!out->feasible[g]) continue;
       wanted[g] = true;
       ++taken;
     }
-    out.scores.push_back(std::move(scores));
+    out->scores.push_back(std::move(scores));
   }
-  common.planning_time_s += Seconds(rank_start);
+  return wanted;
+}
 
-  // Each candidate from the same settled pile.
-  for (size_t g = 0; g < out.grasps.size(); ++g) {
+void PickTrial::ExecuteCandidates(const SensedPart& chosen, const mjData& pile,
+                                  const std::vector<bool>& wanted, std::uint64_t seed,
+                                  std::int64_t index, CandidateEvaluation* out) {
+  for (size_t g = 0; g < out->grasps.size(); ++g) {
     if (!wanted[g]) continue;
     CandidateOutcome candidate;
     candidate.grasp = static_cast<int>(g);
     PickTrialResult& r = candidate.result;
-    r = common;
-    r.grasp = out.grasps[g];
-    CopyDataInUse(*pick_model_, *pile.data, work_.get());
+    r = out->common;
+    r.grasp = out->grasps[g];
+    CopyDataInUse(*pick_model_, pile, work_.get());
     LaserSensor checks(scene_.model(), *work_, scene_.scenario().sensor,
-                       stream(kCandidateCheckStream + g), GripperBodies(ids_));
-    const std::optional<Admission> admission = CheckLanding(*chosen, out.grasps[g], &checks);
+                       TrialStreamSeed(seed, index, kCandidateCheckStream + g),
+                       GripperBodies(ids_));
+    const std::optional<Admission> admission = CheckLanding(chosen, out->grasps[g], &checks);
     r.points += checks.stats().points;
     r.sensing_time_s += checks.stats().sensor_time;
     r.simulated_time_s += checks.stats().sensor_time;
     const auto start = Clock::now();
     if (admission) {
       candidate.admissible = true;
-      Execute(*chosen, out.grasps[g], *admission, work_.get(), &r);
+      Execute(chosen, out->grasps[g], *admission, work_.get(), &r);
     } else {
       r.outcome = PickOutcome::kNoGrasp;
       r.detail = "the landing zones are occupied";
     }
     r.wall_time_s = Seconds(start);
-    out.candidates.push_back(std::move(candidate));
+    out->candidates.push_back(std::move(candidate));
   }
-  return finish();
 }
 
 PickTrialResult PickTrial::PickFrom(mjData* data, std::uint64_t stream_seed,
@@ -711,6 +726,7 @@ PickTrialResult PickTrial::PickFrom(mjData* data, std::uint64_t stream_seed,
   PickTrialResult r;
   r.criterion = criterion;
   r.pile_status = "settled";
+  ranking_seed_ = Mix(stream_seed);  // a pick of a clearing run has no trial index
   if (const std::string why = Resettle(data); !why.empty()) {
     r.outcome = PickOutcome::kPhysicsFailure;
     r.detail = "pile under the pick physics: " + why;

@@ -249,6 +249,15 @@ class PickTrial {
   void RankCheckExecute(const SensedPart& sensed, int k, const core::Criterion& criterion,
                         std::uint64_t check_seed, mjData* data, PickTrialResult* result,
                         bool grip_check = false);
+  /// EvaluateAll's ranking: every criterion's scores of out->grasps (into out->scores,
+  /// with out->feasible); which grasps are among some criterion's k best feasible ones.
+  std::vector<bool> ScoreCandidates(const std::vector<const core::Criterion*>& ranked, int k,
+                                    CandidateEvaluation* out);
+  /// EvaluateAll's execution: each wanted grasp of `chosen`, from the same settled `pile`,
+  /// its landing checks on the stream of trial (seed, index).
+  void ExecuteCandidates(const SensedPart& chosen, const mjData& pile,
+                         const std::vector<bool>& wanted, std::uint64_t seed, std::int64_t index,
+                         CandidateEvaluation* out);
 
   /// The source `name` (made once per trial object), or nullptr for a ranking criterion.
   GraspSource* Source(const std::string& name);
@@ -268,6 +277,9 @@ class PickTrial {
   /// Sleeping parts during picks, on pick_model_ (null when physics.pick.sleep_time is 0).
   std::unique_ptr<PartSleep> sleep_;
   PickTrialObserver* observer_ = nullptr;
+  /// RankingContext::seed of the current trial: core::RankingSeed(seed, index), as
+  /// `binpick rank` derives it offline.
+  std::uint64_t ranking_seed_ = 0;
   double planner_timeout_s_ = 30.0;
   std::vector<std::pair<std::string, std::unique_ptr<GraspSource>>> sources_;
   std::vector<std::unique_ptr<GraspSource>> added_sources_;

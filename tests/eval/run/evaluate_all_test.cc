@@ -4,6 +4,7 @@
 
 #include "core/errors.h"
 #include "core/planner/ranking.h"
+#include "eval/stats/candidate_evaluation.h"
 #include "eval/stats/offline_ranking.h"
 
 namespace binpick::eval {
@@ -134,6 +135,17 @@ TEST(EvaluateAllTest, OfflineRankingScoresAnyCriterionAndFlagsUnknownChoices) {
   std::vector<TrialRecord> plain(1);
   EXPECT_THROW(RankCandidates(plain, {"tolerance"}, "t.jsonl"), core::InputError);
   EXPECT_THROW(RankCandidates(records, {"nonsense"}, "t.jsonl"), core::InputError);
+}
+
+TEST(EvaluateAllTest, OfflineEvaluationKeepsTheSeedAndIndexOfItsTrial) {
+  // `binpick rank` seeds robust_epsilon with RankingSeed(run seed, trial index), as the
+  // trial did online: the evaluation must carry both.
+  TrialRecord r = EvaluationToRecords(Evaluation(2, {}), {"tolerance"}, {}, 1)[0];
+  r.seed = 7;
+  r.index = 3;
+  const eval::Evaluation e = ReadEvaluation(r, "t.jsonl");
+  EXPECT_EQ(e.seed, 7u);
+  EXPECT_EQ(e.index, 3);
 }
 
 }  // namespace
