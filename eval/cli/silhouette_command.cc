@@ -320,8 +320,8 @@ nlohmann::json ScoreJson(const core::Silhouette& found, const core::Silhouette& 
           {"true_area_m2", score.true_area}};
 }
 
-void RunScenario(const SilhouetteOptions& o, std::uint64_t seed, const PlyFormat ply_format) {
-  // Options that only make sense for height maps are refused, not ignored.
+// Options that only make sense for height maps are refused, not ignored.
+void RefuseHeightMapOptions(const SilhouetteOptions& o) {
   const struct {
     const char* name;
     bool given;
@@ -341,6 +341,42 @@ void RunScenario(const SilhouetteOptions& o, std::uint64_t seed, const PlyFormat
                                          "--scenario (the sensor and the bin are the "
                                          "scenario's)");
   }
+}
+
+// The truth (the topmost part, and the part under the search origin) and the scores of
+// the extracted silhouette `r` against both, into `out`.
+void AddTruthAndScores(const sim::Scene& scene, const sim::Scenario& scenario,
+                       const sim::PileResult& pile, const core::BreakpointResult& r,
+                       nlohmann::json* out_json) {
+  nlohmann::json& out = *out_json;
+  const core::Silhouette& truth = pile.truth.topmost_outline;
+  nlohmann::json t;
+  t["topmost_part"] = pile.truth.topmost;
+  t["topmost_model"] =
+      pile.truth.topmost >= 0
+          ? nlohmann::json(pile.truth.parts[static_cast<size_t>(pile.truth.topmost)].model)
+          : nlohmann::json(nullptr);
+  const bool searched =
+      pile.status != sim::PileStatus::kExploded && r.status == core::BreakpointStatus::kOk;
+  const int origin_part =
+      searched ? sim::PartAtPoint(scene, *pile.data, r.origin_W, scenario.sensor.laser_pivot) : -1;
+  t["origin_part"] = origin_part;
+  t["origin_on_topmost"] = origin_part >= 0 && origin_part == pile.truth.topmost;
+  out["truth"] = t;
+  out["score"] = ScoreJson(r.silhouette, truth);  // null: no part in the bin
+  // The part the search followed need not be the topmost one (the origin is the highest
+  // of a few random points): its own outline scores the following itself.
+  core::Silhouette followed;
+  if (origin_part >= 0) {
+    const sim::PartTruth& part = pile.truth.parts[static_cast<size_t>(origin_part)];
+    followed = sim::TopViewOutline(scene.workpieces()[static_cast<size_t>(part.workpiece)],
+                                   part.p_WP, part.q_WP);
+  }
+  out["score_origin_part"] = ScoreJson(r.silhouette, followed);
+}
+
+void RunScenario(const SilhouetteOptions& o, std::uint64_t seed, const PlyFormat ply_format) {
+  RefuseHeightMapOptions(o);
   const std::int64_t index = o.scene.index;
   const std::string& file = o.scene.scenario;
   const sim::Scenario scenario = sim::LoadScenario(file);
@@ -379,30 +415,7 @@ void RunScenario(const SilhouetteOptions& o, std::uint64_t seed, const PlyFormat
   out["returns"] = extracted.stats.returns;
   out["sensor_time_s"] = extracted.stats.sensor_time;
 
-  // The truth: the topmost part, and the part under the search origin.
-  nlohmann::json t;
-  t["topmost_part"] = pile.truth.topmost;
-  t["topmost_model"] =
-      pile.truth.topmost >= 0
-          ? nlohmann::json(pile.truth.parts[static_cast<size_t>(pile.truth.topmost)].model)
-          : nlohmann::json(nullptr);
-  const bool searched =
-      pile.status != sim::PileStatus::kExploded && r.status == core::BreakpointStatus::kOk;
-  const int origin_part =
-      searched ? sim::PartAtPoint(scene, *pile.data, r.origin_W, scenario.sensor.laser_pivot) : -1;
-  t["origin_part"] = origin_part;
-  t["origin_on_topmost"] = origin_part >= 0 && origin_part == pile.truth.topmost;
-  out["truth"] = t;
-  out["score"] = ScoreJson(r.silhouette, truth);  // null: no part in the bin
-  // The part the search followed need not be the topmost one (the origin is the highest
-  // of a few random points): its own outline scores the following itself.
-  core::Silhouette followed;
-  if (origin_part >= 0) {
-    const sim::PartTruth& part = pile.truth.parts[static_cast<size_t>(origin_part)];
-    followed = sim::TopViewOutline(scene.workpieces()[static_cast<size_t>(part.workpiece)],
-                                   part.p_WP, part.q_WP);
-  }
-  out["score_origin_part"] = ScoreJson(r.silhouette, followed);
+  AddTruthAndScores(scene, scenario, pile, r, &out);
 
   if (!o.ply.empty()) {
     WritePlyFile(o.ply, LaserPoints(extracted.points), ply_format,

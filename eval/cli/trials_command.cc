@@ -85,15 +85,10 @@ T ScenarioValue(const nlohmann::json& scenario, const char* section, const char*
   }
 }
 
-void RunTrialsCommand(const TrialsArgs& args) {
-  // The scenario (as JSON: the trial's factory validates it) and the sweep.
-  const std::string file = ScenarioFile(args.scene);
-  nlohmann::json scenario = nlohmann::json::parse(ReadFileOrThrow(file), nullptr, false);
-  core::ThrowUnless(!scenario.is_discarded() && scenario.is_object(), file + ": not a JSON object");
-  std::vector<SetOption> sets;
-  for (const std::string& s : args.sets) sets.push_back(ParseSetOption(s));
-  const std::vector<SweepPoint> points = SweepPoints(scenario, sets);
-
+// The run's options from the arguments and the scenario's "trials" and "planner"
+// sections (the arguments win); throws for a bad combination.
+RunOptions RunOptionsFromArgs(const TrialsArgs& args, const nlohmann::json& scenario,
+                              const std::string& file) {
   RunOptions options;
   options.out_dir = args.out;
   options.scenario_file = file;
@@ -139,6 +134,44 @@ void RunTrialsCommand(const TrialsArgs& args) {
   if (args.evaluate_all > 0) {
     options.overrides.push_back("--evaluate-all=" + std::to_string(args.evaluate_all));
   }
+  return options;
+}
+
+// Replays of the chosen trials of the run in `dir` after the run: the same pictures at
+// any --threads.
+void WriteSnapshotsAfterRun(const TrialsArgs& args, const std::string& dir, int threads) {
+  SnapshotOptions shot_options;
+  shot_options.replay = args.replay;
+  const RunSnapshotsResult shots =
+      WriteRunSnapshots(dir, args.snapshots, threads, shot_options);
+  std::fprintf(stderr, "snapshots: %zu trials in %s/snapshots (%d frames, %.2f s each)\n",
+               shots.trials.size(), dir.c_str(), shots.frames,
+               shots.frames > 0 ? shots.render_seconds / shots.frames : 0.0);
+  if (shots.replays > 0) {
+    std::fprintf(stderr, "replays: %zu replay.html files, %.0f kB each on average\n",
+                 shots.replays,
+                 static_cast<double>(shots.replay_bytes) / 1024.0 /
+                     static_cast<double>(shots.replays));
+  }
+  if (!shots.mismatched.empty()) {
+    std::fprintf(stderr,
+                 "binpick: warning: %zu replayed trials ended differently from their "
+                 "records (see snapshots/index.json)\n",
+                 shots.mismatched.size());
+  }
+}
+
+void RunTrialsCommand(const TrialsArgs& args) {
+  // The scenario (as JSON: the trial's factory validates it) and the sweep.
+  const std::string file = ScenarioFile(args.scene);
+  nlohmann::json scenario = nlohmann::json::parse(ReadFileOrThrow(file), nullptr, false);
+  core::ThrowUnless(!scenario.is_discarded() && scenario.is_object(), file + ": not a JSON object");
+  std::vector<SetOption> sets;
+  for (const std::string& s : args.sets) sets.push_back(ParseSetOption(s));
+  const std::vector<SweepPoint> points = SweepPoints(scenario, sets);
+
+  RunOptions options = RunOptionsFromArgs(args, scenario, file);
+  const int clear = args.clear;
   const TrialWorkerFactory factory = clear > 0 ? ClearingWorkers(file, clear)
                                      : args.evaluate_all > 0
                                          ? EvaluateAllWorkers(file, args.evaluate_all)
@@ -155,34 +188,13 @@ void RunTrialsCommand(const TrialsArgs& args) {
     if (!points[k].folder.empty()) std::printf("\n%s\n", points[k].folder.c_str());
     std::fputs(FormatSummaryTable(results[k].summary).c_str(), stdout);
     PrintClearing(results[k].summary);
+    const std::string dir =
+        points[k].folder.empty() ? options.out_dir : options.out_dir + "/" + points[k].folder;
     if (args.snapshots > 0 && signals.signal() == 0) {
-      // Replays of the chosen trials after the run: the same pictures at any --threads.
-      const std::string dir =
-          points[k].folder.empty() ? options.out_dir : options.out_dir + "/" + points[k].folder;
-      SnapshotOptions shot_options;
-      shot_options.replay = args.replay;
-      const RunSnapshotsResult shots =
-          WriteRunSnapshots(dir, args.snapshots, options.threads, shot_options);
-      std::fprintf(stderr, "snapshots: %zu trials in %s/snapshots (%d frames, %.2f s each)\n",
-                   shots.trials.size(), dir.c_str(), shots.frames,
-                   shots.frames > 0 ? shots.render_seconds / shots.frames : 0.0);
-      if (shots.replays > 0) {
-        std::fprintf(stderr, "replays: %zu replay.html files, %.0f kB each on average\n",
-                     shots.replays,
-                     static_cast<double>(shots.replay_bytes) / 1024.0 /
-                         static_cast<double>(shots.replays));
-      }
-      if (!shots.mismatched.empty()) {
-        std::fprintf(stderr,
-                     "binpick: warning: %zu replayed trials ended differently from their "
-                     "records (see snapshots/index.json)\n",
-                     shots.mismatched.size());
-      }
+      WriteSnapshotsAfterRun(args, dir, options.threads);
     }
     if (args.evaluate_all > 0 && signals.signal() == 0) {
       // Every criterion scored on the candidates, as `binpick rank` would.
-      const std::string dir =
-          points[k].folder.empty() ? args.out : args.out + "/" + points[k].folder;
       const nlohmann::ordered_json ranking = RankRunFolder(dir, options.criteria);
       WriteFileAtomically(dir + "/rank.json", ranking.dump(2) + "\n");
       std::fputs(FormatRankTable(ranking).c_str(), stdout);

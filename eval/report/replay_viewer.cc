@@ -59,6 +59,7 @@ constexpr const char* kDataOpen = R"HTML(
 </script>
 <script type="application/json" id="replay-data">)HTML";
 
+// The viewer's script is one string on purpose: it is JavaScript, not C++ to split.
 constexpr const char* kViewer = R"HTML(</script>
 <script>
 "use strict";
