@@ -4,6 +4,8 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
+#include <limits>
 #include <sstream>
 
 #include "core/checks.h"
@@ -100,28 +102,34 @@ std::uint64_t ParseSeedOption(const std::string& option, const std::string& text
   return static_cast<std::uint64_t>(v);
 }
 
-CLI::Option* AddIntOption(CLI::App& app, const std::string& names, std::int64_t* value,
-                          const IntRange& range, const std::string& help) {
+namespace {
+
+// An option read as text and handed, with its first name, to `store`, which parses,
+// checks and keeps it: every typed option below is one of these.
+CLI::Option* AddTextOption(CLI::App& app, const std::string& names, const char* type_name,
+                           const std::string& help,
+                           std::function<void(const std::string&, const std::string&)> store) {
   const std::string option = FirstName(names);
   return app
       .add_option_function<std::string>(
-          names, [=](const std::string& text) { *value = ParseIntOption(option, text, range); },
-          help)
-      ->type_name("INT");
+          names, [option, store](const std::string& text) { store(option, text); }, help)
+      ->type_name(type_name);
+}
+
+}  // namespace
+
+CLI::Option* AddIntOption(CLI::App& app, const std::string& names, std::int64_t* value,
+                          const IntRange& range, const std::string& help) {
+  return AddTextOption(app, names, "INT", help, [=](const std::string& o, const std::string& t) {
+    *value = ParseIntOption(o, t, range);
+  });
 }
 
 CLI::Option* AddIntOption(CLI::App& app, const std::string& names, int* value,
                           const IntRange& range, const std::string& help) {
-  const std::string option = FirstName(names);
-  return app
-      .add_option_function<std::string>(
-          names,
-          [=](const std::string& text) {
-            *value = static_cast<int>(
-                ParseIntOption(option, text, range, std::numeric_limits<int>::max()));
-          },
-          help)
-      ->type_name("INT");
+  return AddTextOption(app, names, "INT", help, [=](const std::string& o, const std::string& t) {
+    *value = static_cast<int>(ParseIntOption(o, t, range, std::numeric_limits<int>::max()));
+  });
 }
 
 CLI::Option* AddIntFlag(CLI::App& app, const std::string& name, int default_value, int* value,
@@ -136,36 +144,24 @@ CLI::Option* AddIntFlag(CLI::App& app, const std::string& name, int default_valu
 
 CLI::Option* AddNumberOption(CLI::App& app, const std::string& names, double* value,
                              const NumberRange& range, const std::string& help) {
-  const std::string option = FirstName(names);
-  return app
-      .add_option_function<std::string>(
-          names, [=](const std::string& text) { *value = ParseNumberOption(option, text, range); },
-          help)
-      ->type_name("FLOAT");
+  return AddTextOption(app, names, "FLOAT", help, [=](const std::string& o, const std::string& t) {
+    *value = ParseNumberOption(o, t, range);
+  });
 }
 
 CLI::Option* AddNumberOption(CLI::App& app, const std::string& names, std::optional<double>* value,
                              const NumberRange& range, const std::string& help) {
-  const std::string option = FirstName(names);
-  return app
-      .add_option_function<std::string>(
-          names, [=](const std::string& text) { *value = ParseNumberOption(option, text, range); },
-          help)
-      ->type_name("FLOAT");
+  return AddTextOption(app, names, "FLOAT", help, [=](const std::string& o, const std::string& t) {
+    *value = ParseNumberOption(o, t, range);
+  });
 }
 
 CLI::Option* AddSeedOption(CLI::App& app, const std::string& names, std::uint64_t* value,
                            bool* given, const std::string& help) {
-  const std::string option = FirstName(names);
-  return app
-      .add_option_function<std::string>(
-          names,
-          [=](const std::string& text) {
-            *value = ParseSeedOption(option, text);
-            if (given != nullptr) *given = true;
-          },
-          help)
-      ->type_name("UINT");
+  return AddTextOption(app, names, "UINT", help, [=](const std::string& o, const std::string& t) {
+    *value = ParseSeedOption(o, t);
+    if (given != nullptr) *given = true;
+  });
 }
 
 CLI::Option* AddOutputFolder(CLI::App& app, std::string* folder, const std::string& help) {
