@@ -1,21 +1,8 @@
 #!/usr/bin/env bash
 # `binpick status` on hand-written shard folders of a 7-trial, 2-criterion run with K = 4.
 # $1 = binpick executable, $2 = source dir. Exits non-zero on the first failure.
-set -u
-binpick="$1"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
-
-# expect CODE TEXT -- command...: exit code and a message on stderr.
-expect() {
-  local code="$1" text="$2"
-  shift 3
-  "$@" >"$tmp/out" 2>"$tmp/err"
-  local got=$?
-  [ "$got" -eq "$code" ] || fail "exit $got, expected $code: $* ($(cat "$tmp/err"))"
-  [ -z "$text" ] || grep -qF -- "$text" "$tmp/err" || fail "no '$text' in stderr of $*: $(cat "$tmp/err")"
-}
+# binpick, tmp, fail and expect:
+source "$(dirname "$0")/../support/cli_test_lib.sh" "$@"
 
 write_run() {  # dir shard_index shard_count [seed]
   mkdir -p "$1"

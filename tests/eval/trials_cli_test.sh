@@ -1,21 +1,8 @@
 #!/usr/bin/env bash
 # `binpick trials` and `binpick merge` from the command line.
 # $1 = binpick executable, $2 = source dir. Exits non-zero on the first failure.
-set -u
-binpick="$1"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
-
-# expect CODE TEXT -- command...: exit code and a message on stderr.
-expect() {
-  local code="$1" text="$2"
-  shift 3
-  "$@" >"$tmp/out" 2>"$tmp/err"
-  local got=$?
-  [ "$got" -eq "$code" ] || fail "exit $got, expected $code: $* ($(cat "$tmp/err"))"
-  grep -qF -- "$text" "$tmp/err" || fail "no '$text' in stderr of $*: $(cat "$tmp/err")"
-}
+# binpick, tmp, fail and expect:
+source "$(dirname "$0")/../support/cli_test_lib.sh" "$@"
 
 # Bad options: exit 2 with one line naming the option and value, nothing created.
 expect 2 "--shard: expected I/K with integers 0 <= I < K, got '3/2'" -- \
