@@ -6,13 +6,9 @@
 // thread).
 #include <unistd.h>
 
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <memory>
-#include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "core/errors.h"
@@ -20,32 +16,22 @@
 #include "eval/cli/options.h"
 #include "eval/io/output_file.h"
 #include "eval/report/snapshots.h"
-#include "eval/run/evaluate_all.h"
-#include "eval/run/pick_trial_worker.h"
 #include "eval/run/trial_runner.h"
+#include "eval/run/trials_request.h"
+#include "sim/pick/clearing_run.h"
 #include "eval/stats/offline_ranking.h"
 #include "eval/stats/summary.h"
-#include "sim/pick/grasp_source.h"
-#include "sim/scene/scenario.h"
 
 namespace binpick::eval::cli {
 namespace {
 
+// The command line's arguments: the request, with the scene options and --set as given.
 struct TrialsArgs {
   SceneOptions scene;        // seed_given false: the scenario's trials.seed
   std::int64_t trials = -1;  // -1: the scenario's trials.count
   int threads = -1;  // -1: the scenario's trials.threads; 0: one per hardware thread
-  std::string out = "binpick-trials";
-  std::string criteria;  // "": the scenario's planner.criterion
-  std::string shard = "0/1";
-  bool resume = false;
   std::vector<std::string> sets;
-  int clear = 0;         // --clear[=K]: K, the failures in a row that end a clearing run; 0: off
-  int evaluate_all = 0;  // --evaluate-all K: candidates per criterion; 0: off
-  std::vector<std::string> planners;  // --planner P: grasp sources added to the criteria
-  double planner_timeout = 30.0;
-  std::int64_t snapshots = 0;  // --snapshots K: the first K trials and some failures
-  bool replay = false;         // --replay: a replay.html beside each trial's snapshots
+  TrialsRequest request;  // the rest
 };
 
 // After the table: each criterion's clearing figures (--clear).
@@ -71,79 +57,8 @@ void PrintClearing(const nlohmann::ordered_json& summary) {
   }
 }
 
-template <typename T>
-T ScenarioValue(const nlohmann::json& scenario, const char* section, const char* key, T fallback,
-                const std::string& file) {
-  const auto s = scenario.find(section);
-  if (s == scenario.end() || !s->is_object()) return fallback;
-  const auto v = s->find(key);
-  if (v == s->end()) return fallback;
-  try {
-    return v->get<T>();
-  } catch (const nlohmann::json::exception&) {
-    throw core::InputError(file + ": " + section + "." + key + ": wrong type, got " + v->dump());
-  }
-}
-
-// The run's options from the arguments and the scenario's "trials" and "planner"
-// sections (the arguments win); throws for a bad combination.
-RunOptions RunOptionsFromArgs(const TrialsArgs& args, const nlohmann::json& scenario,
-                              const std::string& file) {
-  RunOptions options;
-  options.out_dir = args.out;
-  options.scenario_file = file;
-  options.trials = args.trials >= 0
-                       ? args.trials
-                       : ScenarioValue<std::int64_t>(scenario, "trials", "count", 200, file);
-  options.seed = args.scene.seed_given
-                     ? args.scene.seed
-                     : ScenarioValue<std::uint64_t>(scenario, "trials", "seed", 1, file);
-  int threads =
-      args.threads >= 0 ? args.threads : ScenarioValue<int>(scenario, "trials", "threads", 0, file);
-  if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  options.threads = threads;
-  options.criteria =
-      ParseCriteriaList(args.criteria.empty() ? ScenarioValue<std::string>(
-                                                    scenario, "planner", "criterion", "paper", file)
-                                              : args.criteria);
-  // --planner: whole names (an exec: command may hold commas), after the criteria.
-  for (const std::string& planner : args.planners) {
-    core::ThrowUnless(sim::IsGraspSourceName(planner),
-                      "--planner: expected dense-antipodal or exec:COMMAND, got '" + planner + "'");
-    core::ThrowUnless(std::find(options.criteria.begin(), options.criteria.end(), planner) ==
-                          options.criteria.end(),
-                      "--planner: '" + planner + "' is already among the criteria");
-    options.criteria.push_back(planner);
-  }
-  const int clear = args.clear;
-  core::ThrowUnless(args.snapshots == 0 || (clear == 0 && args.evaluate_all == 0),
-                    "--snapshots: plain trials only (not with --clear or --evaluate-all)");
-  core::ThrowUnless(!args.replay || args.snapshots > 0,
-                    "--replay: replays go with the snapshots; give --snapshots K too");
-  options.shard = ParseShard(args.shard);
-  options.resume = args.resume;
-  core::ThrowUnless(options.trials >= 0, "--trials must be >= 0");
-  core::ThrowUnless(options.threads >= 1, "--threads must be >= 0");
-  CheckCriteriaExist(options.criteria);
-
-  // A clearing run is a different experiment: run.json records it with the overrides, so
-  // --resume and merge refuse to mix it with plain trials or another K.
-  if (clear > 0) options.overrides.push_back("--clear=" + std::to_string(clear));
-  core::ThrowUnless(args.evaluate_all == 0 || clear == 0,
-                    "--evaluate-all and --clear are different experiments: give one");
-  if (args.evaluate_all > 0) {
-    options.overrides.push_back("--evaluate-all=" + std::to_string(args.evaluate_all));
-  }
-  return options;
-}
-
-// Replays of the chosen trials of the run in `dir` after the run: the same pictures at
-// any --threads.
-void WriteSnapshotsAfterRun(const TrialsArgs& args, const std::string& dir, int threads) {
-  SnapshotOptions shot_options;
-  shot_options.replay = args.replay;
-  const RunSnapshotsResult shots =
-      WriteRunSnapshots(dir, args.snapshots, threads, shot_options);
+// What the snapshots' replay did (stderr).
+void PrintSnapshots(const RunSnapshotsResult& shots, const std::string& dir) {
   std::fprintf(stderr, "snapshots: %zu trials in %s/snapshots (%d frames, %.2f s each)\n",
                shots.trials.size(), dir.c_str(), shots.frames,
                shots.frames > 0 ? shots.render_seconds / shots.frames : 0.0);
@@ -161,46 +76,42 @@ void WriteSnapshotsAfterRun(const TrialsArgs& args, const std::string& dir, int 
   }
 }
 
+// The request from the arguments.
+TrialsRequest RequestFromArgs(const TrialsArgs& args) {
+  TrialsRequest request = args.request;
+  if (args.trials >= 0) request.trials = args.trials;
+  if (args.scene.seed_given) request.seed = args.scene.seed;
+  if (args.threads >= 0) request.threads = args.threads;
+  for (const std::string& s : args.sets) request.sets.push_back(ParseSetOption(s));
+  return request;
+}
+
 void RunTrialsCommand(const TrialsArgs& args) {
   // The scenario (as JSON: the trial's factory validates it) and the sweep.
   const std::string file = ScenarioFile(args.scene);
   nlohmann::json scenario = nlohmann::json::parse(ReadFileOrThrow(file), nullptr, false);
   core::ThrowUnless(!scenario.is_discarded() && scenario.is_object(), file + ": not a JSON object");
-  std::vector<SetOption> sets;
-  for (const std::string& s : args.sets) sets.push_back(ParseSetOption(s));
-  const std::vector<SweepPoint> points = SweepPoints(scenario, sets);
-
-  RunOptions options = RunOptionsFromArgs(args, scenario, file);
-  const int clear = args.clear;
-  const TrialWorkerFactory factory = clear > 0 ? ClearingWorkers(file, clear)
-                                     : args.evaluate_all > 0
-                                         ? EvaluateAllWorkers(file, args.evaluate_all)
-                                         : PickTrialWorkers(file, args.planner_timeout);
-  options.mujoco_version = MujocoVersion();
+  const TrialsRequest request = RequestFromArgs(args);
+  PreparedTrials run = PrepareTrials(request, scenario, file);
+  RunOptions& options = run.options;
 
   // Ctrl-C / SIGTERM: finish the running trials, write valid files, exit 130 / 143.
   StopOnSignals signals;
   options.stop = signals.flag();
   options.progress = stderr;
   options.progress_is_terminal = ::isatty(STDERR_FILENO) != 0;
-  const std::vector<RunResult> results = RunSweep(options, points, factory);
+  const std::vector<RunResult> results = RunSweep(options, run.points, run.factory);
   for (size_t k = 0; k < results.size(); ++k) {
-    if (!points[k].folder.empty()) std::printf("\n%s\n", points[k].folder.c_str());
+    if (!run.points[k].folder.empty()) std::printf("\n%s\n", run.points[k].folder.c_str());
     std::fputs(FormatSummaryTable(results[k].summary).c_str(), stdout);
     PrintClearing(results[k].summary);
-    const std::string dir =
-        points[k].folder.empty() ? options.out_dir : options.out_dir + "/" + points[k].folder;
-    if (args.snapshots > 0 && signals.signal() == 0) {
-      WriteSnapshotsAfterRun(args, dir, options.threads);
-    }
-    if (args.evaluate_all > 0 && signals.signal() == 0) {
-      // Every criterion scored on the candidates, as `binpick rank` would.
-      const nlohmann::ordered_json ranking = RankRunFolder(dir, options.criteria);
-      WriteFileAtomically(dir + "/rank.json", ranking.dump(2) + "\n");
-      std::fputs(FormatRankTable(ranking).c_str(), stdout);
-    }
+    if (signals.signal() != 0) continue;
+    const std::string dir = PointFolder(options.out_dir, run.points[k]);
+    const PointExtras extras = FinishTrialsPoint(request, options, dir);
+    if (extras.snapshots) PrintSnapshots(*extras.snapshots, dir);
+    if (extras.ranking) std::fputs(FormatRankTable(*extras.ranking).c_str(), stdout);
   }
-  std::printf("results in %s/\n", args.out.c_str());
+  std::printf("results in %s/\n", options.out_dir.c_str());
   if (signals.signal() != 0) {
     std::fprintf(stderr,
                  "binpick: stopped by signal %d; the files are valid; run the same command "
@@ -221,30 +132,30 @@ void SetupTrials(CLI::App& app) {
                "Trials N over all shards (default: scenario's trials.count)");
   AddIntOption(app, "--threads", &args->threads, NonNegative(),
                "Threads (0: one per hardware thread)");
-  AddOutputFolder(app, &args->out, "Output folder (default binpick-trials)");
-  app.add_option("--criteria", args->criteria,
+  AddOutputFolder(app, &args->request.out, "Output folder (default binpick-trials)");
+  app.add_option("--criteria", args->request.criteria,
                  "Ranking criteria A,B,...; every one picks from the same pile (paired)");
-  app.add_option("--shard", args->shard, "Run only trials with index % K == I (I/K)");
-  app.add_flag("--resume", args->resume, "Continue the run in --out, redoing unfinished trials");
+  app.add_option("--shard", args->request.shard, "Run only trials with index % K == I (I/K)");
+  app.add_flag("--resume", args->request.resume, "Continue the run in --out, redoing unfinished trials");
   app.add_option("--set", args->sets,
                  "PATH=V1,V2,...: set a scenario value; several values sweep it")
       ->allow_extra_args(false);
-  AddIntFlag(app, "--clear", sim::kDefaultClearFailures, &args->clear, NonNegative(),
+  AddIntFlag(app, "--clear", sim::kDefaultClearFailures, &args->request.clear, NonNegative(),
              "Clear each pile: pick until the bin is empty or K picks in a row fail "
              "(--clear=K; default K " +
                  std::to_string(sim::kDefaultClearFailures) + ")");
-  app.add_option("--planner", args->planners,
+  app.add_option("--planner", args->request.planners,
                  "Grasp source picking from the same piles as the criteria: dense-antipodal or "
                  "exec:COMMAND (repeatable)")
       ->allow_extra_args(false);
-  AddNumberOption(app, "--planner-timeout", &args->planner_timeout, Above(0.0, "seconds"),
+  AddNumberOption(app, "--planner-timeout", &args->request.planner_timeout_s, Above(0.0, "seconds"),
                   "Seconds an exec: planner may take to reply (default 30)");
-  AddIntOption(app, "--snapshots", &args->snapshots, NonNegative(),
+  AddIntOption(app, "--snapshots", &args->request.snapshots, NonNegative(),
                "Keep PNG snapshots of the first K trials and of the first 2 failures of each "
                "outcome in DIR/snapshots/ (rendered after the run by replaying them)");
-  app.add_flag("--replay", args->replay,
+  app.add_flag("--replay", args->request.replay,
                "With --snapshots: also a 3D replay (replay.html) of each of those trials");
-  AddIntOption(app, "--evaluate-all", &args->evaluate_all, NonNegative(),
+  AddIntOption(app, "--evaluate-all", &args->request.evaluate_all, NonNegative(),
                "Execute each criterion's K best grasps (deduplicated) from the same settled "
                "pile; score criteria offline (rank.json, binpick rank)");
   app.callback([args] { RunTrialsCommand(*args); });

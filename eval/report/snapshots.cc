@@ -344,6 +344,7 @@ Replays ReplayTrials(const std::string& dir, const RunInfo& info, const sim::Sce
   const auto work = [&](int w) {
     try {
       sim::PickTrial trial(scenario);
+      if (options.setup_trial) options.setup_trial(trial);
       TrialSnapshotter snapshotter(trial.scene().model(), trial.scene().scenario(), options);
       std::unique_ptr<sim::ReplayRecorder> recorder;
       if (options.replay) recorder = std::make_unique<sim::ReplayRecorder>(trial.scene().model());

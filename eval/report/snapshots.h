@@ -19,6 +19,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -53,6 +54,9 @@ struct SnapshotOptions {
   std::optional<sim::RenderCamera> top, oblique, table;
   /// Also record each trial and write its 3D replay (replay.html, eval/report/replay_html.h).
   bool replay = false;
+  /// WriteRunSnapshots: prepares each replaying PickTrial (adds a run's in-process grasp
+  /// sources, see eval/run/pick_trial_worker.h). Empty: nothing to do.
+  std::function<void(sim::PickTrial&)> setup_trial;
 };
 
 /// Renders the views of trials of one scene into folders. Owns an off-screen GL context

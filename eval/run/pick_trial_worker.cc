@@ -11,9 +11,11 @@ sim::Scenario ScenarioFromJson(const nlohmann::json& scenario, const std::string
   return sim::ParseScenario(scenario, file);
 }
 
-PickTrialWorker::PickTrialWorker(const sim::Scenario& scenario, double planner_timeout_s)
+PickTrialWorker::PickTrialWorker(const sim::Scenario& scenario, double planner_timeout_s,
+                                 const PickTrialSetup& setup)
     : trial_(scenario) {
   trial_.set_planner_timeout(planner_timeout_s);
+  if (setup) setup(trial_);
 }
 
 std::vector<TrialRecord> PickTrialWorker::Run(const TrialContext& context) {
@@ -27,11 +29,12 @@ std::vector<TrialRecord> PickTrialWorker::Run(const TrialContext& context) {
   return records;
 }
 
-TrialWorkerFactory PickTrialWorkers(const std::string& scenario_file, double planner_timeout_s) {
-  return [scenario_file, planner_timeout_s](const nlohmann::json& scenario,
-                                            int) -> std::unique_ptr<TrialWorker> {
+TrialWorkerFactory PickTrialWorkers(const std::string& scenario_file, double planner_timeout_s,
+                                    PickTrialSetup setup) {
+  return [scenario_file, planner_timeout_s, setup](const nlohmann::json& scenario,
+                                                   int) -> std::unique_ptr<TrialWorker> {
     return std::make_unique<PickTrialWorker>(ScenarioFromJson(scenario, scenario_file),
-                                             planner_timeout_s);
+                                             planner_timeout_s, setup);
   };
 }
 

@@ -12,6 +12,7 @@
 // the message (trial_runner.h). Neither stops the run.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -33,13 +34,18 @@ namespace binpick::eval {
 /// resolve against `file`'s folder.
 sim::Scenario ScenarioFromJson(const nlohmann::json& scenario, const std::string& file);
 
+/// Prepares a PickTrial once, after it is built: adds grasp sources living in the
+/// caller's process (a language binding's planner). Empty: nothing to do.
+using PickTrialSetup = std::function<void(sim::PickTrial&)>;
+
 /// Runs trials on one thread with its own sim::PickTrial.
 class PickTrialWorker : public TrialWorker {
  public:
   /// Compiles the scene. Throws core::InputError for a bad scenario, sim::MujocoError if
   /// MuJoCo rejects the model.
   /// `planner_timeout_s`: the longest an external planner may take to reply.
-  explicit PickTrialWorker(const sim::Scenario& scenario, double planner_timeout_s = 30.0);
+  explicit PickTrialWorker(const sim::Scenario& scenario, double planner_timeout_s = 30.0,
+                           const PickTrialSetup& setup = {});
   std::vector<TrialRecord> Run(const TrialContext& context) override;
 
  private:
@@ -49,7 +55,7 @@ class PickTrialWorker : public TrialWorker {
 /// The factory for RunTrials / RunSweep: parses each scenario document given
 /// (ScenarioFromJson with `scenario_file`) and makes one PickTrialWorker per thread.
 TrialWorkerFactory PickTrialWorkers(const std::string& scenario_file,
-                                    double planner_timeout_s = 30.0);
+                                    double planner_timeout_s = 30.0, PickTrialSetup setup = {});
 
 /// --clear: the record of one criterion's clearing run. The record's own fields are
 /// those of the run's FIRST pick (so success_rate and the other per-pick statistics keep
