@@ -75,24 +75,9 @@ wait_completed() {
 # Merged files vs the single run: trials.jsonl and summary.json with the wall-clock keys
 # removed (key order kept), summary.csv without their rows, run.json byte for byte.
 same_as_single() {
-  /usr/bin/python3 - "$tmp/single" "$1" <<'PY'
+  PYTHONPATH="$src/tests/support" /usr/bin/python3 - "$tmp/single" "$1" <<'PY'
 import json, sys
-WALL = {"wall_time_s", "planning_time_s", "wall_time_per_trial_s", "planning_time_per_trial_s", "timing"}
-def strip(j):
-    if isinstance(j, dict):
-        return {k: strip(v) for k, v in j.items() if k not in WALL}
-    if isinstance(j, list):
-        return [strip(v) for v in j]
-    return j
-def canon_json(text):
-    return json.dumps(strip(json.loads(text)))
-def canon(path):
-    text = open(path).read()
-    if path.endswith(".jsonl"):
-        return [canon_json(l) for l in text.splitlines()]
-    if path.endswith(".json"):
-        return canon_json(text)
-    return [row for row in text.splitlines() if not WALL & set(row.replace(".", ",").split(","))]
+from canonical import canon_file as canon
 a, b = sys.argv[1], sys.argv[2]
 for name in ("trials.jsonl", "summary.json", "summary.csv"):
     ca, cb = canon(a + "/" + name), canon(b + "/" + name)

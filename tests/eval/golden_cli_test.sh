@@ -17,26 +17,7 @@ py=/usr/bin/python3
 # Canonical form of JSON text or JSON lines: keys sorted, wall-clock keys removed, the
 # source folder written as SRC.
 canonical() {  # in out
-  "$py" - "$1" "$2" "$src" <<'PY'
-import json, sys
-WALL = {"wall_time_s", "planning_time_s", "wall_time_per_trial_s", "planning_time_per_trial_s",
-        "timing", "planning_cpu_time_s"}
-def strip(v):
-    if isinstance(v, dict):
-        return {k: strip(x) for k, x in v.items() if k not in WALL}
-    if isinstance(v, list):
-        return [strip(x) for x in v]
-    return v
-# Paths into the source tree are written relative to it (SRC/...), so any checkout agrees.
-text = open(sys.argv[1]).read().replace(sys.argv[3].rstrip("/") + "/", "SRC/")
-try:
-    docs = [json.loads(text)]
-except json.JSONDecodeError:
-    docs = [json.loads(l) for l in text.splitlines() if l.strip()]
-with open(sys.argv[2], "w") as out:
-    for d in docs:
-        out.write(json.dumps(strip(d), sort_keys=True) + "\n")
-PY
+  "$py" "$src/tests/support/canonical.py" "$1" "$2" "$src"
 }
 
 # 1. Grasps of every example silhouette, frictionless and with friction 0.3.

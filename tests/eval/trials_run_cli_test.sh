@@ -56,15 +56,9 @@ run "$tmp/killed" >/dev/null 2>"$tmp/err" && fail "a second run without --resume
 grep -qF "already holds a run" "$tmp/err" || fail "no 'already holds a run': $(cat "$tmp/err")"
 run "$tmp/killed" --resume >"$tmp/resume.out" 2>"$tmp/err" || fail "resume: $(cat "$tmp/err")"
 
-python3 - "$tmp/ref" "$tmp/killed" <<'PY' || fail "resumed run differs from the uninterrupted one"
+PYTHONPATH="$2/tests/support" /usr/bin/python3 - "$tmp/ref" "$tmp/killed" <<'PY' || fail "resumed run differs from the uninterrupted one"
 import json, sys
-WALL = {"wall_time_s", "planning_time_s", "wall_time_per_trial_s", "planning_time_per_trial_s", "timing"}
-def strip(j):
-    if isinstance(j, dict):
-        return {k: strip(v) for k, v in j.items() if k not in WALL}
-    if isinstance(j, list):
-        return [strip(v) for v in j]
-    return j
+from canonical import strip
 def lines(d):
     return [strip(json.loads(l)) for l in open(d + "/trials.jsonl")]
 a, b = sys.argv[1], sys.argv[2]
@@ -86,7 +80,7 @@ grep -qF "different run" "$tmp/err" || fail "--clear on a plain run: $(cat "$tmp
 "$binpick" trials --scenario "$scenario" --trials 1 --seed 11 --threads 1 --clear=2 \
   --out "$tmp/clear" >"$tmp/clear.out" 2>"$tmp/err" || fail "--clear: $(cat "$tmp/err")"
 grep -q "^clearing paper: " "$tmp/clear.out" || fail "--clear printed no clearing line: $(cat "$tmp/clear.out")"
-python3 - "$tmp/clear" <<'PY' || fail "--clear files wrong"
+PYTHONPATH="$2/tests/support" /usr/bin/python3 - "$tmp/clear" <<'PY' || fail "--clear files wrong"
 import json, sys
 d = sys.argv[1]
 line = json.loads(open(d + "/trials.jsonl").readline())
@@ -120,15 +114,9 @@ grep -q "with candidates, K = 2" "$tmp/ea.out" || fail "no ranking table: $(cat 
 grep -q "^inertia " "$tmp/rank.out" || fail "rank printed no inertia row: $(cat "$tmp/rank.out")"
 "$binpick" rank "$tmp/ref" >/dev/null 2>"$tmp/err" && fail "rank accepted a plain run"
 grep -qF "has no candidate evaluation" "$tmp/err" || fail "rank on a plain run: $(cat "$tmp/err")"
-python3 - "$tmp/ea1" "$tmp/ea2" "$tmp/rank.json" <<'PY' || fail "--evaluate-all files wrong"
+PYTHONPATH="$2/tests/support" /usr/bin/python3 - "$tmp/ea1" "$tmp/ea2" "$tmp/rank.json" <<'PY' || fail "--evaluate-all files wrong"
 import json, sys
-WALL = {"wall_time_s", "planning_time_s", "wall_time_per_trial_s", "planning_time_per_trial_s", "timing"}
-def strip(j):
-    if isinstance(j, dict):
-        return {k: strip(v) for k, v in j.items() if k not in WALL}
-    if isinstance(j, list):
-        return [strip(v) for v in j]
-    return j
+from canonical import strip
 d1, d2, rank_file = sys.argv[1:]
 l1 = [strip(json.loads(l)) for l in open(d1 + "/trials.jsonl")]
 l2 = [strip(json.loads(l)) for l in open(d2 + "/trials.jsonl")]
