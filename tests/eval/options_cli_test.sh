@@ -5,16 +5,15 @@
 # naming the option, nothing on stdout and no file written; `--help` still exits 0.
 # Every command `binpick --help` lists must be covered.
 # $1 = binpick executable, $2 = source dir.
-set -u
-BIN=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")  # absolute: the runs cd
+# binpick, tmp, fail, expect, json_get and bad_input_why:
+source "$(dirname "$0")/../support/cli_test_lib.sh" "$@"
+binpick=$(cd "$(dirname "$binpick")" && pwd)/$(basename "$binpick")  # absolute: the runs cd
 SRC=$2
 export BINPICK_SOURCE_DIR=$SRC
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
 HM=$SRC/examples/heightmaps/box.json
 SIL=$SRC/examples/silhouettes/l_bracket.json
 SC=$SRC/tests/data/trials_tiny.json
-mkdir "$TMP/in"  # an empty folder for commands that read one
+mkdir "$tmp/in"  # an empty folder for commands that read one
 failures=0 count=0
 declare -A covered
 
@@ -24,20 +23,16 @@ bad() {
   shift 3
   count=$((count + 1))
   covered["$command:$kind"]=1
-  local w="$TMP/w$count"
+  local w="$tmp/w$count"
   mkdir "$w"
   local args=("${@//\{w\}/$w}")
   [ -z "$command" ] || args=("$command" "${args[@]}")
-  (cd "$w" && "$BIN" "${args[@]}" >"$TMP/stdout" 2>"$TMP/stderr")
-  local rc=$? why=""
-  [ "$rc" -eq 2 ] || why="exit $rc"
-  [ "$(wc -l <"$TMP/stderr")" -eq 1 ] || why="$why; $(wc -l <"$TMP/stderr") lines on stderr"
-  grep -Eq -- "^binpick: error: .*$pattern" "$TMP/stderr" || why="$why; message does not match /$pattern/"
-  [ ! -s "$TMP/stdout" ] || why="$why; output on stdout"
-  [ -z "$(ls -A "$w")" ] || why="$why; files written: $(ls -A "$w" | tr '\n' ' ')"
+  (cd "$w" && "$binpick" "${args[@]}" >"$tmp/stdout" 2>"$tmp/stderr")
+  local rc=$? why
+  why=$(bad_input_why "$rc" "$pattern" "$w")
   if [ -n "$why" ]; then
-    echo "FAIL $kind: binpick $command $* : ${why#; }"
-    sed 's/^/    /' "$TMP/stderr" | head -3
+    echo "FAIL $kind: binpick $command $* : $why"
+    sed 's/^/    /' "$tmp/stderr" | head -3
     failures=$((failures + 1))
   fi
 }
@@ -59,9 +54,9 @@ bad negative "option --top: expected an integer >= 1, got '-2'" grasps --silhoue
 bad fractional "option --top: .*got '2.5'" grasps --silhouette "$SIL" --svg {w}/g.svg --top 2.5
 bad required "--silhouette is required" grasps --svg {w}/g.svg
 
-bad unknown "not expected: --bogus" merge "$TMP/in" --out {w}/m --bogus
+bad unknown "not expected: --bogus" merge "$tmp/in" --out {w}/m --bogus
 bad required "inputs is required" merge --out {w}/m
-bad required "--out is required" merge "$TMP/in"
+bad required "--out is required" merge "$tmp/in"
 
 bad unknown "not expected: --bogus" pick --scenario "$SC" --json {w}/p.json --bogus
 bad number "option --seed: .*got 'abc'" pick --scenario "$SC" --json {w}/p.json --seed abc
@@ -75,8 +70,8 @@ bad range "option --planner-timeout: expected seconds > 0, got '-1'" pick --scen
 bad range "option --planner-timeout: expected a finite number, got 'inf'" pick --scenario "$SC" --json {w}/p.json --planner-timeout inf
 bad extra "not expected: extra" pick --scenario "$SC" --json {w}/p.json extra
 
-bad unknown "not expected: --bogus" rank "$TMP/in" --json {w}/r.json --bogus
-bad extra "not expected: extra" rank "$TMP/in" extra --json {w}/r.json
+bad unknown "not expected: --bogus" rank "$tmp/in" --json {w}/r.json --bogus
+bad extra "not expected: extra" rank "$tmp/in" extra --json {w}/r.json
 bad required "dir is required" rank --json {w}/r.json
 
 bad unknown "not expected: --bogus" render --scenario "$SC" --out {w}/r --bogus
@@ -86,10 +81,10 @@ bad fractional "option --width: .*got '640.5'" render --scenario "$SC" --out {w}
 bad range "option --width: .*got '5000'" render --scenario "$SC" --out {w}/r --width 5000
 bad required "--out is required" render --scenario "$SC"
 
-bad unknown "not expected: --bogus" report "$TMP/in" --bogus
-bad number "option --failures: .*got 'many'" report "$TMP/in" --failures many
-bad negative "option --failures: expected an integer >= 0, got '-1'" report "$TMP/in" --failures -1
-bad fractional "option --failures: .*got '1.5'" report "$TMP/in" --failures 1.5
+bad unknown "not expected: --bogus" report "$tmp/in" --bogus
+bad number "option --failures: .*got 'many'" report "$tmp/in" --failures many
+bad negative "option --failures: expected an integer >= 0, got '-1'" report "$tmp/in" --failures -1
+bad fractional "option --failures: .*got '1.5'" report "$tmp/in" --failures 1.5
 bad required "dir is required" report --failures 3
 
 bad unknown "not expected: --bogus" scene --scenario "$SC" --out {w}/s.xml --bogus
@@ -126,25 +121,25 @@ bad fractional "option --clear: .*got '1.5'" trials --scenario "$SC" --out {w}/r
 bad range "option --trials: .*got '99999999999999999999' \(at most 9223372036854775807\)" trials --scenario "$SC" --out {w}/run --trials 99999999999999999999
 bad empty "option --out: expected a folder" trials --scenario "$SC" --out ""
 
-bad unknown "not expected: --bogus" fit-criterion "$TMP/in" --out {w}/m.json --bogus
-bad number "option --l2: .*got 'abc'" fit-criterion "$TMP/in" --out {w}/m.json --l2 abc
-bad negative "option --folds: .*got '-1'" fit-criterion "$TMP/in" --out {w}/m.json --folds -1
-bad fractional "option --folds: .*got '2.5'" fit-criterion "$TMP/in" --out {w}/m.json --folds 2.5
-bad range "option --l2: .*got '-0.5'" fit-criterion "$TMP/in" --out {w}/m.json --l2 -0.5
+bad unknown "not expected: --bogus" fit-criterion "$tmp/in" --out {w}/m.json --bogus
+bad number "option --l2: .*got 'abc'" fit-criterion "$tmp/in" --out {w}/m.json --l2 abc
+bad negative "option --folds: .*got '-1'" fit-criterion "$tmp/in" --out {w}/m.json --folds -1
+bad fractional "option --folds: .*got '2.5'" fit-criterion "$tmp/in" --out {w}/m.json --folds 2.5
+bad range "option --l2: .*got '-0.5'" fit-criterion "$tmp/in" --out {w}/m.json --l2 -0.5
 
-bad unknown "not expected: --bogus" status "$TMP/in" --bogus
+bad unknown "not expected: --bogus" status "$tmp/in" --bogus
 
 bad unknown "not expected: --bogus" version --bogus
 bad extra "not expected: extra" version extra
 
 # --help: exit 0, the usage on stdout, nothing on stderr; for the program and each command.
-commands=$("$BIN" --help | sed -n '/^Subcommands:/,$p' | awk 'NR > 1 && NF {print $1}')
+commands=$("$binpick" --help | sed -n '/^Subcommands:/,$p' | awk 'NR > 1 && NF {print $1}')
 [ "$(wc -w <<<"$commands")" -ge 13 ] || { echo "FAIL: commands from --help: $commands"; exit 1; }
 for command in "" $commands; do
   # shellcheck disable=SC2086
-  "$BIN" $command --help >"$TMP/stdout" 2>"$TMP/stderr"
+  "$binpick" $command --help >"$tmp/stdout" 2>"$tmp/stderr"
   rc=$?
-  if [ "$rc" -ne 0 ] || ! grep -q "^Usage:" "$TMP/stdout" || [ -s "$TMP/stderr" ]; then
+  if [ "$rc" -ne 0 ] || ! grep -q "^Usage:" "$tmp/stdout" || [ -s "$tmp/stderr" ]; then
     echo "FAIL help: binpick $command --help: exit $rc"
     failures=$((failures + 1))
   fi

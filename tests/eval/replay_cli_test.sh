@@ -3,19 +3,16 @@
 # inlined, the recording's JSON inside) and names it in its output; without --replay there
 # is none; `trials --replay` without --snapshots is one error line, exit 2.
 # $1 = binpick executable, $2 = source dir.
-set -u
-BIN=$1
+# binpick, tmp, fail, expect and json_get:
+source "$(dirname "$0")/../support/cli_test_lib.sh" "$@"
 SRC=$2
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
 SC="$SRC/tests/data/trials_tiny.json"
 
-"$BIN" render --scenario "$SC" --seed 3 --index 0 --out "$TMP/r" --width 64 --height 48 \
-  --replay > "$TMP/out.json" || fail "render --replay"
-H="$TMP/r/replay.html"
+"$binpick" render --scenario "$SC" --seed 3 --index 0 --out "$tmp/r" --width 64 --height 48 \
+  --replay > "$tmp/out.json" || fail "render --replay"
+H="$tmp/r/replay.html"
 [ -s "$H" ] || fail "no replay.html"
-/usr/bin/python3 - "$TMP/out.json" "$H" <<'PY' || fail "replay content"
+/usr/bin/python3 - "$tmp/out.json" "$H" <<'PY' || fail "replay content"
 import base64, json, re, struct, sys
 out = json.load(open(sys.argv[1]))
 html = open(sys.argv[2]).read()
@@ -37,15 +34,15 @@ assert data["pile"]["phases"][0][0] == "settle"
 assert phases[:2] == ["approach", "close"], phases
 print("frames", pile["frames"], pick["track"]["frames"], "bytes", out["replay_bytes"])
 PY
-grep -q 'replay.html' "$TMP/r/snapshot.json" || fail "replay.html not listed in snapshot.json"
+grep -q 'replay.html' "$tmp/r/snapshot.json" || fail "replay.html not listed in snapshot.json"
 
-"$BIN" render --scenario "$SC" --seed 3 --index 0 --out "$TMP/plain" --width 64 --height 48 \
-  > "$TMP/plain.json" || fail "render"
-[ -e "$TMP/plain/replay.html" ] && fail "replay.html without --replay"
-grep -q '"replay' "$TMP/plain.json" && fail "replay named without --replay"
+"$binpick" render --scenario "$SC" --seed 3 --index 0 --out "$tmp/plain" --width 64 --height 48 \
+  > "$tmp/plain.json" || fail "render"
+[ -e "$tmp/plain/replay.html" ] && fail "replay.html without --replay"
+grep -q '"replay' "$tmp/plain.json" && fail "replay named without --replay"
 
-"$BIN" trials --scenario "$SC" --trials 1 --replay --out "$TMP/t" > /dev/null 2> "$TMP/err"
+"$binpick" trials --scenario "$SC" --trials 1 --replay --out "$tmp/t" > /dev/null 2> "$tmp/err"
 [ $? -eq 2 ] || fail "trials --replay without --snapshots: exit code"
-[ "$(wc -l < "$TMP/err")" -eq 1 ] || fail "more than one error line: $(cat "$TMP/err")"
-grep -q '^binpick: error: --replay' "$TMP/err" || fail "error line: $(cat "$TMP/err")"
+[ "$(wc -l < "$tmp/err")" -eq 1 ] || fail "more than one error line: $(cat "$tmp/err")"
+grep -q '^binpick: error: --replay' "$tmp/err" || fail "error line: $(cat "$tmp/err")"
 echo "replay cli: ok"

@@ -4,25 +4,22 @@
 # that exist; with snapshots of the run, the failures' pictures are linked. Bad folders
 # exit 2 with one error line.
 # $1 = binpick executable, $2 = source dir.
-set -u
-BIN=$1
+# binpick, tmp, fail, expect and json_get:
+source "$(dirname "$0")/../support/cli_test_lib.sh" "$@"
 SRC=$2
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
 SC="$SRC/tests/data/trials_tiny.json"
 
-"$BIN" trials --scenario "$SC" --trials 2 --seed 3 --threads 1 --criteria paper,centroid \
-  --out "$TMP/run" > /dev/null 2>&1 || fail "trials"
-"$BIN" report "$TMP/run" > "$TMP/out" || fail "report"
-[ "$(cat "$TMP/out")" = "$TMP/run/report.html" ] || fail "printed path: $(cat "$TMP/out")"
-H="$TMP/run/report.html"
+"$binpick" trials --scenario "$SC" --trials 2 --seed 3 --threads 1 --criteria paper,centroid \
+  --out "$tmp/run" > /dev/null 2>&1 || fail "trials"
+"$binpick" report "$tmp/run" > "$tmp/out" || fail "report"
+[ "$(cat "$tmp/out")" = "$tmp/run/report.html" ] || fail "printed path: $(cat "$tmp/out")"
+H="$tmp/run/report.html"
 [ -s "$H" ] || fail "no report.html"
 grep -q '<svg' "$H" || fail "no SVG figure"
 grep -q 'id="comparisons"' "$H" || fail "no comparisons section"
 grep -qi '<script' "$H" && fail "script in the report"
 grep -Eq '(src|href)="(https?:)?//' "$H" && fail "remote reference"
-python3 - "$TMP/run" <<'PY' || fail "a referenced file is missing"
+python3 - "$tmp/run" <<'PY' || fail "a referenced file is missing"
 import os, re, sys
 d = sys.argv[1]
 html = open(os.path.join(d, "report.html")).read()
@@ -34,18 +31,18 @@ if missing:
 PY
 
 # Snapshots rendered into the folder (as --snapshots does) are linked.
-"$BIN" render --scenario "$SC" --seed 3 --index 1 --criterion paper,centroid \
-  --out "$TMP/run/snapshots/trial_000001" --width 96 --height 72 > /dev/null || fail "render"
-"$BIN" report "$TMP/run" > /dev/null || fail "report with snapshots"
+"$binpick" render --scenario "$SC" --seed 3 --index 1 --criterion paper,centroid \
+  --out "$tmp/run/snapshots/trial_000001" --width 96 --height 72 > /dev/null || fail "render"
+"$binpick" report "$tmp/run" > /dev/null || fail "report with snapshots"
 grep -q 'snapshots/trial_000001/top.png' "$H" || fail "snapshot not linked"
-"$BIN" report "$TMP/run" --embed-images > /dev/null || fail "report --embed-images"
+"$binpick" report "$tmp/run" --embed-images > /dev/null || fail "report --embed-images"
 grep -q 'data:image/png;base64,' "$H" || fail "no embedded image"
 grep -q 'src="snapshots/' "$H" && fail "file reference left with --embed-images"
 
 # Not a run folder: exit 2, one line.
-mkdir -p "$TMP/empty"
-"$BIN" report "$TMP/empty" > /dev/null 2> "$TMP/err"
+mkdir -p "$tmp/empty"
+"$binpick" report "$tmp/empty" > /dev/null 2> "$tmp/err"
 [ $? -eq 2 ] || fail "empty folder: exit status"
-[ "$(wc -l < "$TMP/err")" -eq 1 ] || fail "empty folder: $(cat "$TMP/err")"
-[ ! -e "$TMP/empty/report.html" ] || fail "report written for an empty folder"
+[ "$(wc -l < "$tmp/err")" -eq 1 ] || fail "empty folder: $(cat "$tmp/err")"
+[ ! -e "$tmp/empty/report.html" ] || fail "report written for an empty folder"
 echo "report CLI: ok"
