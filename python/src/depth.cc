@@ -3,6 +3,7 @@
 #include "bindings.h"
 #include "core/depth/depth_image.h"
 #include "sim/pick/silhouette_trial.h"
+#include "sim/sensor/capture_io.h"
 #include "sim/sensor/depth_camera.h"
 
 namespace binpick::python {
@@ -27,17 +28,9 @@ py::dict FrameToPython(const core::DepthImage& image) {
   for (py::ssize_t r = 0; r < 4; ++r) {
     for (py::ssize_t c = 0; c < 4; ++c) p(r, c) = X(r, c);
   }
-  const core::CameraIntrinsics& k = image.intrinsics;
-  py::dict intrinsics;
-  intrinsics["width"] = k.width;
-  intrinsics["height"] = k.height;
-  intrinsics["fx"] = k.fx;
-  intrinsics["fy"] = k.fy;
-  intrinsics["cx"] = k.cx;
-  intrinsics["cy"] = k.cy;
   py::dict out;
   out["depth"] = depth;
-  out["intrinsics"] = intrinsics;
+  out["intrinsics"] = ToPython(sim::IntrinsicsJson(image.intrinsics));
   out["camera_pose"] = pose;
   out["points"] = Rows3(core::DepthImagePointsW(image));
   return out;

@@ -87,18 +87,17 @@ core::DepthImage DecodeDepthPng(const std::string& bytes, const core::CameraIntr
   return image;
 }
 
+nlohmann::ordered_json IntrinsicsJson(const core::CameraIntrinsics& k) {
+  return {{"width", k.width}, {"height", k.height}, {"fx", k.fx},
+          {"fy", k.fy},       {"cx", k.cx},         {"cy", k.cy}};
+}
+
 nlohmann::ordered_json CaptureCameraJson(const core::DepthImage& image) {
   const core::CameraIntrinsics& k = image.intrinsics;
   const Eigen::Matrix3d R = image.X_WC.linear();
   const Eigen::Vector3d p = image.X_WC.translation();
   const Eigen::Quaterniond q(R);
-  nlohmann::ordered_json j;
-  j["width"] = k.width;
-  j["height"] = k.height;
-  j["fx"] = k.fx;
-  j["fy"] = k.fy;
-  j["cx"] = k.cx;
-  j["cy"] = k.cy;
+  nlohmann::ordered_json j = IntrinsicsJson(k);
   j["depth_unit_m"] = kDepthPngUnit;
   j["depth"] =
       "depth.png value * depth_unit_m = z along the optical axis (m); 0 = no return; row 0 "

@@ -35,6 +35,10 @@ std::string EncodeDepthPng(const core::DepthImage& image);
 core::DepthImage DecodeDepthPng(const std::string& bytes, const core::CameraIntrinsics& intrinsics,
                                 const Eigen::Isometry3d& X_WC, const std::string& name);
 
+/// {"width", "height", "fx", "fy", "cx", "cy"}: the intrinsics as camera.json and the Python
+/// frames give them.
+nlohmann::ordered_json IntrinsicsJson(const core::CameraIntrinsics& k);
+
 /// {"width", "height", "fx", "fy", "cx", "cy", "depth_unit_m", "depth",
 ///  "camera_frame", "world_frame", "X_WC": {"position", "quaternion_wxyz", "rotation"}}:
 /// rotation is row-major, its columns the camera's axes in W.
