@@ -8,20 +8,18 @@
 #include <cmath>
 
 #include "tests/support/random_polygons.h"
+#include "tests/support/test_polygons.h"
 
 namespace binpick::core::oracle {
 namespace {
 
+using test_support::ClosedPolygon;
+using test_support::MakeGrasper;
+
 constexpr double kTol = 1e-12;
 
-Silhouette Polygon(std::vector<Vec2> points) {
-  Silhouette s;
-  s.contours.push_back({std::move(points), true});
-  return s;
-}
-
 Silhouette Rectangle(double w, double h) {
-  return Polygon({{-w / 2, -h / 2}, {w / 2, -h / 2}, {w / 2, h / 2}, {-w / 2, h / 2}});
+  return ClosedPolygon({{-w / 2, -h / 2}, {w / 2, -h / 2}, {w / 2, h / 2}, {-w / 2, h / 2}});
 }
 
 // Square ring: outer half side a (counter-clockwise), square hole of half side b (clockwise).
@@ -29,14 +27,6 @@ Silhouette Ring(double a, double b) {
   Silhouette s = Rectangle(2 * a, 2 * a);
   s.contours.push_back({{{-b, -b}, {-b, b}, {b, b}, {b, -b}}, true});
   return s;
-}
-
-Grasper MakeGrasper(double length, double thickness, double opening) {
-  Grasper g;
-  g.finger_length = length;
-  g.finger_thickness = thickness;
-  g.max_opening = opening;
-  return g;
 }
 
 TEST(ApertureOracleTest, RectangleAtThetaZeroClosesToItsHeight) {
@@ -115,13 +105,13 @@ TEST(ApertureOracleTest, RectangleMinimaAreFlatValleys) {
 // t2 = 0.02 - d + d (L/2) / a = 0.0175 and w = 0.0375; off-centre the higher end holds it,
 // t2 = 0.01 + d (|delta| + L/2) / a: a strict minimum (tunnel).
 Silhouette Notched() {
-  return Polygon({{-0.04, -0.02},
-                  {0.05, -0.02},
-                  {0.05, 0.02},
-                  {0.02, 0.02},
-                  {0.0, 0.01},
-                  {-0.02, 0.02},
-                  {-0.04, 0.02}});
+  return ClosedPolygon({{-0.04, -0.02},
+                        {0.05, -0.02},
+                        {0.05, 0.02},
+                        {0.02, 0.02},
+                        {0.0, 0.01},
+                        {-0.02, 0.02},
+                        {-0.04, 0.02}});
 }
 
 TEST(ApertureOracleTest, NotchGivesAStrictMinimumWhereTheBridgeIsSymmetric) {
@@ -185,7 +175,7 @@ TEST(ApertureOracleTest, TriangleMinimumNeedsTheVertexOverTheEdge) {
   // the base (eps < 0); eps = +-1e-5 m differs from the tipping point by a slope of 1e-5
   // m/rad, which the check must resolve.
   for (const double eps : {-1e-5, 1e-5}) {
-    const ApertureOracle oracle(Polygon({{0, 0}, {0.02, 0}, {0.02 + eps, 0.04}}),
+    const ApertureOracle oracle(ClosedPolygon({{0, 0}, {0.02, 0}, {0.02 + eps, 0.04}}),
                                 MakeGrasper(0.03, 0.01, 0.12));
     const PoseEvaluation ev = oracle.Evaluate(0.0, 0.01);
     ASSERT_EQ(ev.candidates.size(), 1u);
@@ -283,7 +273,7 @@ TEST(RandomPolygonsTest, GeneratorsAreSimpleNormalisedAndDeterministic) {
     }
   }
   // The simplicity check itself: a bow tie crosses, a hole touching the outer contour too.
-  EXPECT_FALSE(IsSimpleSilhouette(Polygon({{0, 0}, {1, 1}, {1, 0}, {0, 1}})));
+  EXPECT_FALSE(IsSimpleSilhouette(ClosedPolygon({{0, 0}, {1, 1}, {1, 0}, {0, 1}})));
   Silhouette touching = Rectangle(2, 2);
   touching.contours.push_back({{{-1, 0}, {0, 0.5}, {0, -0.5}}, true});
   EXPECT_FALSE(IsSimpleSilhouette(touching));

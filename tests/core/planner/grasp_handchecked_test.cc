@@ -15,12 +15,16 @@
 #include <string>
 #include <vector>
 
-#include "core/planner/grasp.h"
 #include "core/geometry/silhouette.h"
+#include "core/planner/grasp.h"
 #include "tests/support/aperture_oracle.h"
+#include "tests/support/test_polygons.h"
 
 namespace binpick::core::oracle {
 namespace {
+
+using test_support::ClosedPolygon;
+using test_support::MakeGrasper;
 
 constexpr double kTol = 1e-9;
 
@@ -31,20 +35,6 @@ struct Expected {
   double aperture;
   Vec2 range_a, range_b;  ///< grasp centre at the two ends of delta_range (any order)
 };
-
-Silhouette Polygon(std::vector<Vec2> points) {
-  Silhouette s;
-  s.contours.push_back({std::move(points), true});
-  return s;
-}
-
-Grasper MakeGrasper(double length, double thickness, double opening) {
-  Grasper g;
-  g.finger_length = length;
-  g.finger_thickness = thickness;
-  g.max_opening = opening;
-  return g;
-}
 
 double AngleModPi(double a, double b) {
   double x = std::fmod(a - b, M_PI);
@@ -127,7 +117,7 @@ TEST(GraspHandcheckedTest, Rectangle) {
   // the strip meets the edges, |delta| <= 0.03 + L/2. On the short sides: w = 0.06,
   // |delta| <= 0.02 + L/2. Corners are never V contacts: at theta = 0 the opposite finger
   // is flush on the next edge. So two trapezoids.
-  CheckGrasps(Polygon({{-0.03, -0.02}, {0.03, -0.02}, {0.03, 0.02}, {-0.03, 0.02}}),
+  CheckGrasps(ClosedPolygon({{-0.03, -0.02}, {0.03, -0.02}, {0.03, 0.02}, {-0.03, 0.02}}),
               MakeGrasper(0.03, 0.01, 0.12),
               {{GraspType::kTrapezoid, 0.0, {0, 0}, 0.04, {-0.045, 0}, {0.045, 0}},
                {GraspType::kTrapezoid, M_PI / 2, {0, 0}, 0.06, {0, -0.035}, {0, 0.035}}});
@@ -150,7 +140,7 @@ TEST(GraspHandcheckedTest, EquilateralTriangle) {
     expected.push_back({GraspType::kTriangle, turn, rotate({s / 2, h / 2}), h,
                         rotate({s / 2 - 0.015, h / 2}), rotate({s / 2 + 0.015, h / 2})});
   }
-  CheckGrasps(Polygon({{0, 0}, {s, 0}, {s / 2, h}}), MakeGrasper(0.03, 0.01, 0.12), expected);
+  CheckGrasps(ClosedPolygon({{0, 0}, {s, 0}, {s / 2, h}}), MakeGrasper(0.03, 0.01, 0.12), expected);
 }
 
 TEST(GraspHandcheckedTest, LShape) {
@@ -161,7 +151,7 @@ TEST(GraspHandcheckedTest, LShape) {
   // the vertical arm's top (0 <= x <= 0.03): centre x in -0.01..0.04, and the left edge
   // against the horizontal arm's end: y in -0.01..0.04.
   CheckGrasps(
-      Polygon({{0, 0}, {0.08, 0}, {0.08, 0.03}, {0.03, 0.03}, {0.03, 0.08}, {0, 0.08}}),
+      ClosedPolygon({{0, 0}, {0.08, 0}, {0.08, 0.03}, {0.03, 0.03}, {0.03, 0.08}, {0, 0.08}}),
       MakeGrasper(0.02, 0.005, 0.12),
       {{GraspType::kTrapezoid, 0.0, {0.065, 0.015}, 0.03, {0.04, 0.015}, {0.09, 0.015}},
        {GraspType::kTrapezoid, M_PI / 2, {0.015, 0.065}, 0.03, {0.015, 0.04}, {0.015, 0.09}},
@@ -180,14 +170,14 @@ TEST(GraspHandcheckedTest, UShape) {
   // bottom (w = 0.02, a finger down the slot, its jaw between the walls): x in 0.04..0.05.
   // The slot walls face each other across free space: no grasp.
   CheckGrasps(
-      Polygon({{0, 0},
-               {0.09, 0},
-               {0.09, 0.06},
-               {0.06, 0.06},
-               {0.06, 0.02},
-               {0.03, 0.02},
-               {0.03, 0.06},
-               {0, 0.06}}),
+      ClosedPolygon({{0, 0},
+                     {0.09, 0},
+                     {0.09, 0.06},
+                     {0.06, 0.06},
+                     {0.06, 0.02},
+                     {0.03, 0.02},
+                     {0.03, 0.06},
+                     {0, 0.06}}),
       MakeGrasper(0.02, 0.005, 0.12),
       {{GraspType::kTrapezoid, M_PI / 2, {0.015, 0.05}, 0.03, {0.015, 0.03}, {0.015, 0.07}},
        {GraspType::kTrapezoid, M_PI / 2, {0.075, 0.05}, 0.03, {0.075, 0.03}, {0.075, 0.07}},
@@ -202,7 +192,7 @@ TEST(GraspHandcheckedTest, Ring) {
   // Across the ring (w = 0.08): while the strip meets it, |delta| <= 0.04 + L/2, twice.
   // Each of the four walls (w = 0.02) with one finger in the hole: its jaw between the
   // hole's side walls, |delta| <= 0.02 - L/2 = 0.005.
-  Silhouette ring = Polygon({{-0.04, -0.04}, {0.04, -0.04}, {0.04, 0.04}, {-0.04, 0.04}});
+  Silhouette ring = ClosedPolygon({{-0.04, -0.04}, {0.04, -0.04}, {0.04, 0.04}, {-0.04, 0.04}});
   ring.contours.push_back({{{-0.02, -0.02}, {-0.02, 0.02}, {0.02, 0.02}, {0.02, -0.02}}, true});
   CheckGrasps(ring, MakeGrasper(0.03, 0.01, 0.12),
               {{GraspType::kTrapezoid, 0.0, {0, 0}, 0.08, {-0.055, 0}, {0.055, 0}},

@@ -12,18 +12,15 @@
 #include <vector>
 
 #include "core/errors.h"
-#include "core/planner/internal/primitives_geometry.h"
 #include "core/geometry/silhouette.h"
+#include "core/planner/internal/primitives_geometry.h"
 #include "tests/support/jagged_outlines.h"
+#include "tests/support/test_polygons.h"
 
 namespace binpick::core {
 namespace {
 
-Silhouette Polygon(std::vector<Vec2> points) {
-  Silhouette s;
-  s.contours.push_back({std::move(points), true});
-  return NormalizeSilhouette(s);
-}
+using test_support::NormalizedPolygon;
 
 Grasper Default(double L = 0.03) {
   Grasper g;
@@ -63,7 +60,7 @@ TEST(GraspTest, RectangleHasExactlyTheTwoTrapezoids) {
   // jaws overlap both edges: delta in (0 - L/2, 0.06 + L/2) = (-0.015, 0.075). Right/left
   // at theta = pi/2, aperture 0.06, delta = y in (-0.015, 0.055). No vertex lies strictly between
   // the directions of its edges opposite an edge, so no triangle.
-  const auto s = Polygon({{0, 0}, {0.06, 0}, {0.06, 0.04}, {0, 0.04}});
+  const auto s = NormalizedPolygon({{0, 0}, {0.06, 0}, {0.06, 0.04}, {0, 0.04}});
   const auto grasps = FindGrasps(s, Default());
   ASSERT_EQ(grasps.size(), 2u) << Describe(grasps);
   const Grasp* a = Find(grasps, GraspType::kTrapezoid, 0.04);
@@ -88,7 +85,7 @@ TEST(GraspTest, RectangleHasExactlyTheTwoTrapezoids) {
 }
 
 TEST(GraspTest, RectangleRespectsMaxOpening) {
-  const auto s = Polygon({{0, 0}, {0.06, 0}, {0.06, 0.04}, {0, 0.04}});
+  const auto s = NormalizedPolygon({{0, 0}, {0.06, 0}, {0.06, 0.04}, {0, 0.04}});
   Grasper g = Default();
   g.max_opening = 0.05;
   const auto grasps = FindGrasps(s, g);
@@ -102,7 +99,7 @@ TEST(GraspTest, RotatedRectangleStillPairsItsEdges) {
   std::vector<Vec2> pts{{0, 0}, {0.06, 0}, {0.06, 0.04}, {0, 0.04}};
   const double c = std::cos(0.3), sn = std::sin(0.3);
   for (auto& p : pts) p = Vec2(0.1 + c * p.x() - sn * p.y(), 0.2 + sn * p.x() + c * p.y());
-  const auto grasps = FindGrasps(Polygon(pts), Default());
+  const auto grasps = FindGrasps(NormalizedPolygon(pts), Default());
   ASSERT_EQ(grasps.size(), 2u) << Describe(grasps);
   EXPECT_NE(Find(grasps, GraspType::kTrapezoid, 0.04, 1e-12), nullptr);
   EXPECT_NE(Find(grasps, GraspType::kTrapezoid, 0.06, 1e-12), nullptr);
@@ -114,7 +111,7 @@ TEST(GraspTest, EquilateralTriangleHasThreeTriangleGrasps) {
   // 0.06 sqrt(3)/2. The apex projects onto the edge's middle: delta over the edge's full
   // contact range [0.015, 0.045] (in the edge's frame).
   const double s3 = std::sqrt(3.0);
-  const auto s = Polygon({{0, 0}, {0.06, 0}, {0.03, 0.03 * s3}});
+  const auto s = NormalizedPolygon({{0, 0}, {0.06, 0}, {0.03, 0.03 * s3}});
   const auto grasps = FindGrasps(s, Default());
   ASSERT_EQ(grasps.size(), 3u) << Describe(grasps);
   EXPECT_EQ(Count(grasps, GraspType::kTriangle), 3);
@@ -146,7 +143,8 @@ TEST(GraspTest, LBracket) {
   //  bottom / top of the vertical arm (x in [0, 0.02]): w 0.08, delta in (-0.015, 0.035);
   //  right end (y in [0, 0.02]) / left: w 0.08, delta in (-0.015, 0.035).
   // The inner corner is a C, but no edge is in its open orientation window: no tunnel.
-  const auto s = Polygon({{0, 0}, {0.08, 0}, {0.08, 0.02}, {0.02, 0.02}, {0.02, 0.08}, {0, 0.08}});
+  const auto s =
+      NormalizedPolygon({{0, 0}, {0.08, 0}, {0.08, 0.02}, {0.02, 0.02}, {0.02, 0.08}, {0, 0.08}});
   const auto grasps = FindGrasps(s, Default());
   ASSERT_EQ(grasps.size(), 4u) << Describe(grasps);
   EXPECT_EQ(Count(grasps, GraspType::kTrapezoid), 4);
@@ -168,14 +166,14 @@ TEST(GraspTest, LBracket) {
 
 TEST(GraspTest, UChannelBridgesItsSlotWhenTheFingerIsLonger) {
   // Slot 0.04 wide between arms 0.03 wide, 0.04 deep, base 0.02 thick.
-  const auto s = Polygon({{0, 0},
-                          {0.1, 0},
-                          {0.1, 0.06},
-                          {0.07, 0.06},
-                          {0.07, 0.02},
-                          {0.03, 0.02},
-                          {0.03, 0.06},
-                          {0, 0.06}});
+  const auto s = NormalizedPolygon({{0, 0},
+                                    {0.1, 0},
+                                    {0.1, 0.06},
+                                    {0.07, 0.06},
+                                    {0.07, 0.02},
+                                    {0.03, 0.02},
+                                    {0.03, 0.06},
+                                    {0, 0.06}});
   {
     // L = 0.03 < slot: no bridge; a finger fits in the slot (width 0.04 > 0.01): the slot
     // floor with the bottom (w 0.02, delta in [0.045, 0.055]: the jaw inside the floor);
@@ -267,7 +265,7 @@ TEST(GraspTest, TunnelAcrossAVNotch) {
   // each side of the apex, at height 0.03 + 0.015 * 2/3 = 0.04: aperture 0.04 against the
   // bottom edge, delta* = 0.03 (symmetric). Capture: the jaw inside the mouth [0, 0.06]:
   // +-0.015.
-  const auto s = Polygon({{0, 0}, {0.06, 0}, {0.06, 0.05}, {0.03, 0.03}, {0, 0.05}});
+  const auto s = NormalizedPolygon({{0, 0}, {0.06, 0}, {0.06, 0.05}, {0.03, 0.03}, {0, 0.05}});
   const auto grasps = FindGrasps(s, Default());
   const Grasp* t = Find(grasps, GraspType::kTunnel, 0.04);
   ASSERT_NE(t, nullptr) << Describe(grasps);
@@ -286,7 +284,8 @@ TEST(GraspTest, ButterflyBetweenTwoVNotches) {
   // A bow tie: V notches top and bottom (apexes (0.03, 0.03) and (0.03, 0.02)), legs of
   // slope 2/3. Each jaw rests 0.01 beyond its apex: w = 0.05 - 2 * 0.01 + ... computed:
   // top bridge at y = 0.04, bottom bridge at y = 0.01: w = 0.03 at theta = 0, delta 0.03.
-  const auto s = Polygon({{0, 0}, {0.03, 0.02}, {0.06, 0}, {0.06, 0.05}, {0.03, 0.03}, {0, 0.05}});
+  const auto s =
+      NormalizedPolygon({{0, 0}, {0.03, 0.02}, {0.06, 0}, {0.06, 0.05}, {0.03, 0.03}, {0, 0.05}});
   const auto grasps = FindGrasps(s, Default());
   const Grasp* b = Find(grasps, GraspType::kButterfly, 0.03, 1e-9);
   ASSERT_NE(b, nullptr) << Describe(grasps);
@@ -533,9 +532,9 @@ TEST(GraspTest, BucketingStaysBoundedForFarVerticesAndTinyGraspers) {
   // 1e-7 m grasper on a 10 cm rectangle: each returns promptly, with the grasps of the
   // all-pairs reference.
   const std::vector<Silhouette> shapes = {
-      Polygon({{5, 0}, {1222222.0, 1}, {0.1, 0.05}, {0, 0.05}}),
-      Polygon({{-1e17, -1e17}, {1e17, -1e17}, {1e17, 1e17}, {-1e17, 1e17}}),
-      Polygon({{0, 0}, {0.1, 0}, {0.1, 0.05}, {0, 0.05}})};
+      NormalizedPolygon({{5, 0}, {1222222.0, 1}, {0.1, 0.05}, {0, 0.05}}),
+      NormalizedPolygon({{-1e17, -1e17}, {1e17, -1e17}, {1e17, 1e17}, {-1e17, 1e17}}),
+      NormalizedPolygon({{0, 0}, {0.1, 0}, {0.1, 0.05}, {0, 0.05}})};
   Grasper tiny = Default(1e-7);
   tiny.finger_thickness = 1e-7;
   tiny.max_opening = 0.06;
@@ -562,7 +561,7 @@ TEST(GraspTest, FinelySampledCircleHasOneTrapezoidPerPairOfOppositeEdges) {
     const double a = 2.0 * M_PI * i / kN;
     points.push_back({kR * std::cos(a), kR * std::sin(a)});
   }
-  const auto grasps = FindGrasps(Polygon(points), Default());
+  const auto grasps = FindGrasps(NormalizedPolygon(points), Default());
   ASSERT_EQ(grasps.size(), static_cast<size_t>(kN / 2));
   for (const Grasp& g : grasps) {
     EXPECT_EQ(g.type, GraspType::kTrapezoid);
@@ -574,7 +573,7 @@ TEST(GraspTest, FinelySampledCircleHasOneTrapezoidPerPairOfOppositeEdges) {
 TEST(GraspTest, FrictionWidensTheOrientationToleranceByTheCone) {
   // Rectangle: with mu the trapezoids' theta range becomes [theta - atan mu, theta + atan mu]
   // (parallel edges), mu = 0 gives exactly the frictionless result.
-  const auto s = Polygon({{0, 0}, {0.06, 0}, {0.06, 0.04}, {0, 0.04}});
+  const auto s = NormalizedPolygon({{0, 0}, {0.06, 0}, {0.06, 0.04}, {0, 0.04}});
   Grasper g = Default();
   const auto plain = FindGrasps(s, g);
   g.friction = 0.0;
@@ -589,7 +588,8 @@ TEST(GraspTest, FrictionWidensTheOrientationToleranceByTheCone) {
   }
   // Two edges 0.1 rad from antiparallel (the top rises by 0.06 tan 0.1): no trapezoid
   // without friction, one once the two cones overlap, at the mean of the two directions.
-  const auto wedge = Polygon({{0, 0}, {0.06, 0}, {0.06, 0.04 + 0.06 * std::tan(0.1)}, {0, 0.04}});
+  const auto wedge =
+      NormalizedPolygon({{0, 0}, {0.06, 0}, {0.06, 0.04 + 0.06 * std::tan(0.1)}, {0, 0.04}});
   g.friction = 0.0;
   EXPECT_EQ(Count(FindGrasps(wedge, g), GraspType::kTrapezoid), 1);  // only the sides
   g.friction = 0.049;  // 2 atan(0.049) = 0.0979 < 0.1: the cones do not meet
@@ -608,7 +608,7 @@ TEST(GraspTest, FrictionWidensTheOrientationToleranceByTheCone) {
 }
 
 TEST(GraspTest, RejectsBadGrasper) {
-  const auto s = Polygon({{0, 0}, {0.06, 0}, {0.06, 0.04}, {0, 0.04}});
+  const auto s = NormalizedPolygon({{0, 0}, {0.06, 0}, {0.06, 0.04}, {0, 0.04}});
   Grasper g = Default();
   g.finger_length = std::nan("");
   EXPECT_THROW(FindGrasps(s, g), InputError);

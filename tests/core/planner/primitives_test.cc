@@ -1,5 +1,3 @@
-#include "core/planner/internal/primitives_geometry.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,14 +6,13 @@
 #include <cstring>
 #include <vector>
 
+#include "core/planner/internal/primitives_geometry.h"
+#include "tests/support/test_polygons.h"
+
 namespace binpick::core {
 namespace {
 
-Silhouette Polygon(std::vector<Vec2> points) {
-  Silhouette s;
-  s.contours.push_back({std::move(points), true});
-  return NormalizeSilhouette(s);
-}
+using test_support::NormalizedPolygon;
 
 int Count(const std::vector<Primitive>& p, PrimitiveType t) {
   return static_cast<int>(
@@ -23,7 +20,8 @@ int Count(const std::vector<Primitive>& p, PrimitiveType t) {
 }
 
 TEST(PrimitivesTest, LBracketHasSixEdgesFiveCornersOneNotch) {
-  const auto s = Polygon({{0, 0}, {0.08, 0}, {0.08, 0.02}, {0.02, 0.02}, {0.02, 0.08}, {0, 0.08}});
+  const auto s =
+      NormalizedPolygon({{0, 0}, {0.08, 0}, {0.08, 0.02}, {0.02, 0.02}, {0.02, 0.08}, {0, 0.08}});
   const auto p = SegmentPrimitives(s, Grasper{});
   EXPECT_EQ(Count(p, PrimitiveType::kStraight), 6);
   EXPECT_EQ(Count(p, PrimitiveType::kConvex), 5);
@@ -42,7 +40,8 @@ TEST(PrimitivesTest, LBracketHasSixEdgesFiveCornersOneNotch) {
 TEST(PrimitivesTest, BridgeOverARightAngleNotchInClosedForm) {
   // Notch apex (0, 0), legs from (-0.05, -0.05) and to (0.05, -0.05). A jaw at phi = 0 of
   // length L rests L/2 to each side of the apex: height -L/2, centre 0.
-  const auto s = Polygon({{-0.05, -0.05}, {0, 0}, {0.05, -0.05}, {0.05, 0.1}, {-0.05, 0.1}});
+  const auto s =
+      NormalizedPolygon({{-0.05, -0.05}, {0, 0}, {0.05, -0.05}, {0.05, 0.1}, {-0.05, 0.1}});
   Grasper g;
   g.finger_length = 0.03;
   const auto set = planner::BuildPrimitives(s, g);
@@ -92,7 +91,7 @@ TEST(PrimitivesTest, EndsWithinLegsContainsEveryValidBridge) {
     }
     Grasper g;
     g.finger_length = shape % 2 == 0 ? 0.03 : 0.012;
-    const auto set = planner::BuildPrimitives(Polygon(points), g);
+    const auto set = planner::BuildPrimitives(NormalizedPolygon(points), g);
     for (size_t k = 0; k < set.primitives.size(); ++k) {
       if (set.primitives[k].type != PrimitiveType::kConcave) continue;
       ++concave;
@@ -116,14 +115,14 @@ TEST(PrimitivesTest, EndsWithinLegsContainsEveryValidBridge) {
 
 TEST(PrimitivesTest, SlotNarrowerThanTheFingerGetsABridge) {
   // Slot 0.02 wide, 0.03 deep between two arms.
-  const auto s = Polygon({{0, 0},
-                          {0.1, 0},
-                          {0.1, 0.05},
-                          {0.06, 0.05},
-                          {0.06, 0.02},
-                          {0.04, 0.02},
-                          {0.04, 0.05},
-                          {0, 0.05}});
+  const auto s = NormalizedPolygon({{0, 0},
+                                    {0.1, 0},
+                                    {0.1, 0.05},
+                                    {0.06, 0.05},
+                                    {0.06, 0.02},
+                                    {0.04, 0.02},
+                                    {0.04, 0.05},
+                                    {0, 0.05}});
   Grasper g;
   g.finger_length = 0.03;
   const auto p = SegmentPrimitives(s, g);

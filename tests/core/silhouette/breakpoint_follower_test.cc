@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "core/errors.h"
-#include "core/silhouette/heightmap.h"
 #include "core/geometry/polyline_approximation.h"
+#include "core/silhouette/heightmap.h"
 
 namespace binpick::core {
 namespace {
@@ -150,28 +150,24 @@ TEST(BreakpointFollowerTest, BoxOnPlane) {
   }
 }
 
-TEST(BreakpointFollowerTest, LBracket) {
+// A part 3 cm high alone on the floor: one good closed contour for seeds 1 to 4.
+void ExpectOneFlatPart(const Rings& truth, double min_iou) {
   HeightMap map = Floor();
-  const Rings truth{
-      {{-0.08, -0.06}, {0.1, -0.06}, {0.1, -0.02}, {-0.04, -0.02}, {-0.04, 0.1}, {-0.08, 0.1}}};
   PaintRegion(map, truth, 0.03);
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     const BreakpointResult r = Extract(map, seed);
-    ExpectGoodSilhouette(r, truth, 0.93, 0.002, 400, "seed " + std::to_string(seed));
+    ExpectGoodSilhouette(r, truth, min_iou, 0.002, 400, "seed " + std::to_string(seed));
     EXPECT_EQ(r.silhouette.contours.size(), 1u);
   }
 }
 
-TEST(BreakpointFollowerTest, Disc) {
-  HeightMap map = Floor();
-  const Rings truth{Circle({0.02, 0.01}, 0.07)};
-  PaintRegion(map, truth, 0.03);
-  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    const BreakpointResult r = Extract(map, seed);
-    ExpectGoodSilhouette(r, truth, 0.97, 0.002, 400, "seed " + std::to_string(seed));
-    EXPECT_EQ(r.silhouette.contours.size(), 1u);
-  }
+TEST(BreakpointFollowerTest, LBracket) {
+  ExpectOneFlatPart(
+      {{{-0.08, -0.06}, {0.1, -0.06}, {0.1, -0.02}, {-0.04, -0.02}, {-0.04, 0.1}, {-0.08, 0.1}}},
+      0.93);
 }
+
+TEST(BreakpointFollowerTest, Disc) { ExpectOneFlatPart({Circle({0.02, 0.01}, 0.07)}, 0.97); }
 
 TEST(BreakpointFollowerTest, RingHasHole) {
   HeightMap map = Floor();

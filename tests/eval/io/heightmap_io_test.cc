@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/errors.h"
 
@@ -47,32 +49,28 @@ TEST(HeightMapIoTest, RoundTrip) {
 TEST(HeightMapIoTest, ErrorsNameFileFieldAndValue) {
   const std::string ok_tail = R"("origin": [0, 0], "cols": 2, "rows": 1, "z": [0, 1])";
   EXPECT_EQ(ErrorOf(R"({"cell": 0.01, )" + ok_tail + "}"), "");
-  std::string e = ErrorOf(R"({"cell": -0.01, )" + ok_tail + "}");
-  EXPECT_NE(e.find("map.json: cell"), std::string::npos) << e;
-  EXPECT_NE(e.find("-0.01"), std::string::npos) << e;
-  e = ErrorOf(R"({)" + ok_tail + "}");
-  EXPECT_NE(e.find("map.json: cell: missing"), std::string::npos) << e;
-  e = ErrorOf(R"({"cell": 0.01, "colour": 1, )" + ok_tail + "}");
-  EXPECT_NE(e.find("colour"), std::string::npos) << e;
-  e = ErrorOf(R"({"cell": 0.01, "origin": [0, 0], "cols": 2.5, "rows": 1, "z": [0, 1]})");
-  EXPECT_NE(e.find("map.json: cols"), std::string::npos) << e;
-  EXPECT_NE(e.find("2.5"), std::string::npos) << e;
-  e = ErrorOf(R"({"cell": 0.01, "origin": [0, 0], "cols": 2, "rows": 0, "z": [0, 1]})");
-  EXPECT_NE(e.find("map.json: rows"), std::string::npos) << e;
-  e = ErrorOf(R"({"cell": 0.01, "origin": [0, 0], "cols": 2, "rows": 1, "z": [0, 1, 2]})");
-  EXPECT_NE(e.find("map.json: z"), std::string::npos) << e;
-  EXPECT_NE(e.find("cols*rows = 2"), std::string::npos) << e;
-  e = ErrorOf(R"({"cell": 0.01, "origin": [0, 0], "cols": 2, "rows": 1, "z": [0, "a"]})");
-  EXPECT_NE(e.find("map.json: z[1]"), std::string::npos) << e;
-  EXPECT_NE(e.find("\"a\""), std::string::npos) << e;
-  e = ErrorOf(R"({"cell": 0.01, "origin": [0], "cols": 2, "rows": 1, "z": [0, 1]})");
-  EXPECT_NE(e.find("map.json: origin"), std::string::npos) << e;
-  e = ErrorOf(R"({"cell": 0.01, "origin": [0, 0], "cols": 100000, "rows": 100000, "z": []})");
-  EXPECT_NE(e.find("1e8"), std::string::npos) << e;
-  e = ErrorOf(R"({"cell": 0.01, )");
-  EXPECT_NE(e.find("map.json: malformed JSON"), std::string::npos) << e;
-  e = ErrorOf(R"([1, 2])");
-  EXPECT_NE(e.find("expected an object"), std::string::npos) << e;
+  // Each bad document and the parts its message must hold.
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+      {R"({"cell": -0.01, )" + ok_tail + "}", {"map.json: cell", "-0.01"}},
+      {R"({)" + ok_tail + "}", {"map.json: cell: missing"}},
+      {R"({"cell": 0.01, "colour": 1, )" + ok_tail + "}", {"colour"}},
+      {R"({"cell": 0.01, "origin": [0, 0], "cols": 2.5, "rows": 1, "z": [0, 1]})",
+       {"map.json: cols", "2.5"}},
+      {R"({"cell": 0.01, "origin": [0, 0], "cols": 2, "rows": 0, "z": [0, 1]})",
+       {"map.json: rows"}},
+      {R"({"cell": 0.01, "origin": [0, 0], "cols": 2, "rows": 1, "z": [0, 1, 2]})",
+       {"map.json: z", "cols*rows = 2"}},
+      {R"({"cell": 0.01, "origin": [0, 0], "cols": 2, "rows": 1, "z": [0, "a"]})",
+       {"map.json: z[1]", "\"a\""}},
+      {R"({"cell": 0.01, "origin": [0], "cols": 2, "rows": 1, "z": [0, 1]})", {"map.json: origin"}},
+      {R"({"cell": 0.01, "origin": [0, 0], "cols": 100000, "rows": 100000, "z": []})", {"1e8"}},
+      {R"({"cell": 0.01, )", {"map.json: malformed JSON"}},
+      {R"([1, 2])", {"expected an object"}},
+  };
+  for (const auto& [text, parts] : cases) {
+    const std::string e = ErrorOf(text);
+    for (const std::string& part : parts) EXPECT_NE(e.find(part), std::string::npos) << e;
+  }
 }
 
 TEST(HeightMapIoTest, DepthPngMatchesTheJsonExample) {

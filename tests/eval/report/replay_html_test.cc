@@ -1,14 +1,15 @@
 #include "eval/report/replay_html.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstring>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 
 #include "core/errors.h"
 #include "core/file_io.h"
+#include "tests/eval/pick_trial_results.h"
 
 namespace binpick::eval {
 namespace {
@@ -65,10 +66,8 @@ sim::Replay SmallReplay() {
 }
 
 TEST(ReplayHtmlTest, JsonPacksPosesAndNamesTheOutcome) {
-  sim::PickTrialResult result;
-  result.criterion = "paper";
-  result.outcome = sim::PickOutcome::kDroppedLift;
-  result.detail = "the gripped part was not lifted";
+  sim::PickTrialResult result =
+      MakePickResult("paper", sim::PickOutcome::kDroppedLift, "the gripped part was not lifted");
   const nlohmann::ordered_json j = ReplayToJson(SmallReplay(), {result}, 3, 7);
   EXPECT_EQ(j.at("format"), "binpick-replay/1");
   EXPECT_EQ(j.at("index"), 7);
@@ -88,9 +87,8 @@ TEST(ReplayHtmlTest, JsonPacksPosesAndNamesTheOutcome) {
 }
 
 TEST(ReplayHtmlTest, PageInlinesEverythingAndEscapesTheData) {
-  sim::PickTrialResult result;
-  result.criterion = "paper";
-  result.detail = "a detail with </script> inside";
+  sim::PickTrialResult result =
+      MakePickResult("paper", sim::PickOutcome::kPhysicsFailure, "a detail with </script> inside");
   const std::string html = ReplayHtml(ReplayToJson(SmallReplay(), {result}, 3, 7));
   EXPECT_NE(html.find("id=\"replay-data\""), std::string::npos);
   EXPECT_NE(html.find("OrbitControls"), std::string::npos);

@@ -9,8 +9,9 @@
 #include <fstream>
 
 #include "core/errors.h"
-#include "eval/run/merge.h"
 #include "eval/io/output_file.h"
+#include "eval/run/merge.h"
+#include "tests/eval/pick_trial_results.h"
 
 namespace binpick::eval {
 namespace {
@@ -27,10 +28,8 @@ sim::PartInHand Pose(double mm, double deg) {
 }
 
 TEST(PickTrialResultToRecordTest, ExecutedPickFillsEveryField) {
-  sim::PickTrialResult result;
-  result.criterion = "paper";
-  result.outcome = sim::PickOutcome::kDroppedTransport;
-  result.detail = "fell off the table";
+  sim::PickTrialResult result =
+      MakePickResult("paper", sim::PickOutcome::kDroppedTransport, "fell off the table");
   result.pile_status = "settled";
   core::Grasp grasp;
   grasp.type = core::GraspType::kTriangle;
@@ -81,9 +80,7 @@ TEST(PickTrialResultToRecordTest, ExecutedPickFillsEveryField) {
 }
 
 TEST(PickTrialResultToRecordTest, NoExecutionMeansNullSlipAndNoGrasp) {
-  sim::PickTrialResult result;
-  result.criterion = "centroid";
-  result.outcome = sim::PickOutcome::kNoWorkpiece;
+  sim::PickTrialResult result = MakePickResult("centroid", sim::PickOutcome::kNoWorkpiece);
   result.points = 40;
   const TrialRecord r = PickTrialResultToRecord(result);
   EXPECT_EQ(r.outcome, "no_workpiece");
@@ -103,10 +100,7 @@ TEST(PickTrialResultToRecordTest, NoExecutionMeansNullSlipAndNoGrasp) {
 }
 
 TEST(PickTrialResultToRecordTest, DetailsAreThePickDocumentsOwnFields) {
-  sim::PickTrialResult result;
-  result.criterion = "paper";
-  result.outcome = sim::PickOutcome::kMissed;
-  result.detail = "released";
+  sim::PickTrialResult result = MakePickResult("paper", sim::PickOutcome::kMissed, "released");
   result.pile_discarded = {"exploded"};
   sim::PartAttempt closed;
   closed.target_part = 2;

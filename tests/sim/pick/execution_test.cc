@@ -1,12 +1,12 @@
-#include "core/checks.h"
 #include "sim/pick/execution.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/planner/grasp.h"
+#include "core/checks.h"
 #include "core/geometry/silhouette.h"
+#include "core/planner/grasp.h"
 #include "sim/pick/gripper_model.h"
 #include "tests/sim/pick/pick_test_scenes.h"
 
@@ -71,6 +71,14 @@ void Print(const PickResult& r) {
 // The box: 6 x 4 x 3 cm steel, fingers along x closing across its 4 cm width (a
 // trapezoid grasp on its two long sides).
 const Eigen::Vector3d kBoxHalf(0.03, 0.02, 0.015);
+
+// RunPick on the box lying at the origin (top at 3 cm), gripped across its middle at theta 0.
+PickRun PickCentredBox(double aperture, const GripperDef& def = {},
+                       double grip_check_tolerance = -1.0) {
+  return RunPick(BoxPart("part0", kBoxHalf, 0.0, 0.0), "part0", {0.0, 0.0}, 0.0, aperture, 0.03,
+                 def, {}, grip_check_tolerance);
+}
+
 // A 20 x 2 x 2 cm steel bar along x.
 const Eigen::Vector3d kBarHalf(0.1, 0.01, 0.01);
 
@@ -258,8 +266,7 @@ TEST(PickExecutionTest, GripCheckToleranceIsEightMillimetresOrFifteenPercent) {
 
 TEST(PickExecutionTest, GripCheckReleasesFingersThatClosePastThePlannedContacts) {
   // Planned as if the box were 7 cm wide: the fingers close on its 4 cm, 30 mm inside.
-  const PickRun run = RunPick(BoxPart("part0", kBoxHalf, 0.0, 0.0), "part0", {0.0, 0.0}, 0.0, 0.07,
-                              0.03, {}, {}, GripCheckTolerance(0.07));
+  const PickRun run = PickCentredBox(0.07, {}, GripCheckTolerance(0.07));
   EXPECT_EQ(run.warnings, 0);
   EXPECT_EQ(run.result.outcome, PickOutcome::kMissed) << run.result.detail;
   EXPECT_TRUE(run.result.grip_check_failed);
@@ -268,15 +275,13 @@ TEST(PickExecutionTest, GripCheckReleasesFingersThatClosePastThePlannedContacts)
   EXPECT_TRUE(run.result.lifted_bodies.empty());
   EXPECT_FALSE(run.result.after_lift.has_value());
   // The same grasp without the check lifts the box (the fingers did hold it).
-  const PickRun unchecked =
-      RunPick(BoxPart("part0", kBoxHalf, 0.0, 0.0), "part0", {0.0, 0.0}, 0.0, 0.07, 0.03);
+  const PickRun unchecked = PickCentredBox(0.07);
   EXPECT_FALSE(unchecked.result.grip_check_failed);
   EXPECT_FALSE(unchecked.result.lifted_bodies.empty()) << unchecked.result.detail;
 }
 
 TEST(PickExecutionTest, GripCheckPassesAGripOnThePlannedContacts) {
-  const PickRun run = RunPick(BoxPart("part0", kBoxHalf, 0.0, 0.0), "part0", {0.0, 0.0}, 0.0, 0.04,
-                              0.03, {}, {}, GripCheckTolerance(0.04));
+  const PickRun run = PickCentredBox(0.04, {}, GripCheckTolerance(0.04));
   EXPECT_EQ(run.result.outcome, PickOutcome::kSuccess) << run.result.detail;
   EXPECT_FALSE(run.result.grip_check_failed);
 }
@@ -285,8 +290,7 @@ TEST(PickExecutionTest, WeakGripDropsThePartDuringLift) {
   // 1 N per finger: friction 1.6 N cannot carry the 5.5 N box.
   GripperDef def;
   def.grip_force = 1.0;
-  const PickRun run =
-      RunPick(BoxPart("part0", kBoxHalf, 0.0, 0.0), "part0", {0.0, 0.0}, 0.0, 0.04, 0.03, def);
+  const PickRun run = PickCentredBox(0.04, def);
   EXPECT_EQ(run.result.outcome, PickOutcome::kDroppedLift) << run.result.detail;
   EXPECT_TRUE(run.result.target_gripped);
 }
@@ -296,12 +300,10 @@ TEST(PickExecutionTest, ShakeLosesALooselyHeldPartDuringTheLiftPhase) {
   // (25 m/s^2 peak) shakes it out.
   GripperDef def;
   def.grip_force = 6.0;
-  const PickRun still =
-      RunPick(BoxPart("part0", kBoxHalf, 0.0, 0.0), "part0", {0.0, 0.0}, 0.0, 0.04, 0.03, def);
+  const PickRun still = PickCentredBox(0.04, def);
   def.shake.amplitude = 0.04;
   def.shake.frequency = 4.0;
-  const PickRun shaken =
-      RunPick(BoxPart("part0", kBoxHalf, 0.0, 0.0), "part0", {0.0, 0.0}, 0.0, 0.04, 0.03, def);
+  const PickRun shaken = PickCentredBox(0.04, def);
   EXPECT_EQ(still.result.outcome, PickOutcome::kSuccess) << still.result.detail;
   EXPECT_EQ(shaken.result.outcome, PickOutcome::kDroppedLift) << shaken.result.detail;
 }
@@ -318,8 +320,8 @@ TEST(PickExecutionTest, SameStartGivesIdenticalResults) {
 }
 
 TEST(PickExecutionTest, ThetaPlusPiIsTheSameGrasp) {
-  const PickRun run = RunPick(BoxPart("part0", kBoxHalf, 0.0, 0.0, core::kPi / 2), "part0", {0.0, 0.0},
-                              -core::kPi / 2, 0.04, 0.03);
+  const PickRun run = RunPick(BoxPart("part0", kBoxHalf, 0.0, 0.0, core::kPi / 2), "part0",
+                              {0.0, 0.0}, -core::kPi / 2, 0.04, 0.03);
   EXPECT_EQ(run.result.outcome, PickOutcome::kSuccess) << run.result.detail;
 }
 

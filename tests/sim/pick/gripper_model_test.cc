@@ -39,6 +39,16 @@ void Close(const mjModel& m, mjData* d, const GripperIds& ids, double seconds) {
   }
 }
 
+// The default gripper alone in the scene.
+class GripperAloneTest : public ::testing::Test {
+ protected:
+  GripperDef def;
+  testing::LoadedScene scene = LoadScene(SceneXml("", def));
+  const mjModel& m = *scene.model;
+  mjData* d = scene.data.get();
+  const GripperIds ids = FindGripperIds(m);
+};
+
 TEST(GripperModelTest, CompilesWithEveryElementFromTheDefinition) {
   GripperDef def;
   def.finger_length = 0.05;
@@ -97,12 +107,7 @@ TEST(GripperModelTest, PadContactsTakeThePadsParameters) {
   EXPECT_GT(pad_contacts, 0);
 }
 
-TEST(GripperModelTest, FingerFacesAreAtTheSlideValues) {
-  GripperDef def;
-  testing::LoadedScene scene = LoadScene(SceneXml("", def));
-  const mjModel& m = *scene.model;
-  mjData* d = scene.data.get();
-  const GripperIds ids = FindGripperIds(m);
+TEST_F(GripperAloneTest, FingerFacesAreAtTheSlideValues) {
   d->qpos[ids.finger_qpos[0]] = 0.02;
   d->qpos[ids.finger_qpos[1]] = 0.035;
   mj_forward(&m, d);
@@ -152,12 +157,7 @@ TEST(GripperModelTest, EmptyFingersCloseToTheStop) {
   EXPECT_NEAR(opening, 0.0, 3e-3);
 }
 
-TEST(GripperModelTest, HandFollowsTheMocapBody) {
-  GripperDef def;
-  testing::LoadedScene scene = LoadScene(SceneXml("", def));
-  const mjModel& m = *scene.model;
-  mjData* d = scene.data.get();
-  const GripperIds ids = FindGripperIds(m);
+TEST_F(GripperAloneTest, HandFollowsTheMocapBody) {
   const Eigen::Vector3d target = def.park_position + Eigen::Vector3d(0.05, -0.03, -0.1);
   const double yaw = 0.7;
   for (int k = 0; k < 3; ++k) d->mocap_pos[3 * ids.mocap + k] = target[k];

@@ -5,20 +5,10 @@
 #include <cstring>
 #include <string>
 
+#include "tests/sim/scene/no_mujoco_warnings.h"
+
 namespace binpick::sim {
 namespace {
-
-// Fails any test during which MuJoCo printed a warning or an mjData recorded one.
-class NoMujocoWarnings : public ::testing::Test {
- protected:
-  void SetUp() override {
-    InstallMujocoHandlers();
-    TakeMujocoWarnings();
-  }
-  void TearDown() override {
-    for (const std::string& w : TakeMujocoWarnings()) ADD_FAILURE() << "MuJoCo warning: " << w;
-  }
-};
 
 constexpr const char* kBoxesOnPlane = R"(
 <mujoco>

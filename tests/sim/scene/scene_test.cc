@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "sim/scene/pile.h"
+#include "tests/sim/scene/no_mujoco_warnings.h"
 
 namespace binpick::sim {
 namespace {
@@ -17,16 +18,7 @@ namespace fs = std::filesystem;
 const std::string kSource = BINPICK_SOURCE_DIR;
 
 // Fails the test on any MuJoCo warning printed while it ran.
-class SceneTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    InstallMujocoHandlers();
-    TakeMujocoWarnings();
-  }
-  void TearDown() override {
-    for (const std::string& w : TakeMujocoWarnings()) ADD_FAILURE() << "MuJoCo warning: " << w;
-  }
-};
+class SceneTest : public NoMujocoWarnings {};
 
 TEST_F(SceneTest, BuildsBinAndPartsWithNamesAndGroups) {
   const Scene scene = Scene::Build(LoadScenario(kSource + "/scenarios/paper.json"));
