@@ -1,0 +1,327 @@
+// sim::PickTrial's pick on the sensed parts: the parts tried in turn (PickOnParts), the
+// grasps ranked, ruled out by known geometry or by the landing checks, and the one
+// admitted executed.
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include "core/geometry/polyline_approximation.h"
+#include "core/geometry/silhouette.h"
+#include "core/planner/ranking.h"
+#include "sim/pick/pick_trial.h"
+#include "sim/pick/pick_trial_common.h"
+#include "sim/sensor/laser_sensor.h"
+
+namespace binpick::sim {
+
+using pick_trial_internal::Clock;
+using pick_trial_internal::GripperBodies;
+using pick_trial_internal::kExclusionMargin;
+using pick_trial_internal::Mix;
+using pick_trial_internal::Seconds;
+
+namespace {
+
+// Stream salts of the parts sensed again after a grasp released by the grip check.
+constexpr std::uint64_t kResenseSensorSalt = 0x5EC0AD5E11A5ULL;
+constexpr std::uint64_t kResenseSearchSalt = 0x5EC0AD5EA2C4ULL;
+
+// A grasp whose pads would overlap the part's side by less than this (something high
+// lies in a landing zone, or the part is thin and lies on something) is skipped: at least
+// half the insertion depth, but never more than this for thin parts.
+constexpr double kMinInsertionFraction = 0.5;
+constexpr double kMinGripHeight = 0.005;
+// Opened fingers must clear the planned contact lines by this much on each side: a few
+// times the silhouette's error, or they come down on the part's top.
+constexpr double kMinSideClearance = 0.004;
+// The part's height is measured this far inside the contacts, towards the grasp centre,
+// at these fractions along each contact.
+constexpr double kTopInset = 0.003;
+constexpr double kContactSamples[] = {0.0, 0.15, 0.5, 0.85, 1.0};
+// Landing-zone readings this close to the silhouette (or inside it) would see the part
+// itself; they are not taken. About the silhouette's accuracy (README, "Silhouette").
+constexpr double kOutlineTolerance = 0.003;
+
+// Inside the silhouette: even-odd over its closed contours.
+bool InsideOutline(const core::Silhouette& silhouette, const core::Vec2& p) {
+  bool inside = false;
+  for (const core::Contour& contour : silhouette.contours) {
+    if (contour.closed && core::ContourContains(contour, p)) inside = !inside;
+  }
+  return inside;
+}
+
+// Inside the silhouette or within `tolerance` of any of its edges.
+bool OnOutline(const core::Silhouette& silhouette, const core::Vec2& p, double tolerance) {
+  for (const core::Contour& contour : silhouette.contours) {
+    const size_t n = contour.points.size();
+    const size_t edges = contour.closed ? n : n - 1;
+    for (size_t i = 0; i < edges; ++i) {
+      if (core::DistanceToSegment(p, contour.points[i], contour.points[(i + 1) % n]) <= tolerance) {
+        return true;
+      }
+    }
+  }
+  return InsideOutline(silhouette, p);
+}
+
+// Whether the palm (the hand's widest part, far below the rim at any grasp depth) stays
+// inside the bin's inner walls, with a clearance, at the grasp's pose.
+bool PalmInsideBin(const Scenario& scenario, const core::Grasp& grasp) {
+  constexpr double kWallClearance = 0.005;
+  const Eigen::Vector2d half = PalmHalfExtents(scenario.gripper);
+  const core::Vec2 u(std::cos(grasp.theta), std::sin(grasp.theta));
+  const core::Vec2 n(-u.y(), u.x());
+  const core::Vec2 reach = (u * half.x()).cwiseAbs() + (n * half.y()).cwiseAbs();
+  const core::Vec2 limit(0.5 * scenario.bin.inner_size[0] - kWallClearance,
+                         0.5 * scenario.bin.inner_size[1] - kWallClearance);
+  return ((grasp.center.cwiseAbs() + reach) - limit).maxCoeff() <= 0.0;
+}
+
+// The outcome of a pick and the part it was on (what a released attempt leaves standing).
+void CopyOutcomeAndTarget(const PickTrialResult& from, PickTrialResult* to) {
+  to->outcome = from.outcome;
+  to->detail = from.detail;
+  to->target_part = from.target_part;
+  to->target_model = from.target_model;
+  to->origin_W = from.origin_W;
+  to->grasps_found = from.grasps_found;
+}
+
+// Records the attempt on `sensed` as it stands in `r`: `result`, or r's outcome when
+// null; `closed`: a grasp was executed on this part (r->execution is its pick).
+void AddAttempt(const SensedPart& sensed, const char* result, bool closed, PickTrialResult* r) {
+  PartAttempt a;
+  a.target_part = r->target_part;
+  a.target_model = r->target_model;
+  a.grasps_found = static_cast<int>(sensed.grasps.size());
+  a.result = result != nullptr ? result : PickOutcomeName(r->outcome);
+  a.detail = r->detail;
+  if (closed && r->execution && r->grasp) {
+    a.grip_opening = r->execution->grip_opening;
+    a.aperture = r->grasp->aperture;
+  }
+  r->attempts.push_back(std::move(a));
+}
+
+}  // namespace
+
+bool PickTrial::PickOnParts(const std::function<const SensedPart&(int)>& sensed_at,
+                            const core::Criterion& criterion,
+                            const std::function<std::uint64_t(int)>& check_seed,
+                            const std::function<void()>& prepare, mjData* data,
+                            PickTrialResult* r) {
+  // After a grasp released by the grip check, `data` is no longer the state the parts
+  // were sensed in: the next parts are sensed again from `data` (what a cell would do),
+  // excluding every part tried so far, and the state is not prepared again.
+  std::vector<SensedPart> resensed;
+  resensed.reserve(kMaxPartsTried);
+  std::vector<core::SearchRegion::Disc> tried;
+  // The record of the released attempt: it stands if no later grasp is executed.
+  bool released = false;
+  PickTrialResult released_record;
+  const auto finish = [&]() {
+    if (released) CopyOutcomeAndTarget(released_record, r);
+    return released;
+  };
+  for (int k = 0; k < kMaxPartsTried; ++k) {
+    const SensedPart* part = nullptr;
+    if (!released) {
+      part = &sensed_at(k);
+    } else {
+      const std::uint64_t seed = check_seed(k);
+      resensed.push_back(
+          Sense(*data, Mix(seed ^ kResenseSensorSalt), Mix(seed ^ kResenseSearchSalt), tried));
+      part = &resensed.back();
+    }
+    const SensedPart& sensed = *part;
+    tried.push_back(core::DiscAround(sensed.silhouette, kExclusionMargin));
+    Record(sensed, r);
+    const auto attempt = [&](const char* result, bool closed = false) {
+      AddAttempt(sensed, result, closed, r);
+    };
+    if (sensed.silhouette.status == core::BreakpointStatus::kNoWorkpiece) {
+      if (r->parts_tried == 1) {
+        attempt(nullptr);
+      } else {
+        attempt("no_workpiece");
+        r->attempts.back().detail = sensed.silhouette.reason;
+      }
+      return finish();
+    }
+    if (sensed.grasps.empty()) {
+      attempt(nullptr);
+      continue;
+    }
+    if (!released) prepare();
+    std::optional<PickResult> previous = std::move(r->execution);
+    r->execution.reset();
+    // Every part but the last one tried gets the grip check: a grasp released by it
+    // leaves parts to try.
+    RankCheckExecute(sensed, k, criterion, check_seed(k), data, r, k + 1 < kMaxPartsTried);
+    if (!r->execution) {
+      attempt(nullptr);
+      r->execution = std::move(previous);
+      continue;
+    }
+    attempt(r->execution->grip_check_failed ? "released" : nullptr, true);
+    if (!r->execution->grip_check_failed) return true;
+    released = true;
+    CopyOutcomeAndTarget(*r, &released_record);
+  }
+  return finish();
+}
+
+std::string PickTrial::RuledOutByGeometry(const core::Grasp& grasp) const {
+  const Scenario& scenario = scene_.scenario();
+  const GripperDef& gripper = scenario.gripper;
+  if (!PalmInsideBin(scenario, grasp)) return "wall";  // the hand would hit the bin wall.
+  if (std::min(grasp.aperture + 2.0 * gripper.approach_margin, gripper.max_opening) -
+          grasp.aperture <
+      2.0 * kMinSideClearance) {
+    return "wide";  // too close to the maximum opening to come down beside the part.
+  }
+  return "";
+}
+
+std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& sensed,
+                                                            const core::Grasp& grasp,
+                                                            LaserSensor* checks) const {
+  const GripperDef& gripper = scene_.scenario().gripper;
+  const auto height = [checks](const core::Vec2& xy, double* max_z) {
+    if (const auto p = checks->Measure(xy)) *max_z = std::max(*max_z, p->z());
+  };
+  // The part's heights: at the centre and just inside each contact (along it, where
+  // that is on the part). A tilted part is lower at one contact: the fingertips must
+  // get below the lower one, so the descent is set from the lower contact's median
+  // reading (a median, so that a stray reading of what lies below does not count).
+  double top = -std::numeric_limits<double>::infinity();
+  double grip = std::numeric_limits<double>::infinity();
+  height(grasp.center, &top);
+  for (const core::Segment2& contact : grasp.contacts) {
+    std::vector<double> readings;
+    for (const double t : kContactSamples) {
+      const core::Vec2 at = contact.a + t * (contact.b - contact.a);
+      const core::Vec2 to_center = grasp.center - at;
+      const double length = to_center.norm();
+      const core::Vec2 inset =
+          length > kTopInset ? core::Vec2(at + to_center * (kTopInset / length)) : at;
+      // A finger bridging a notch touches at its ends: its middle is over the notch.
+      if (!InsideOutline(sensed.normalized, inset)) continue;
+      double z = -std::numeric_limits<double>::infinity();
+      height(inset, &z);
+      if (std::isfinite(z)) readings.push_back(z);
+    }
+    if (readings.empty()) continue;
+    std::sort(readings.begin(), readings.end());
+    top = std::max(top, readings.back());
+    grip = std::min(grip, readings[readings.size() / 2]);
+  }
+  if (!std::isfinite(top)) top = sensed.silhouette.origin_W.z();
+  if (!std::isfinite(grip)) grip = top;
+  // The landing zones, where they are off the part itself (its own top is not in the
+  // fingers' way: the planner put them outside its outline).
+  double landing = -std::numeric_limits<double>::infinity();
+  for (const LandingZone& zone :
+       FingerLandingZones(gripper, grasp.center, grasp.theta, grasp.aperture)) {
+    for (const Eigen::Vector2d& xy : zone.SamplePoints()) {
+      if (!OnOutline(sensed.normalized, xy, kOutlineTolerance)) height(xy, &landing);
+    }
+  }
+  if (!std::isfinite(landing)) landing = 0.0;  // no return at all: assume the floor.
+  const double tip = DescentTipHeight(gripper, grip, landing);
+  if (grip - tip < std::min(kMinInsertionFraction * gripper.insertion_depth, kMinGripHeight)) {
+    return std::nullopt;
+  }
+  return Admission{top, grip, landing};
+}
+
+void PickTrial::Execute(const SensedPart& sensed, const core::Grasp& grasp,
+                        const Admission& admission, mjData* data, PickTrialResult* r,
+                        bool grip_check) {
+  const Scenario& scenario = scene_.scenario();
+  const GripperDef& gripper = scenario.gripper;
+  r->grasp = grasp;
+  r->part_top_z = admission.part_top_z;
+  r->grip_z = admission.grip_z;
+  r->landing_max_z = admission.landing_max_z;
+  PickRequest request;
+  request.center_W = grasp.center;
+  request.theta = grasp.theta;
+  request.aperture = grasp.aperture;
+  request.part_top_z = admission.part_top_z;
+  request.tip_z = DescentTipHeight(gripper, admission.grip_z, admission.landing_max_z);
+  request.target_body = scene_.parts()[static_cast<size_t>(sensed.target)].body_id;
+  for (const ScenePart& p : scene_.parts()) request.part_bodies.push_back(p.body_id);
+  request.rim_z = scenario.bin.height;
+  request.floor_z = 0.0;
+  request.grip_check_tolerance = grip_check ? GripCheckTolerance(grasp.aperture) : -1.0;
+  request.sleep = sleep_.get();
+  if (observer_ != nullptr) {
+    const std::string criterion = r->criterion;
+    request.on_checkpoint = [this, criterion](PickCheckpoint checkpoint, const mjData& d) {
+      observer_->OnCheckpoint(criterion, checkpoint, d);
+    };
+    request.step_observer = observer_->StepsOf(criterion);
+  }
+  r->execution = ExecutePick(*pick_model_, data, ids_, gripper, request);
+  r->outcome = r->execution->outcome;
+  r->detail = r->execution->detail;
+  r->simulated_time_s += r->execution->sim_time;
+}
+
+void PickTrial::RankCheckExecute(const SensedPart& sensed, int k, const core::Criterion& criterion,
+                                 std::uint64_t check_seed, mjData* data, PickTrialResult* r,
+                                 bool grip_check) {
+  const Scenario& scenario = scene_.scenario();
+  if (sensed.target < 0) {
+    // The origin is on no part (the floor seen through a gap, say): nothing to aim at.
+    r->outcome = PickOutcome::kNoWorkpiece;
+    r->detail = "the silhouette's origin lies on no part";
+    return;
+  }
+  const auto rank_start = Clock::now();
+  std::vector<core::Grasp> order = sensed.grasps;
+  core::RankingContext context(sensed.normalized, ToGrasper(scenario.gripper));
+  context.seed = ranking_seed_;
+  core::RankGrasps(criterion, context, &order);
+  r->planning_time_s += Seconds(rank_start);
+  if (observer_ != nullptr) observer_->OnRanked(r->criterion, k, order);
+
+  LaserSensor checks(scene_.model(), *data, scenario.sensor, check_seed, GripperBodies(ids_));
+  const core::Grasp* chosen = nullptr;
+  std::optional<Admission> admission;
+  int skipped_wall = 0, skipped_wide = 0, skipped_landing = 0;
+  // Known geometry rules grasps out for free; only the measured checks count as tries.
+  int tries = 0;
+  for (size_t g = 0; g < order.size() && tries < kMaxGraspsTried && chosen == nullptr; ++g) {
+    const std::string ruled_out = RuledOutByGeometry(order[g]);
+    if (!ruled_out.empty()) {
+      ++(ruled_out == "wall" ? skipped_wall : skipped_wide);
+      continue;
+    }
+    ++tries;
+    admission = CheckLanding(sensed, order[g], &checks);
+    if (admission) {
+      chosen = &order[g];
+    } else {
+      ++skipped_landing;
+    }
+  }
+  r->points += checks.stats().points;
+  r->sensing_time_s += checks.stats().sensor_time;
+  r->simulated_time_s += checks.stats().sensor_time;
+  r->grasps_skipped += skipped_wall + skipped_wide + skipped_landing;
+  if (chosen == nullptr) {
+    r->outcome = PickOutcome::kNoGrasp;
+    r->detail = "no admissible grasp among the " + std::to_string(order.size()) + ": " +
+                std::to_string(skipped_landing) + " with occupied landing zones, " +
+                std::to_string(skipped_wall) + " too near the bin wall, " +
+                std::to_string(skipped_wide) + " too wide to open around";
+    return;
+  }
+  Execute(sensed, *chosen, *admission, data, r, grip_check);
+}
+
+}  // namespace binpick::sim

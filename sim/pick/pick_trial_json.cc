@@ -1,0 +1,100 @@
+// The JSON records of a pick trial (PickTrialResultToJson, PartAttemptsToJson).
+#include "core/planner/grasp.h"
+#include "sim/pick/pick_trial.h"
+
+namespace binpick::sim {
+
+nlohmann::ordered_json PartAttemptsToJson(const std::vector<PartAttempt>& attempts) {
+  using nlohmann::ordered_json;
+  ordered_json list = ordered_json::array();
+  const auto or_null = [](const std::optional<double>& v) {
+    return v ? ordered_json(*v) : ordered_json(nullptr);
+  };
+  for (const PartAttempt& a : attempts) {
+    list.push_back({{"target_part", a.target_part},
+                    {"target_model", a.target_model},
+                    {"grasps_found", a.grasps_found},
+                    {"result", a.result},
+                    {"detail", a.detail},
+                    {"grip_opening", or_null(a.grip_opening)},
+                    {"aperture", or_null(a.aperture)}});
+  }
+  return list;
+}
+
+nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
+  using nlohmann::ordered_json;
+  const auto slip = [](const std::optional<PartInHand>& pose) {
+    if (!pose) return ordered_json(nullptr);
+    return ordered_json{{"mm", pose->slip_mm},
+                        {"deg", pose->slip_deg},
+                        {"p_HP", {pose->p_HP.x(), pose->p_HP.y(), pose->p_HP.z()}}};
+  };
+  ordered_json j;
+  j["criterion"] = r.criterion;
+  j["outcome"] = PickOutcomeName(r.outcome);
+  j["detail"] = r.detail;
+  const PickResult* e = r.execution ? &*r.execution : nullptr;
+  j["slip_mm"] =
+      e && e->after_transport ? ordered_json(e->after_transport->slip_mm) : ordered_json(nullptr);
+  j["slip_deg"] =
+      e && e->after_transport ? ordered_json(e->after_transport->slip_deg) : ordered_json(nullptr);
+  j["slip"] = {{"after_close", e ? slip(e->after_close) : nullptr},
+               {"after_lift", e ? slip(e->after_lift) : nullptr},
+               {"after_transport", e ? slip(e->after_transport) : nullptr}};
+  j["points"] = r.points;
+  j["sensor_time_s"] = r.sensing_time_s;
+  j["planning_time_s"] = r.planning_time_s;
+  j["simulated_time_s"] = r.simulated_time_s;
+  j["wall_time_s"] = r.wall_time_s;
+  if (r.grasp) {
+    const core::Grasp& g = *r.grasp;
+    j["grasp"] = {{"type", core::GraspTypeName(g.type)},
+                  {"center", {g.center.x(), g.center.y()}},
+                  {"theta", g.theta},
+                  {"aperture", g.aperture},
+                  {"score", g.score}};
+  } else if (r.planned_grasp) {
+    const PlannedGrasp& g = *r.planned_grasp;
+    const auto vec = [](const Eigen::Vector3d& v) { return ordered_json{v.x(), v.y(), v.z()}; };
+    j["grasp"] = {{"type", "planned"},
+                  {"position", vec(g.position_W)},
+                  {"approach", vec(g.approach_W)},
+                  {"closing", vec(g.closing_W)},
+                  {"opening", g.opening},
+                  {"score", g.score}};
+  } else {
+    j["grasp"] = nullptr;
+  }
+  j["pile_status"] = r.pile_status;
+  j["pile_draws"] = r.pile_draws;
+  j["pile_discarded"] = r.pile_discarded;
+  j["grasps_found"] = r.grasps_found;
+  j["grasps_skipped"] = r.grasps_skipped;
+  j["parts_tried"] = r.parts_tried;
+  j["target_part"] = r.target_part;
+  j["target_model"] = r.target_model;
+  j["origin"] = r.origin_W.allFinite()
+                    ? ordered_json{r.origin_W.x(), r.origin_W.y(), r.origin_W.z()}
+                    : ordered_json(nullptr);
+  j["part_top_z"] = r.part_top_z;
+  j["grip_z"] = r.grip_z;
+  j["landing_max_z"] = r.landing_max_z;
+  j["attempts"] = PartAttemptsToJson(r.attempts);
+  if (e) {
+    j["execution"] = {{"descent_stopped", e->descent_stopped},
+                      {"tip_z_reached", e->tip_z_reached},
+                      {"target_gripped", e->target_gripped},
+                      {"grip_opening", e->grip_opening},
+                      {"closing_push_mm", e->closing_push_mm},
+                      {"closing_push_deg", e->closing_push_deg},
+                      {"lifted_bodies", e->lifted_bodies},
+                      {"table_bodies", e->table_bodies},
+                      {"sim_time_s", e->sim_time},
+                      {"steps", e->steps},
+                      {"asleep_fraction", e->asleep_fraction}};
+  }
+  return j;
+}
+
+}  // namespace binpick::sim
