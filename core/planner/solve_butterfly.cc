@@ -1,3 +1,4 @@
+// Over 500 lines: one solver; its sampling, bracketing and verification steps are private to it.
 // Butterfly (C, C): two bridged notches; the orientation is a root of the difference of the
 // two bridges' lateral centres, found by sampling and a bracketing root finder.
 #include <algorithm>

@@ -1,3 +1,5 @@
+// Over 500 lines: the Follower class's state is private to this file; a split would put it in a
+// header.
 #include "core/silhouette/breakpoint_follower.h"
 
 #include <algorithm>

@@ -1,3 +1,5 @@
+// Over 500 lines: one command with three input sources (height map, PNG, simulated laser) that
+// share its options and output.
 // `binpick silhouette`: break-point following (paper section II) on a height map, a
 // 16-bit PNG depth image, or the simulated laser sensor over a settled pile of a scenario;
 // prints the silhouette in the format `binpick grasps` reads.

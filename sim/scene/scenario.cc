@@ -1,3 +1,4 @@
+// Over 500 lines: one file format; each field's parser, default and writer stay side by side.
 #include "sim/scene/scenario.h"
 
 #include <Eigen/Core>

@@ -1,3 +1,4 @@
+// Over 500 lines: one pipeline from a mesh file to a Workpiece (checks, import, convex pieces).
 #include "sim/scene/workpiece.h"
 
 #include <assimp/postprocess.h>

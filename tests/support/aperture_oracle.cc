@@ -1,3 +1,4 @@
+// Over 500 lines: one oracle class, kept apart from core/planner/ on purpose (it shares no code).
 #include "tests/support/aperture_oracle.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Over 500 lines: the planner's cases share this file's polygons, grasper and comparison helpers.
 // Analytic planner: hand-checked cases (expected values derived by hand in the comments),
 // friction widening, and FindGrasps == FindGraspsAllPairs on seeded random polygons.
 #include "core/planner/grasp.h"

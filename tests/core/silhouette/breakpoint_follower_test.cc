@@ -1,3 +1,5 @@
+// Over 500 lines: the break-point follower's scenes share this file's height-map painters and
+// checks.
 #include "core/silhouette/breakpoint_follower.h"
 
 #include <gtest/gtest.h>

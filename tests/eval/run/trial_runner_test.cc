@@ -1,3 +1,4 @@
+// Over 500 lines: the trial runner's cases share this file's scenario and run-folder fixtures.
 #include "eval/run/trial_runner.h"
 
 #include <gtest/gtest.h>
