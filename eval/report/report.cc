@@ -29,15 +29,7 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-using report_page::Esc;
-using report_page::Get;
-using report_page::Interval;
-using report_page::IntervalText;
-using report_page::Nav;
-using report_page::OutcomeColour;
-using report_page::PageStart;
-using report_page::Percent;
-using report_page::ReadJson;
+using namespace report_page;  // the page pieces shared with the other report
 
 // An <img> for a file under dir (relative path `rel`), or "" when it does not exist.
 std::string Image(const std::string& dir, const std::string& rel, const std::string& alt,

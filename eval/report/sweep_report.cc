@@ -16,15 +16,7 @@ namespace binpick::eval {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
-using report_page::Esc;
-using report_page::Get;
-using report_page::Interval;
-using report_page::IntervalText;
-using report_page::Nav;
-using report_page::OutcomeColour;
-using report_page::PageStart;
-using report_page::Percent;
-using report_page::ReadJson;
+using namespace report_page;  // the page pieces shared with the other report
 
 namespace {
 
