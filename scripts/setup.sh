@@ -11,6 +11,7 @@ packages=(
   clang libclang-rt-14-dev ccache
   slurm-wlm munge
   chromium libjs-three
+  pcl-tools
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,6 +1,6 @@
 // `binpick capture [--scenario F] [--seed S] [--index I] --out DIR`: one frame of the
 // scenario's depth camera over the settled pile of trial I (the pile `binpick pick` and
-// `binpick trials` pick from), written as depth.png, camera.json, cloud.ply and cloud.pcd
+// `binpick trials` pick from), written as depth.png, camera.json, cloud.ply, cloud.pcd and cloud_organized.pcd
 // (sim/capture_io.h). Prints a JSON summary.
 #include <chrono>
 #include <cstdint>
@@ -53,6 +53,7 @@ void RunCapture(const CaptureOptions& o) {
   extra["dropped_edges"] = frame.dropped_edges;
   extra["min_range"] = scenario.depth_camera.min_range;
   extra["max_range"] = scenario.depth_camera.max_range;
+  extra["max_incidence_rad"] = scenario.depth_camera.noise.max_incidence;
   const sim::CaptureFiles files = sim::WriteCapture(o.out, frame.image, extra);
 
   nlohmann::ordered_json summary;

@@ -33,12 +33,16 @@ void RunPick(const PickOptions& options) {
   core::ThrowUnless(
       options.planner.empty() || sim::IsGraspSourceName(options.planner),
       "--planner: expected dense-antipodal or exec:COMMAND, got '" + options.planner + "'");
-  const std::string criterion = !options.planner.empty()    ? options.planner
+  const std::string criterion = !options.planner.empty()
+                                    ? sim::GraspSourceLabel(options.planner)
                                 : options.criterion.empty() ? scenario.planner.criterion
                                                             : options.criterion;
-  CheckCriteriaExist({criterion});
+  if (options.planner.empty()) CheckCriteriaExist({criterion});
   sim::PickTrial trial(scenario);
   trial.set_planner_timeout(options.planner_timeout);
+  if (criterion != options.planner && !options.planner.empty()) {  // NAME=exec:COMMAND
+    trial.AddGraspSource(sim::MakeGraspSource(options.planner, scenario, options.planner_timeout));
+  }
   const std::vector<sim::PickTrialResult> results =
       trial.Run(options.scene.seed, options.scene.index, {criterion});
   nlohmann::ordered_json record = sim::PickTrialResultToJson(results.at(0));
@@ -59,7 +63,8 @@ void SetupPick(CLI::App& app) {
   app.add_option("--criterion", options->criterion,
                  "Ranking criterion (default: the scenario's planner.criterion)");
   app.add_option("--planner", options->planner,
-                 "Pick with a grasp source instead: dense-antipodal or exec:COMMAND");
+                 "Pick with a grasp source instead: dense-antipodal, exec:COMMAND or "
+                 "NAME=exec:COMMAND");
   AddNumberOption(app, "--planner-timeout", &options->planner_timeout, Above(0.0, "seconds"),
                   "Seconds an exec: planner may take to reply (default 30)");
   app.add_option("--json", options->json_out, "Also write the record to this file");

@@ -44,6 +44,8 @@ struct TrialsArgs {
   int evaluate_all = 0;  // --evaluate-all K: candidates per criterion; 0: off
   std::vector<std::string> planners;  // --planner P: grasp sources added to the criteria
   double planner_timeout = 30.0;
+  int planner_attempts = 1;  // --planner-attempts K
+  bool planner_log = false;  // --planner-log: DIR/planner_logs/<trial>_<name>.log
   std::int64_t snapshots = 0;  // --snapshots K: the first K trials and some failures
   bool replay = false;         // --replay: a replay.html beside each trial's snapshots
 };
@@ -106,14 +108,18 @@ RunOptions RunOptionsFromArgs(const TrialsArgs& args, const nlohmann::json& scen
       ParseCriteriaList(args.criteria.empty() ? ScenarioValue<std::string>(
                                                     scenario, "planner", "criterion", "paper", file)
                                               : args.criteria);
-  // --planner: whole names (an exec: command may hold commas), after the criteria.
+  CheckCriteriaExist(options.criteria);
+  // --planner: whole names (an exec: command may hold commas), after the criteria; a
+  // NAME=exec:COMMAND planner is the criterion NAME.
   for (const std::string& planner : args.planners) {
     core::ThrowUnless(sim::IsGraspSourceName(planner),
-                      "--planner: expected dense-antipodal or exec:COMMAND, got '" + planner + "'");
-    core::ThrowUnless(std::find(options.criteria.begin(), options.criteria.end(), planner) ==
+                      "--planner: expected dense-antipodal, exec:COMMAND or NAME=exec:COMMAND, "
+                      "got '" + planner + "'");
+    const std::string label = sim::GraspSourceLabel(planner);
+    core::ThrowUnless(std::find(options.criteria.begin(), options.criteria.end(), label) ==
                           options.criteria.end(),
-                      "--planner: '" + planner + "' is already among the criteria");
-    options.criteria.push_back(planner);
+                      "--planner: '" + label + "' is already among the criteria");
+    options.criteria.push_back(label);
   }
   const int clear = args.clear;
   core::ThrowUnless(args.snapshots == 0 || (clear == 0 && args.evaluate_all == 0),
@@ -124,7 +130,6 @@ RunOptions RunOptionsFromArgs(const TrialsArgs& args, const nlohmann::json& scen
   options.resume = args.resume;
   core::ThrowUnless(options.trials >= 0, "--trials must be >= 0");
   core::ThrowUnless(options.threads >= 1, "--threads must be >= 0");
-  CheckCriteriaExist(options.criteria);
 
   // A clearing run is a different experiment: run.json records it with the overrides, so
   // --resume and merge refuse to mix it with plain trials or another K.
@@ -172,10 +177,24 @@ void RunTrialsCommand(const TrialsArgs& args) {
 
   RunOptions options = RunOptionsFromArgs(args, scenario, file);
   const int clear = args.clear;
+  PlannerSettings planners;
+  planners.timeout_s = args.planner_timeout;
+  planners.attempts = args.planner_attempts;
+  for (const std::string& p : args.planners) {
+    if (sim::GraspSourceLabel(p) != p) planners.named.push_back(p);
+  }
+  if (args.planner_log) planners.log_dir = args.out;
+  core::ThrowUnless((args.planner_attempts == 1 && !args.planner_log) ||
+                        (clear == 0 && args.evaluate_all == 0),
+                    "--planner-attempts and --planner-log: plain trials only (not with --clear "
+                    "or --evaluate-all)");
+  core::ThrowUnless(planners.named.empty() || (clear == 0 && args.evaluate_all == 0),
+                    "--planner NAME=exec:COMMAND: plain trials only (not with --clear or "
+                    "--evaluate-all)");
   const TrialWorkerFactory factory = clear > 0 ? ClearingWorkers(file, clear)
                                      : args.evaluate_all > 0
                                          ? EvaluateAllWorkers(file, args.evaluate_all)
-                                         : PickTrialWorkers(file, args.planner_timeout);
+                                         : PickTrialWorkers(file, planners);
   options.mujoco_version = MujocoVersion();
 
   // Ctrl-C / SIGTERM: finish the running trials, write valid files, exit 130 / 143.
@@ -234,11 +253,17 @@ void SetupTrials(CLI::App& app) {
              "(--clear=K; default K " +
                  std::to_string(sim::kDefaultClearFailures) + ")");
   app.add_option("--planner", args->planners,
-                 "Grasp source picking from the same piles as the criteria: dense-antipodal or "
-                 "exec:COMMAND (repeatable)")
+                 "Grasp source picking from the same piles as the criteria: dense-antipodal, "
+                 "exec:COMMAND or NAME=exec:COMMAND (named NAME in records; repeatable)")
       ->allow_extra_args(false);
   AddNumberOption(app, "--planner-timeout", &args->planner_timeout, Above(0.0, "seconds"),
                   "Seconds an exec: planner may take to reply (default 30)");
+  AddIntOption(app, "--planner-attempts", &args->planner_attempts, Positive(),
+               "Grasps of a planner's reply executed per pick: after a failed attempt the "
+               "next are tried on the state it left (default 1)");
+  app.add_flag("--planner-log", args->planner_log,
+               "Write each exec: planner's stderr tail (16 KiB) to "
+               "DIR/planner_logs/<trial>_<name>.log");
   AddIntOption(app, "--snapshots", &args->snapshots, NonNegative(),
                "Keep PNG snapshots of the first K trials and of the first 2 failures of each "
                "outcome in DIR/snapshots/ (rendered after the run by replaying them)");

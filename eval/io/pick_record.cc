@@ -37,6 +37,8 @@ TrialRecord PickJsonToRecord(const OrderedJson& pick) {
   r.points = pick.at("points").get<std::int64_t>();
   r.sensing_time_s = pick.at("sensor_time_s").get<double>();
   r.planning_time_s = pick.at("planning_time_s").get<double>();
+  if (pick.contains("planning_cpu_time_s"))
+    r.planning_cpu_time_s = pick.at("planning_cpu_time_s").get<double>();
   r.simulated_time_s = pick.at("simulated_time_s").get<double>();
   r.wall_time_s = pick.at("wall_time_s").get<double>();
   if (const OrderedJson& grasp = pick.at("grasp"); !grasp.is_null()) {
@@ -47,6 +49,8 @@ TrialRecord PickJsonToRecord(const OrderedJson& pick) {
   // Deterministic extras only (no wall-clock value: see trial_record.h).
   nlohmann::json d = nlohmann::json::object();
   for (const char* key : kDetailKeys) d[key] = nlohmann::json(pick.at(key));
+  // A protocol-2 planner's own diagnostics (bounded, see sim/pick/external_planner.h).
+  if (pick.contains("planner_info")) d["planner_info"] = nlohmann::json(pick.at("planner_info"));
   if (pick.contains("execution")) {
     d["slip_after_close_mm"] = Slip(pick, "after_close", "mm");
     d["slip_after_lift_mm"] = Slip(pick, "after_lift", "mm");

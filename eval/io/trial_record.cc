@@ -97,6 +97,7 @@ std::string TrialRecordToJsonLine(const TrialRecord& r) {
   j["points"] = r.points;
   j["sensing_time_s"] = r.sensing_time_s;
   j["planning_time_s"] = r.planning_time_s;
+  if (r.planning_cpu_time_s) j["planning_cpu_time_s"] = *r.planning_cpu_time_s;
   j["simulated_time_s"] = r.simulated_time_s;
   j["wall_time_s"] = r.wall_time_s;
   j["grasp_type"] = r.grasp_type.empty() ? OrderedJson(nullptr) : OrderedJson(r.grasp_type);
@@ -152,6 +153,7 @@ TrialRecord ParseTrialRecordLine(const std::string& line, const std::string& fil
   r.points = in.Integer("points");
   r.sensing_time_s = in.Number("sensing_time_s");
   r.planning_time_s = in.Number("planning_time_s");
+  if (j.contains("planning_cpu_time_s")) r.planning_cpu_time_s = in.Number("planning_cpu_time_s");
   r.simulated_time_s = in.Number("simulated_time_s");
   r.wall_time_s = in.Number("wall_time_s");
   r.grasp_type = in.StringOrNull("grasp_type");
@@ -167,7 +169,8 @@ TrialRecord ParseTrialRecordLine(const std::string& line, const std::string& fil
 const std::vector<std::string>& WallClockKeys() {
   static const std::vector<std::string> keys = {"wall_time_s", "planning_time_s",
                                                 "wall_time_per_trial_s",
-                                                "planning_time_per_trial_s", "timing"};
+                                                "planning_time_per_trial_s", "timing",
+                                                "planning_cpu_time_s"};
   return keys;
 }
 

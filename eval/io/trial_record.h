@@ -39,6 +39,9 @@ struct TrialRecord {
   std::int64_t points = 0;            ///< range measurements used (incl. landing checks).
   double sensing_time_s = 0.0;        ///< simulated sensor time for those points, s.
   double planning_time_s = 0.0;       ///< wall-clock time spent planning grasps, s.
+  /// An external planner process's CPU time (user + system, from wait4), s; written
+  /// only when measured (exec: planners), beside planning_time_s.
+  std::optional<double> planning_cpu_time_s;
   double simulated_time_s = 0.0;      ///< simulated pick-cycle time (sensing, motion), s.
   double wall_time_s = -1.0;          ///< wall-clock time of this record's pick, s; < 0
                                       ///< means unset (the runner then fills it in).
@@ -69,8 +72,8 @@ TrialRecord ParseTrialRecordLine(const std::string& line, const std::string& fil
 std::vector<TrialRecord> ParseTrialRecords(const std::string& text, const std::string& file);
 
 /// Keys holding wall-clock (computer-dependent) values, in records and in summaries:
-/// "wall_time_s", "planning_time_s", "wall_time_per_trial_s", "planning_time_per_trial_s"
-/// and "timing".
+/// "wall_time_s", "planning_time_s", "wall_time_per_trial_s", "planning_time_per_trial_s",
+/// "timing" and "planning_cpu_time_s".
 const std::vector<std::string>& WallClockKeys();
 
 /// A copy of `j` with every WallClockKeys() member removed at any depth.

@@ -2,7 +2,12 @@
 
 #include <mujoco/mujoco.h>
 
+#include <cctype>
+#include <filesystem>
+#include <system_error>
+
 #include "core/errors.h"
+#include "core/file_io.h"
 #include "core/planner/ranking.h"
 
 namespace binpick::eval {
@@ -16,6 +21,23 @@ PickTrialWorker::PickTrialWorker(const sim::Scenario& scenario, double planner_t
   trial_.set_planner_timeout(planner_timeout_s);
 }
 
+PickTrialWorker::PickTrialWorker(const sim::Scenario& scenario, const PlannerSettings& planners)
+    : trial_(scenario), log_dir_(planners.log_dir) {
+  trial_.set_planner_timeout(planners.timeout_s);
+  trial_.set_planner_attempts(planners.attempts);
+  for (const std::string& spec : planners.named) {
+    trial_.AddGraspSource(sim::MakeGraspSource(spec, scenario, planners.timeout_s));
+  }
+}
+
+std::string PlannerLogName(std::int64_t index, const std::string& criterion) {
+  std::string name = criterion;
+  for (char& c : name) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '-') c = '_';
+  }
+  return std::to_string(index) + "_" + name.substr(0, 100) + ".log";
+}
+
 std::vector<TrialRecord> PickTrialWorker::Run(const TrialContext& context) {
   const std::vector<sim::PickTrialResult> results =
       trial_.Run(context.seed, context.index, *context.criteria);
@@ -23,6 +45,13 @@ std::vector<TrialRecord> PickTrialWorker::Run(const TrialContext& context) {
   records.reserve(results.size());
   for (const sim::PickTrialResult& result : results) {
     records.push_back(PickTrialResultToRecord(result));
+    // Only external planners run a process (and so have a CPU time).
+    if (log_dir_.empty() || !result.planning_cpu_time_s) continue;
+    const std::string dir = log_dir_ + "/planner_logs";
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    core::WriteFileAtomically(dir + "/" + PlannerLogName(context.index, result.criterion),
+                              result.planner_stderr);
   }
   return records;
 }
@@ -32,6 +61,14 @@ TrialWorkerFactory PickTrialWorkers(const std::string& scenario_file, double pla
                                             int) -> std::unique_ptr<TrialWorker> {
     return std::make_unique<PickTrialWorker>(ScenarioFromJson(scenario, scenario_file),
                                              planner_timeout_s);
+  };
+}
+
+TrialWorkerFactory PickTrialWorkers(const std::string& scenario_file,
+                                    const PlannerSettings& planners) {
+  return [scenario_file, planners](const nlohmann::json& scenario,
+                                   int) -> std::unique_ptr<TrialWorker> {
+    return std::make_unique<PickTrialWorker>(ScenarioFromJson(scenario, scenario_file), planners);
   };
 }
 

@@ -33,6 +33,21 @@ namespace binpick::eval {
 /// resolve against `file`'s folder.
 sim::Scenario ScenarioFromJson(const nlohmann::json& scenario, const std::string& file);
 
+/// How a run treats its grasp sources (the --planner options of `binpick trials`).
+struct PlannerSettings {
+  double timeout_s = 30.0;  ///< the longest an external planner may take to reply.
+  int attempts = 1;         ///< --planner-attempts K (sim::PickTrial::set_planner_attempts).
+  /// "NAME=exec:COMMAND" specs: criterion NAME picks with that command.
+  std::vector<std::string> named;
+  /// Non-empty: each external planner's stderr tail goes to
+  /// DIR/planner_logs/<index>_<criterion>.log (characters other than letters, digits,
+  /// '.', '_' and '-' of the criterion written as '_').
+  std::string log_dir;
+};
+
+/// The file name of a trial's planner log (see PlannerSettings::log_dir).
+std::string PlannerLogName(std::int64_t index, const std::string& criterion);
+
 /// Runs trials on one thread with its own sim::PickTrial.
 class PickTrialWorker : public TrialWorker {
  public:
@@ -40,16 +55,20 @@ class PickTrialWorker : public TrialWorker {
   /// MuJoCo rejects the model.
   /// `planner_timeout_s`: the longest an external planner may take to reply.
   explicit PickTrialWorker(const sim::Scenario& scenario, double planner_timeout_s = 30.0);
+  PickTrialWorker(const sim::Scenario& scenario, const PlannerSettings& planners);
   std::vector<TrialRecord> Run(const TrialContext& context) override;
 
  private:
   sim::PickTrial trial_;
+  std::string log_dir_;
 };
 
 /// The factory for RunTrials / RunSweep: parses each scenario document given
 /// (ScenarioFromJson with `scenario_file`) and makes one PickTrialWorker per thread.
 TrialWorkerFactory PickTrialWorkers(const std::string& scenario_file,
                                     double planner_timeout_s = 30.0);
+TrialWorkerFactory PickTrialWorkers(const std::string& scenario_file,
+                                    const PlannerSettings& planners);
 
 /// --clear: the record of one criterion's clearing run. The record's own fields are
 /// those of the run's FIRST pick (so success_rate and the other per-pick statistics keep

@@ -27,6 +27,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -62,6 +63,9 @@ struct PickRequest {
   double theta = 0.0;
   /// Planned distance between the two contact lines, m.
   double aperture = 0.0;
+  /// Distance between the fingers' faces before the descent, m; NaN (the default):
+  /// min(aperture + 2 approach_margin, max_opening).
+  double pre_opening = std::numeric_limits<double>::quiet_NaN();
   /// Measured height of the part's top near the grasp (world z).
   double part_top_z = 0.0;
   /// Height the fingertips descend to (world z); see DescentTipHeight.

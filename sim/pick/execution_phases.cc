@@ -122,7 +122,10 @@ PickState::PickState(const mjModel& m, mjData* d, const GripperIds& gripper_ids,
       t0(d->time),
       run(m, d, gripper_ids, gripper_def, req) {
   const double half_max = 0.5 * def.max_opening;
-  const double opening = std::min(request.aperture + 2.0 * def.approach_margin, def.max_opening);
+  const double opening =
+      std::isfinite(request.pre_opening)
+          ? std::min(request.pre_opening, def.max_opening)
+          : std::min(request.aperture + 2.0 * def.approach_margin, def.max_opening);
   open_closing = half_max - 0.5 * opening;  // closing command of that opening.
   z_high = std::max(request.rim_z, def.table_height) + def.lift_height;
   yaw = run.cmd_yaw() + WrapPi(2.0 * (request.theta - run.cmd_yaw())) / 2.0;

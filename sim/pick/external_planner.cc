@@ -4,6 +4,8 @@
 #include <poll.h>
 #include <pthread.h>
 #include <signal.h>
+#include <sys/resource.h>
+#include <sys/time.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -124,9 +126,15 @@ bool StartPlanner(const std::string& command, PlannerChild* child, std::string* 
 // How the exchange with the planner ended.
 struct PlannerEnd {
   bool exited = false, timed_out = false, too_large = false;
-  int status = 0;        ///< waitpid's status once exited.
+  int status = 0;        ///< wait4's status once exited.
+  rusage usage{};        ///< wait4's resource usage once exited.
   std::string err_text;  ///< the tail of its stderr.
 };
+
+double CpuSeconds(const rusage& u) {
+  const auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return s(u.ru_utime) + s(u.ru_stime);
+}
 
 // Feeds `input` to the planner and collects its stdout (into *output) and stderr until it
 // exited and closed them, the deadline passed, or the reply grew too large.
@@ -139,7 +147,7 @@ PlannerEnd ExchangeWithPlanner(PlannerChild* child, const std::string& input,
   char buffer[65536];
   while (child->out >= 0 || child->err >= 0 || !end.exited) {
     if (!end.exited) {
-      const pid_t w = waitpid(child->pid, &end.status, WNOHANG);
+      const pid_t w = wait4(child->pid, &end.status, WNOHANG, &end.usage);
       if (w == child->pid) {
         end.exited = true;
         exit_time = Clock::now();
@@ -184,8 +192,8 @@ PlannerEnd ExchangeWithPlanner(PlannerChild* child, const std::string& input,
         if (output->size() > kMaxReplyBytes) end.too_large = true;
       } else {
         end.err_text += chunk;
-        if (end.err_text.size() > 2 * kStderrTail) {
-          end.err_text.erase(0, end.err_text.size() - kStderrTail);
+        if (end.err_text.size() > 2 * kPlannerLogBytes) {
+          end.err_text.erase(0, end.err_text.size() - kPlannerLogBytes);
         }
       }
     }
@@ -222,6 +230,35 @@ std::string DescribePlannerEnd(const PlannerEnd& end, double timeout_s,
   return "exited with status " + std::to_string(st) + why + said;
 }
 
+// The reply's "protocol" (v2 when absent) and, for v2, its "info" object; false (and
+// *error) for an unknown protocol or a bad or oversized info.
+bool ReadReplyHeader(const nlohmann::json& j, PlannerReplyExtras* extras, std::string* error) {
+  extras->protocol = kPlannerProtocol;
+  if (j.contains("protocol")) {
+    const nlohmann::json& p = j["protocol"];
+    if (!p.is_string() || (p != kPlannerProtocol && p != kPlannerProtocolV1)) {
+      *error = std::string("malformed reply: protocol: expected \"") + kPlannerProtocolV1 +
+               "\" or \"" + kPlannerProtocol + "\", got " + Short(p.dump(), 80);
+      return false;
+    }
+    extras->protocol = p.get<std::string>();
+  }
+  if (extras->protocol != kPlannerProtocol || !j.contains("info")) return true;
+  const nlohmann::json& info = j["info"];
+  if (!info.is_object()) {
+    *error = "malformed reply: info: expected an object, got " + Short(info.dump(), 80);
+    return false;
+  }
+  const std::size_t bytes = info.dump().size();
+  if (bytes > kMaxInfoBytes) {
+    *error = "malformed reply: info: " + std::to_string(bytes) + " bytes serialised, at most " +
+             std::to_string(kMaxInfoBytes);
+    return false;
+  }
+  extras->info = info;
+  return true;
+}
+
 }  // namespace
 
 PlannerProcessResult RunPlannerProcess(const std::string& command, const std::string& input,
@@ -242,19 +279,26 @@ PlannerProcessResult RunPlannerProcess(const std::string& command, const std::st
     kill(child.pid, SIGKILL);
   }
   if (!end.exited) {
-    while (waitpid(child.pid, &end.status, 0) < 0 && errno == EINTR) {
+    while (wait4(child.pid, &end.status, 0, &end.usage) < 0 && errno == EINTR) {
     }
   }
   result.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
-  result.stderr_tail = end.err_text.size() > kStderrTail
-                           ? end.err_text.substr(end.err_text.size() - kStderrTail)
-                           : end.err_text;
+  result.cpu_time_s = CpuSeconds(end.usage);
+  const auto tail = [&end](std::size_t n) {
+    return end.err_text.size() > n ? end.err_text.substr(end.err_text.size() - n) : end.err_text;
+  };
+  result.stderr_tail = tail(kStderrTail);
+  result.stderr_log = tail(kPlannerLogBytes);
   result.error = DescribePlannerEnd(end, timeout_s, &result);
   return result;
 }
 
-std::vector<PlannedGrasp> ParsePlannerReply(const std::string& reply, std::string* error) {
+std::vector<PlannedGrasp> ParsePlannerReply(const std::string& reply, std::string* error,
+                                            PlannerReplyExtras* extras) {
   error->clear();
+  PlannerReplyExtras own;
+  if (extras == nullptr) extras = &own;
+  *extras = PlannerReplyExtras{};
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(reply);
@@ -276,6 +320,8 @@ std::vector<PlannedGrasp> ParsePlannerReply(const std::string& reply, std::strin
     *error = "malformed reply: expected \"grasps\": [...]";
     return {};
   }
+  if (!ReadReplyHeader(j, extras, error)) return {};
+  const bool v2 = extras->protocol == kPlannerProtocol;
   std::vector<PlannedGrasp> grasps;
   for (std::size_t i = 0; i < j["grasps"].size(); ++i) {
     const nlohmann::json& g = j["grasps"][i];
@@ -320,6 +366,14 @@ std::vector<PlannedGrasp> ParsePlannerReply(const std::string& reply, std::strin
       *error = at + ".opening: expected a width > 0 (m), got " + std::to_string(p.opening);
       return {};
     }
+    if (v2 && g.contains("pre_grasp_opening")) {
+      const nlohmann::json& w = g["pre_grasp_opening"];
+      if (!w.is_number() || !std::isfinite(w.get<double>()) || !(w.get<double>() > 0.0)) {
+        *error = at + ".pre_grasp_opening: expected a width > 0 (m), got " + Short(w.dump(), 80);
+        return {};
+      }
+      p.pre_grasp_opening = w.get<double>();
+    }
     grasps.push_back(p);
   }
   return grasps;
@@ -331,12 +385,15 @@ nlohmann::ordered_json PlannerRequestJson(const CaptureFiles& files, const core:
   const Eigen::Vector2d palm = PalmHalfExtents(g);
   nlohmann::ordered_json j;
   j["protocol"] = kPlannerProtocol;
+  j["reply_protocols"] = {kPlannerProtocolV1, kPlannerProtocol};
   j["seed"] = seed;
   j["files"] = {{"depth_png", files.depth_png},
                 {"camera_json", files.camera_json},
                 {"ply", files.ply},
-                {"pcd", files.pcd}};
+                {"pcd", files.pcd},
+                {"pcd_organized", files.pcd_organized}};
   j["camera"] = CaptureCameraJson(image);
+  j["camera"]["max_incidence_rad"] = scenario.depth_camera.noise.max_incidence;
   j["gripper"] = {{"type", "parallel_two_finger"},
                   {"finger_length", g.finger_length},
                   {"finger_thickness", g.finger_thickness},

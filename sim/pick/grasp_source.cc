@@ -2,6 +2,7 @@
 
 #include <stdlib.h>
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -108,6 +109,7 @@ class ExecSource : public GraspSource {
       nlohmann::ordered_json extra;
       extra["seed"] = seed;
       extra["frame_time_s"] = frame.sensing_time_s;
+      extra["max_incidence_rad"] = scenario_.depth_camera.noise.max_incidence;
       const CaptureFiles files = WriteCapture(dir->path(), frame.image, extra);
       request =
           PlannerRequestJson(files, QuantizeDepth(frame.image), scenario_, seed).dump() + "\n";
@@ -118,13 +120,18 @@ class ExecSource : public GraspSource {
     }
     const PlannerProcessResult run = RunPlannerProcess(command_, request, timeout_s_);
     plan.planning_time_s = run.wall_time_s;
+    if (run.cpu_time_s >= 0.0) plan.planning_cpu_time_s = run.cpu_time_s;
+    plan.stderr_log = run.stderr_log;
     plan.depth = std::move(frame.image);
     if (!run.error.empty()) {
       plan.error = "planner " + run.error;
       return plan;
     }
     std::string error;
-    plan.grasps = ParsePlannerReply(run.output, &error);
+    PlannerReplyExtras extras;
+    plan.grasps = ParsePlannerReply(run.output, &error, &extras);
+    plan.reply_protocol = extras.protocol;
+    plan.info = std::move(extras.info);
     if (!error.empty()) plan.error = error;
     return plan;
   }
@@ -156,21 +163,49 @@ core::DenseAntipodalParams DenseAntipodalParamsFor(const Scenario& scenario) {
   return p;
 }
 
+namespace {
+
+// For "NAME=exec:COMMAND": the position of '=', else npos.
+std::size_t NamedExecSplit(const std::string& spec) {
+  if (spec.rfind(kExecPrefix, 0) == 0) return std::string::npos;
+  const std::size_t eq = spec.find('=');
+  if (eq == 0 || eq == std::string::npos || spec.compare(eq + 1, 5, kExecPrefix) != 0)
+    return std::string::npos;
+  for (std::size_t i = 0; i < eq; ++i) {
+    const char c = spec[i];
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-' && c != '.')
+      return std::string::npos;
+  }
+  return eq;
+}
+
+}  // namespace
+
 bool IsGraspSourceName(const std::string& name) {
-  return name == kDenseAntipodal || (name.rfind(kExecPrefix, 0) == 0 && name.size() > 5);
+  const std::size_t eq = NamedExecSplit(name);
+  const std::string rest = eq == std::string::npos ? name : name.substr(eq + 1);
+  return rest == kDenseAntipodal ? eq == std::string::npos
+                                 : rest.rfind(kExecPrefix, 0) == 0 && rest.size() > 5;
+}
+
+std::string GraspSourceLabel(const std::string& spec) {
+  const std::size_t eq = NamedExecSplit(spec);
+  return eq == std::string::npos ? spec : spec.substr(0, eq);
 }
 
 std::unique_ptr<GraspSource> MakeGraspSource(const std::string& name, const Scenario& scenario,
                                              double timeout_s) {
   if (name == kDenseAntipodal) return std::make_unique<DenseAntipodalSource>(scenario);
-  if (name.rfind(kExecPrefix, 0) == 0) {
-    const std::string command = name.substr(5);
+  const std::size_t eq = NamedExecSplit(name);
+  const std::string spec = eq == std::string::npos ? name : name.substr(eq + 1);
+  if (spec.rfind(kExecPrefix, 0) == 0) {
+    const std::string command = spec.substr(5);
     core::ThrowUnless(command.find_first_not_of(" \t") != std::string::npos,
                       "planner '" + name + "': expected exec:COMMAND with a command");
     core::ThrowUnless(
         std::isfinite(timeout_s) && timeout_s > 0.0,
         "planner timeout: expected a number of seconds > 0, got " + std::to_string(timeout_s));
-    return std::make_unique<ExecSource>(name, command, scenario, timeout_s);
+    return std::make_unique<ExecSource>(GraspSourceLabel(name), command, scenario, timeout_s);
   }
   return nullptr;
 }
@@ -237,11 +272,19 @@ std::optional<PickRequest> ToPickRequest(const PlannedGrasp& grasp, const Grippe
   if (!(grasp.opening > 0.0)) return refuse("opening not positive");
   if (grasp.opening + 2.0 * kMinOpeningClearance > gripper.max_opening)
     return refuse("opening too wide");
+  const double pre = grasp.pre_grasp_opening;
+  if (!std::isnan(pre)) {
+    if (!std::isfinite(pre) || pre > gripper.max_opening)
+      return refuse("pre_grasp_opening wider than max_opening");
+    if (pre < grasp.opening + 2.0 * kMinOpeningClearance)
+      return refuse("pre_grasp_opening narrower than opening + 2 x 0.004");
+  }
   const Eigen::Vector2d n = closing.head<2>().normalized();
   PickRequest request;
   request.center_W = grasp.position_W.head<2>();
   request.theta = std::atan2(-n.x(), n.y());
   request.aperture = grasp.opening;
+  request.pre_opening = pre;
   request.tip_z = grasp.position_W.z();
   request.part_top_z = std::isfinite(part_top_z) ? std::max(part_top_z, request.tip_z)
                                                  : request.tip_z + gripper.insertion_depth;

@@ -24,7 +24,8 @@
 // kMaxApproachTilt of horizontal, and 0 < opening, with the opened fingers clearing the
 // contact faces by kMinOpeningClearance each side within max_opening. It becomes
 //   center_W = position_W.xy, theta such that closing = (-sin theta, cos theta),
-//   aperture = opening, tip_z = position_W.z,
+//   aperture = opening, tip_z = position_W.z, pre_opening = pre_grasp_opening (NaN: the
+//   default; given, it must lie in [opening + 2 kMinOpeningClearance, max_opening]),
 //   part_top_z = the highest depth-frame point between the two fingers' contact lines
 //                (PartTopFromDepth; tip_z + insertion_depth when that strip has no
 //                return), at least tip_z.
@@ -33,8 +34,11 @@
 
 #include <mujoco/mujoco.h>
 
+#include <nlohmann/json.hpp>
+
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -62,6 +66,9 @@ struct PlannedGrasp {
   Eigen::Vector3d closing_W = Eigen::Vector3d(1.0, 0.0, 0.0);
   double opening = 0.0;
   double score = 0.0;
+  /// How wide the fingers open before the descent (distance between the faces), m; NaN:
+  /// min(opening + 2 approach_margin, max_opening). Protocol 2's optional field.
+  double pre_grasp_opening = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// What a grasp source returns for one pick.
@@ -73,6 +80,11 @@ struct SourcePlan {
   std::int64_t points = 0;       ///< points sensed: width * height of the frame.
   double sensing_time_s = 0.0;   ///< sensor time: the depth camera's frame_time.
   double planning_time_s = 0.0;  ///< wall-clock planning time (the external process's).
+  /// CPU time of the external planner process (user + system), s; nullopt for others.
+  std::optional<double> planning_cpu_time_s;
+  nlohmann::json info;       ///< the reply's "info" object (protocol 2), or null.
+  std::string reply_protocol;  ///< the protocol the reply was read by ("" if none).
+  std::string stderr_log;    ///< the tail of the planner's standard error.
   /// The depth frame the plan was made on (for PartTopFromDepth); empty pixels if none.
   core::DepthImage depth;
 };
@@ -95,11 +107,16 @@ class GraspSource {
 /// inside the bin's inner walls; the rest core::DenseAntipodalParams' defaults.
 core::DenseAntipodalParams DenseAntipodalParamsFor(const Scenario& scenario);
 
-/// True for "dense-antipodal" and "exec:" followed by a command.
+/// True for "dense-antipodal", "exec:" followed by a command, and "NAME=exec:COMMAND"
+/// (NAME: letters, digits, '_', '-', '.'; it names the source).
 bool IsGraspSourceName(const std::string& name);
 
+/// The name a source spec is known by: NAME for "NAME=exec:COMMAND", else the spec.
+std::string GraspSourceLabel(const std::string& spec);
+
 /// The source `name`, or nullptr if it is not a source name (a ranking criterion of the
-/// paper's pipeline, say). Throws core::InputError for "exec:" with an empty command.
+/// paper's pipeline, say); its name() is GraspSourceLabel(name). Throws core::InputError
+/// for "exec:" with an empty command.
 /// `timeout_s` bounds an external planner's reply (default 30 s).
 std::unique_ptr<GraspSource> MakeGraspSource(const std::string& name, const Scenario& scenario,
                                              double timeout_s = 30.0);

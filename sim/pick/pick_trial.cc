@@ -797,6 +797,7 @@ nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
   j["planning_time_s"] = r.planning_time_s;
   j["simulated_time_s"] = r.simulated_time_s;
   j["wall_time_s"] = r.wall_time_s;
+  if (r.planning_cpu_time_s) j["planning_cpu_time_s"] = *r.planning_cpu_time_s;
   if (r.grasp) {
     const core::Grasp& g = *r.grasp;
     j["grasp"] = {{"type", core::GraspTypeName(g.type)},
@@ -813,6 +814,7 @@ nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
                   {"closing", vec(g.closing_W)},
                   {"opening", g.opening},
                   {"score", g.score}};
+    if (!std::isnan(g.pre_grasp_opening)) j["grasp"]["pre_grasp_opening"] = g.pre_grasp_opening;
   } else {
     j["grasp"] = nullptr;
   }
@@ -831,6 +833,7 @@ nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
   j["grip_z"] = r.grip_z;
   j["landing_max_z"] = r.landing_max_z;
   j["attempts"] = PartAttemptsToJson(r.attempts);
+  if (!r.planner_info.is_null()) j["planner_info"] = r.planner_info;
   if (e) {
     j["execution"] = {{"descent_stopped", e->descent_stopped},
                       {"tip_z_reached", e->tip_z_reached},

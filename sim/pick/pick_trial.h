@@ -94,6 +94,10 @@ struct PickTrialResult {
   double planning_time_s = 0.0;         ///< wall-clock planning + ranking time.
   double simulated_time_s = 0.0;        ///< sensor time + simulated pick time.
   double wall_time_s = 0.0;             ///< wall-clock time of the whole trial / criteria.
+  /// An external planner's CPU time (user + system, wait4), s; nullopt for the others.
+  std::optional<double> planning_cpu_time_s;
+  nlohmann::json planner_info;  ///< a protocol-2 reply's "info" object, or null.
+  std::string planner_stderr;   ///< the tail of an external planner's standard error.
 };
 
 /// What the sensor and the planner found on one part: shared by every criterion of a
@@ -194,6 +198,11 @@ class PickTrial {
   /// The longest an external planner (exec:COMMAND) may take to reply, s (default 30).
   void set_planner_timeout(double seconds);
 
+  /// Executed grasps per pick of a grasp source (default 1): after a failed attempt
+  /// (missed, approach_collision, dropped_lift) the next executable grasps of the same
+  /// reply are tried on the state it left, each attempt recorded in `attempts`.
+  void set_planner_attempts(int attempts);
+
   /// Adds an in-process grasp source (a planner of a language binding, say): a criterion
   /// named source->name() picks with it, as with the built-in sources. Not cleared by
   /// set_planner_timeout.
@@ -265,6 +274,9 @@ class PickTrial {
   /// grasp on `data` (after prepare()). `seed` is the depth frame's noise seed.
   void PickWithSource(GraspSource& source, const mjData& state, std::uint64_t seed,
                       const std::function<void()>& prepare, mjData* data, PickTrialResult* result);
+  /// Executes one grasp of a source on `data` (its request built by ToPickRequest).
+  void ExecutePlanned(const PlannedGrasp& grasp, PickRequest request, int part, mjData* data,
+                      PickTrialResult* r);
 
   Scene scene_;
   /// The scene's model with the solver settings of physics.pick (same sizes, so the
@@ -281,6 +293,7 @@ class PickTrial {
   /// `binpick rank` derives it offline.
   std::uint64_t ranking_seed_ = 0;
   double planner_timeout_s_ = 30.0;
+  int planner_attempts_ = 1;
   std::vector<std::pair<std::string, std::unique_ptr<GraspSource>>> sources_;
   std::vector<std::unique_ptr<GraspSource>> added_sources_;
 };

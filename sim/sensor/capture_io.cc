@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
@@ -176,20 +177,42 @@ std::string PointsToPly(const std::vector<Eigen::Vector3d>& points_W,
   return out;
 }
 
-std::string PointsToPcd(const std::vector<Eigen::Vector3d>& points_W,
-                        const Eigen::Isometry3d& X_WC) {
-  const Eigen::Quaterniond q(X_WC.linear());
-  const Eigen::Vector3d t = X_WC.translation();
+namespace {
+
+// A PCD v0.7 binary header for float x y z; the points are in the world frame, so the
+// viewpoint is the identity (PCL's reader takes it as the sensor pose and pcl_viewer
+// applies it: the camera pose would move the points).
+std::string PcdHeader(std::size_t width, std::size_t height) {
   std::ostringstream header;
-  header.precision(17);
   header << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\n"
-         << "TYPE F F F\nCOUNT 1 1 1\nWIDTH " << points_W.size() << "\nHEIGHT 1\nVIEWPOINT "
-         << t.x() << ' ' << t.y() << ' ' << t.z() << ' ' << q.w() << ' ' << q.x() << ' ' << q.y()
-         << ' ' << q.z() << "\nPOINTS " << points_W.size() << "\nDATA binary\n";
-  std::string out = header.str();
+         << "TYPE F F F\nCOUNT 1 1 1\nWIDTH " << width << "\nHEIGHT " << height
+         << "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << width * height << "\nDATA binary\n";
+  return header.str();
+}
+
+}  // namespace
+
+std::string PointsToPcd(const std::vector<Eigen::Vector3d>& points_W) {
+  std::string out = PcdHeader(points_W.size(), 1);
   out.reserve(out.size() + 12 * points_W.size());
   for (const Eigen::Vector3d& p : points_W) {
     for (int a = 0; a < 3; ++a) AppendFloatLe(out, static_cast<float>(p[a]));
+  }
+  return out;
+}
+
+std::string OrganizedPcd(const core::DepthImage& image) {
+  const std::size_t w = static_cast<std::size_t>(image.width()),
+                    h = static_cast<std::size_t>(image.height());
+  std::string out = PcdHeader(w, h);
+  out.reserve(out.size() + 12 * w * h);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int v = 0; v < image.height(); ++v) {
+    for (int u = 0; u < image.width(); ++u) {
+      const double z = image.At(u, v);
+      const Eigen::Vector3d p = z > 0.0 ? image.PointW(u, v, z) : Eigen::Vector3d::Zero();
+      for (int a = 0; a < 3; ++a) AppendFloatLe(out, z > 0.0 ? static_cast<float>(p[a]) : nan);
+    }
   }
   return out;
 }
@@ -202,21 +225,27 @@ CaptureFiles WriteCapture(const std::string& dir, const core::DepthImage& image,
   const std::string png = EncodeDepthPng(quantized);
   nlohmann::ordered_json camera = CaptureCameraJson(quantized);
   camera["returns"] = points.size();
-  camera["files"] = {{"depth_png", "depth.png"}, {"ply", "cloud.ply"}, {"pcd", "cloud.pcd"}};
+  camera["files"] = {{"depth_png", "depth.png"},
+                     {"ply", "cloud.ply"},
+                     {"pcd", "cloud.pcd"},
+                     {"pcd_organized", "cloud_organized.pcd"}};
   for (const auto& [key, value] : extra.items()) camera[key] = value;
   const std::string camera_text = camera.dump(2) + "\n";
   const std::string ply = PointsToPly(points, {"binpick capture", "world frame, metres, z up"});
-  const std::string pcd = PointsToPcd(points, quantized.X_WC);
+  const std::string pcd = PointsToPcd(points);
+  const std::string organized = OrganizedPcd(quantized);
 
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (!fs::is_directory(dir)) throw std::runtime_error("cannot create the folder '" + dir + "'");
   const fs::path base = fs::absolute(dir, ec).lexically_normal();
   CaptureFiles files{(base / "depth.png").string(), (base / "camera.json").string(),
-                     (base / "cloud.ply").string(), (base / "cloud.pcd").string()};
+                     (base / "cloud.ply").string(), (base / "cloud.pcd").string(),
+                     (base / "cloud_organized.pcd").string()};
   core::WriteFileAtomically(files.depth_png, png);
   core::WriteFileAtomically(files.ply, ply);
   core::WriteFileAtomically(files.pcd, pcd);
+  core::WriteFileAtomically(files.pcd_organized, organized);
   core::WriteFileAtomically(files.camera_json, camera_text);  // last: it names the others
   return files;
 }

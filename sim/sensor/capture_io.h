@@ -5,7 +5,10 @@
 //   camera.json  intrinsics, pose and units (CaptureCameraJson), plus what made it.
 //   cloud.ply    every return as a point, world frame W, binary_little_endian float x y z.
 //   cloud.pcd    the same points, PCD v0.7 binary (float x y z, WIDTH = points, HEIGHT 1),
-//                VIEWPOINT = the camera's pose in W.
+//                VIEWPOINT identity (the points are already in W; the pose is in
+//                camera.json).
+//   cloud_organized.pcd  every pixel as a world point, row by row (WIDTH x HEIGHT of the
+//                image), NaN x y z where there is no return; VIEWPOINT identity.
 // The point clouds are made from the quantised depths of depth.png, so all three agree.
 #pragma once
 
@@ -49,13 +52,13 @@ std::string PointsToPly(const std::vector<Eigen::Vector3d>& points_W,
 std::string PointsToPcd(const std::vector<Eigen::Vector3d>& points_W,
                         const Eigen::Isometry3d& X_WC);
 
-/// Absolute paths of the four files.
+/// Absolute paths of the five files.
 struct CaptureFiles {
-  std::string depth_png, camera_json, ply, pcd;
+  std::string depth_png, camera_json, ply, pcd, pcd_organized;
 };
 
-/// Writes depth.png, camera.json (CaptureCameraJson merged with `extra`), cloud.ply and
-/// cloud.pcd into `dir` (created if missing). Every file is encoded before the first is
+/// Writes depth.png, camera.json (CaptureCameraJson merged with `extra`), cloud.ply,
+/// cloud.pcd and cloud_organized.pcd into `dir` (created if missing). Every file is encoded before the first is
 /// written, and each is written to a temporary name and renamed: on an error no file is
 /// left half-written. Throws std::runtime_error naming a path that cannot be written.
 CaptureFiles WriteCapture(const std::string& dir, const core::DepthImage& image,

@@ -1,8 +1,9 @@
 #!/bin/sh
-# A planner that checks the request and replies with two fixed grasps.
+# A planner that checks the request (either protocol version) and replies with two fixed
+# grasps, by protocol 1 rules (no v2 field).
 request=$(cat)
 case "$request" in
-  *'"protocol":"binpick-planner/1"'*) ;;
+  *'"protocol":"binpick-planner/2"'*|*'"protocol":"binpick-planner/1"'*) ;;
   *) echo "no protocol in the request" >&2; exit 3 ;;
 esac
 png=$(printf '%s' "$request" | sed -n 's/.*"depth_png":"\([^"]*\)".*/\1/p')
