@@ -85,7 +85,8 @@ void RunPlannerCheck(const PlannerCheckArgs& args) {
                   Verdict(trial, *pile.data, plan, plan.grasps[g]).c_str());
     }
     if (!plan.stderr_log.empty()) {
-      const std::string& e = plan.stderr_log;
+      std::string e = plan.stderr_log;
+      while (!e.empty() && e.back() == '\n') e.pop_back();
       std::printf("  stderr (last %zu bytes): %s\n", e.size(),
                   e.substr(e.size() > 300 ? e.size() - 300 : 0).c_str());
     }

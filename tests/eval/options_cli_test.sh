@@ -125,6 +125,19 @@ bad fractional "option --snapshots: .*got '1.5'" trials --scenario "$SC" --out {
 bad fractional "option --clear: .*got '1.5'" trials --scenario "$SC" --out {w}/run --clear=1.5
 bad range "option --trials: .*got '99999999999999999999' \(at most 9223372036854775807\)" trials --scenario "$SC" --out {w}/run --trials 99999999999999999999
 bad empty "option --out: expected a folder" trials --scenario "$SC" --out ""
+bad negative "option --planner-attempts: expected an integer >= 1, got '0'" trials --scenario "$SC" --out {w}/run --planner-attempts 0
+bad fractional "option --planner-attempts: .*got '1.5'" trials --scenario "$SC" --out {w}/run --planner-attempts 1.5
+bad range "--planner: expected dense-antipodal, exec:COMMAND or NAME=exec:COMMAND, got 'a b=exec:true'" trials --scenario "$SC" --out {w}/run --planner "a b=exec:true"
+bad range "--planner: 'paper' is already among the criteria" trials --scenario "$SC" --out {w}/run --planner "paper=exec:true"
+bad range "--planner-attempts and --planner-log: plain trials only" trials --scenario "$SC" --out {w}/run --planner-log --clear
+
+bad unknown "not expected: --bogus" planner-check --planner exec:true --bogus
+bad required "--planner is required" planner-check --scenario "$SC"
+bad number "option --seed: .*got 'abc'" planner-check --planner exec:true --seed abc
+bad negative "option --captures: .*got '0'" planner-check --planner exec:true --captures 0
+bad fractional "option --captures: .*got '1.5'" planner-check --planner exec:true --captures 1.5
+bad range "option --planner-timeout: expected seconds > 0, got '0'" planner-check --planner exec:true --planner-timeout 0
+bad extra "not expected: extra" planner-check --planner exec:true extra
 
 bad unknown "not expected: --bogus" fit-criterion "$TMP/in" --out {w}/m.json --bogus
 bad number "option --l2: .*got 'abc'" fit-criterion "$TMP/in" --out {w}/m.json --l2 abc

@@ -66,4 +66,5 @@ s = json.load(open(d + "/summary.json"))
 assert set(s["criteria"]) == set(names), list(s["criteria"])
 assert s["criteria"][names[3]]["outcomes"]["planner_error"] == 2, s["criteria"][names[3]]["outcomes"]
 PY
+[ ! -e "$tmp/run/planner_logs" ] || fail "planner logs written without --planner-log"
 echo "planner_cli_test: ok"
