@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <string>
@@ -114,6 +115,75 @@ TEST(ExternalPlannerTest, ParsesAGoodReply) {
   EXPECT_EQ(g[0].closing_W, Eigen::Vector3d(0, 1, 0));
   EXPECT_DOUBLE_EQ(g[0].opening, 0.05);
   EXPECT_DOUBLE_EQ(g[0].score, 0.7);
+}
+
+TEST(ExternalPlannerTest, ProtocolTwoReadsPreGraspOpeningAndInfo) {
+  const std::string grasp =
+      R"({"position": [0, 0, 0.1], "approach": [0, 0, -1], "closing": [1, 0, 0],
+          "opening": 0.04, "score": 1, "pre_grasp_opening": 0.09})";
+  std::string error;
+  PlannerReplyExtras extras;
+  std::vector<PlannedGrasp> g = ParsePlannerReply(
+      R"({"protocol": "binpick-planner/2", "info": {"k": 1}, "grasps": [)" + grasp + "]}", &error,
+      &extras);
+  EXPECT_EQ(error, "");
+  ASSERT_EQ(g.size(), 1u);
+  EXPECT_DOUBLE_EQ(g[0].pre_grasp_opening, 0.09);
+  EXPECT_EQ(extras.protocol, kPlannerProtocol);
+  EXPECT_EQ(extras.info, nlohmann::json({{"k", 1}}));
+  // No protocol: v2 rules too.
+  g = ParsePlannerReply(R"({"grasps": [)" + grasp + "]}", &error, &extras);
+  EXPECT_DOUBLE_EQ(g.at(0).pre_grasp_opening, 0.09);
+  EXPECT_TRUE(extras.info.is_null());
+  // A v1 reply: pre_grasp_opening and info ignored, whatever they hold.
+  g = ParsePlannerReply(R"({"protocol": "binpick-planner/1", "info": 3, "grasps": [)" + grasp +
+                            "]}",
+                        &error, &extras);
+  EXPECT_EQ(error, "");
+  EXPECT_TRUE(std::isnan(g.at(0).pre_grasp_opening));
+  EXPECT_TRUE(extras.info.is_null());
+  EXPECT_EQ(extras.protocol, kPlannerProtocolV1);
+}
+
+TEST(ExternalPlannerTest, ProtocolTwoErrors) {
+  std::string error;
+  ParsePlannerReply(R"({"protocol": "binpick-planner/3", "grasps": []})", &error);
+  EXPECT_NE(error.find("protocol: expected"), std::string::npos) << error;
+  ParsePlannerReply(R"({"info": "text", "grasps": []})", &error);
+  EXPECT_NE(error.find("info: expected an object"), std::string::npos) << error;
+  const std::string big(kMaxInfoBytes, 'x');
+  ParsePlannerReply(R"({"info": {"a": ")" + big + R"("}, "grasps": []})", &error);
+  EXPECT_NE(error.find("at most 4096"), std::string::npos) << error;
+  // Exactly at the bound is kept.
+  const std::string fits(kMaxInfoBytes - 8, 'x');  // {"a":"..."} adds 8 bytes
+  PlannerReplyExtras extras;
+  ParsePlannerReply(R"({"info": {"a": ")" + fits + R"("}, "grasps": []})", &error, &extras);
+  EXPECT_EQ(error, "");
+  EXPECT_EQ(extras.info.dump().size(), kMaxInfoBytes);
+  ParsePlannerReply(R"({"grasps": [{"position": [0, 0, 0.1], "approach": [0, 0, -1],
+      "closing": [1, 0, 0], "opening": 0.04, "score": 1, "pre_grasp_opening": -0.1}]})",
+                    &error);
+  EXPECT_NE(error.find("grasps[0].pre_grasp_opening: expected a width > 0"), std::string::npos)
+      << error;
+}
+
+TEST(ExternalPlannerTest, MeasuresTheProcessCpuTime) {
+  // A busy shell loop: its CPU time is counted; a sleeping one's stays far below its wall.
+  const PlannerProcessResult busy =
+      RunPlannerProcess("i=0; while [ $i -lt 200000 ]; do i=$((i+1)); done", "", 60.0);
+  EXPECT_EQ(busy.error, "");
+  EXPECT_GT(busy.cpu_time_s, 0.0);
+  const PlannerProcessResult idle = RunPlannerProcess("sleep 1", "", 60.0);
+  EXPECT_GE(idle.cpu_time_s, 0.0);
+  EXPECT_LT(idle.cpu_time_s, 0.5 * idle.wall_time_s);
+}
+
+TEST(ExternalPlannerTest, KeepsALongerStderrTailForTheLog) {
+  const PlannerProcessResult r = RunPlannerProcess(
+      "i=0; while [ $i -lt 2000 ]; do echo line$i >&2; i=$((i+1)); done", "", 60.0);
+  EXPECT_EQ(r.stderr_tail.size(), 2048u);
+  EXPECT_EQ(r.stderr_log.size(), kPlannerLogBytes);
+  EXPECT_EQ(r.stderr_log.substr(r.stderr_log.size() - 9), "line1999\n");
 }
 
 }  // namespace

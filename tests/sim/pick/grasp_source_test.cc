@@ -62,6 +62,21 @@ TEST(GraspSourceTest, ToPickRequestMapsTopDownGrasps) {
   EXPECT_FALSE(ToPickRequest(TopDown(std::nan(""), 0, 0.02, {0, 1, 0}, 0.04), gripper, 0.03));
 }
 
+TEST(GraspSourceTest, PreGraspOpeningIsCheckedAndPassedOn) {
+  const GripperDef gripper;
+  PlannedGrasp g = TopDown(0, 0, 0.02, {0, 1, 0}, 0.04);
+  EXPECT_TRUE(std::isnan(ToPickRequest(g, gripper, 0.03)->pre_opening));  // the default rule
+  g.pre_grasp_opening = 0.07;
+  EXPECT_DOUBLE_EQ(ToPickRequest(g, gripper, 0.03)->pre_opening, 0.07);
+  std::string why;
+  g.pre_grasp_opening = gripper.max_opening + 0.001;
+  EXPECT_FALSE(ToPickRequest(g, gripper, 0.03, &why));
+  EXPECT_EQ(why, "pre_grasp_opening wider than max_opening");
+  g.pre_grasp_opening = 0.04 + 2 * kMinOpeningClearance - 1e-4;
+  EXPECT_FALSE(ToPickRequest(g, gripper, 0.03, &why));
+  EXPECT_EQ(why, "pre_grasp_opening narrower than opening + 2 x 0.004");
+}
+
 TEST(GraspSourceTest, PartTopIsTheHighestPointBetweenTheFingers) {
   Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
   X_WC.linear() << 1, 0, 0, 0, -1, 0, 0, 0, -1;
@@ -91,6 +106,15 @@ TEST(GraspSourceTest, NamesAndErrors) {
   EXPECT_THROW(MakeGraspSource("exec:", scenario), core::InputError);
   EXPECT_THROW(MakeGraspSource("exec:  ", scenario), core::InputError);
   EXPECT_THROW(MakeGraspSource("exec:true", scenario, 0.0), core::InputError);
+  // NAME=exec:COMMAND: the source is called NAME.
+  EXPECT_TRUE(IsGraspSourceName("my-planner_2.0=exec:python3 w.py --x=1"));
+  EXPECT_EQ(GraspSourceLabel("my-planner_2.0=exec:python3 w.py"), "my-planner_2.0");
+  EXPECT_EQ(MakeGraspSource("mine=exec:true", scenario)->name(), "mine");
+  EXPECT_EQ(GraspSourceLabel("exec:env A=exec:b"), "exec:env A=exec:b");
+  EXPECT_FALSE(IsGraspSourceName("a b=exec:true"));
+  EXPECT_FALSE(IsGraspSourceName("=exec:true"));
+  EXPECT_FALSE(IsGraspSourceName("x=dense-antipodal"));
+  EXPECT_FALSE(IsGraspSourceName("mine=exec:"));
 }
 
 class GraspSourceSceneTest : public ::testing::Test {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -144,6 +145,20 @@ TEST(CaptureIoTest, PointCloudsHoldEveryReturn) {
   EXPECT_NE(ply.find("format binary_little_endian 1.0\n"), std::string::npos);
   EXPECT_NE(ply.find("element vertex 19199\n"), std::string::npos);
   EXPECT_EQ(ply.size() - (ply.find("end_header\n") + 11), 19199u * 12u);
+  // World points: the viewpoint is the identity (PCL would apply it as the sensor pose).
+  EXPECT_NE(pcd.find("\nVIEWPOINT 0 0 0 1 0 0 0\n"), std::string::npos);
+  // The organised cloud: one point per pixel, NaN for pixel (0, 0), row-major.
+  const std::string org = Read(files.pcd_organized);
+  EXPECT_NE(org.find("WIDTH 160\nHEIGHT 120\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 19200\n"),
+            std::string::npos);
+  const size_t org_body = org.find("DATA binary\n") + std::strlen("DATA binary\n");
+  ASSERT_EQ(org.size() - org_body, 19200u * 12u);
+  float first[3], second[3], flat_first[3];
+  std::memcpy(first, org.data() + org_body, sizeof first);
+  std::memcpy(second, org.data() + org_body + 12, sizeof second);
+  std::memcpy(flat_first, pcd.data() + body, sizeof flat_first);
+  EXPECT_TRUE(std::isnan(first[0]) && std::isnan(first[1]) && std::isnan(first[2]));
+  for (int a = 0; a < 3; ++a) EXPECT_EQ(second[a], flat_first[a]);
 }
 
 TEST(CaptureIoTest, BadFilesAreInputErrors) {
