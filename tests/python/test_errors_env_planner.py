@@ -57,7 +57,9 @@ def test_env_is_deterministic():
 
 
 def good_planner(request):
-    assert request["protocol"] == "binpick-planner/1"
+    assert request["protocol"] == "binpick-planner/2"
+    assert "binpick-planner/1" in request["reply_protocols"]
+    assert request["camera"]["max_incidence_rad"] > 0
     assert request["depth"].dtype == np.float32 and request["depth"].ndim == 2
     assert request["points"].shape[1] == 3
     assert request["files"] is None and "gripper" in request and "camera" in request
