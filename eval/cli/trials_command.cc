@@ -145,11 +145,17 @@ void SetupTrials(CLI::App& app) {
              "(--clear=K; default K " +
                  std::to_string(sim::kDefaultClearFailures) + ")");
   app.add_option("--planner", args->request.planners,
-                 "Grasp source picking from the same piles as the criteria: dense-antipodal or "
-                 "exec:COMMAND (repeatable)")
+                 "Grasp source picking from the same piles as the criteria: dense-antipodal, "
+                 "exec:COMMAND or NAME=exec:COMMAND (named NAME in records; repeatable)")
       ->allow_extra_args(false);
   AddNumberOption(app, "--planner-timeout", &args->request.planner_timeout_s, Above(0.0, "seconds"),
                   "Seconds an exec: planner may take to reply (default 30)");
+  AddIntOption(app, "--planner-attempts", &args->request.planner_attempts, Positive(),
+               "Grasps of a planner's reply executed per pick: after a failed attempt the "
+               "next are tried on the state it left (default 1)");
+  app.add_flag("--planner-log", args->request.planner_log,
+               "Write each exec: planner's stderr tail (16 KiB) to "
+               "DIR/planner_logs/<trial>_<name>.log");
   AddIntOption(app, "--snapshots", &args->request.snapshots, NonNegative(),
                "Keep PNG snapshots of the first K trials and of the first 2 failures of each "
                "outcome in DIR/snapshots/ (rendered after the run by replaying them)");

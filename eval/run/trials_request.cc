@@ -27,6 +27,13 @@ T ScenarioValue(const nlohmann::json& scenario, const char* section, const char*
   }
 }
 
+// Whether `name` is the criterion of a NAME=exec:COMMAND planner.
+bool IsPlannerLabel(const TrialsRequest& r, const std::string& name) {
+  return std::any_of(r.planners.begin(), r.planners.end(), [&](const std::string& p) {
+    return sim::GraspSourceLabel(p) == name && p != name;
+  });
+}
+
 // Grasp sources after the criteria: whole names (an exec: command may hold commas).
 void AddGraspSources(const TrialsRequest& r, std::vector<std::string>* criteria) {
   const auto add = [criteria](const std::string& option, const std::string& name) {
@@ -36,8 +43,9 @@ void AddGraspSources(const TrialsRequest& r, std::vector<std::string>* criteria)
   };
   for (const std::string& planner : r.planners) {
     core::ThrowUnless(sim::IsGraspSourceName(planner),
-                      "--planner: expected dense-antipodal or exec:COMMAND, got '" + planner + "'");
-    add("--planner", planner);
+                      "--planner: expected dense-antipodal, exec:COMMAND or NAME=exec:COMMAND, "
+                      "got '" + planner + "'");
+    add("--planner", sim::GraspSourceLabel(planner));  // NAME=exec:...: the criterion NAME
   }
   for (const std::string& name : r.in_process_sources) {
     core::ThrowUnless(!name.empty(), r.in_process_option + ": expected a name, got ''");
@@ -60,10 +68,15 @@ void CheckModes(const TrialsRequest& r, const std::vector<std::string>& criteria
                     "--replay: replays go with the snapshots; give --snapshots K too");
   core::ThrowUnless(r.evaluate_all == 0 || r.clear == 0,
                     "--evaluate-all and --clear are different experiments: give one");
+  core::ThrowUnless(r.planner_attempts >= 1, "--planner-attempts: expected K >= 1, got " +
+                                                 std::to_string(r.planner_attempts));
   if (r.clear == 0 && r.evaluate_all == 0) return;
   const std::string option = r.clear > 0 ? "--clear" : "--evaluate-all";
+  core::ThrowUnless(r.planner_attempts == 1 && !r.planner_log,
+                    "--planner-attempts and --planner-log: plain trials only (not with " +
+                        option + ")");
   for (const std::string& name : criteria) {
-    const bool source = sim::IsGraspSourceName(name) ||
+    const bool source = sim::IsGraspSourceName(name) || IsPlannerLabel(r, name) ||
                         std::find(r.in_process_sources.begin(), r.in_process_sources.end(),
                                   name) != r.in_process_sources.end();
     core::ThrowUnless(!source, option + ": '" + name +
@@ -96,7 +109,8 @@ RunOptions OptionsFromRequest(const TrialsRequest& r, const nlohmann::json& scen
   std::vector<std::string> known;
   for (const std::string& name : options.criteria) {
     if (std::find(r.in_process_sources.begin(), r.in_process_sources.end(), name) ==
-        r.in_process_sources.end()) {
+            r.in_process_sources.end() &&
+        !IsPlannerLabel(r, name)) {
       known.push_back(name);
     }
   }
@@ -113,6 +127,17 @@ RunOptions OptionsFromRequest(const TrialsRequest& r, const nlohmann::json& scen
 
 }  // namespace
 
+PlannerSettings PlannerSettingsOf(const TrialsRequest& r) {
+  PlannerSettings planners;
+  planners.timeout_s = r.planner_timeout_s;
+  planners.attempts = r.planner_attempts;
+  for (const std::string& p : r.planners) {
+    if (sim::GraspSourceLabel(p) != p) planners.named.push_back(p);
+  }
+  if (r.planner_log) planners.log_dir = r.out;
+  return planners;
+}
+
 PreparedTrials PrepareTrials(const TrialsRequest& r, const nlohmann::json& scenario,
                              const std::string& file) {
   PreparedTrials p;
@@ -120,7 +145,7 @@ PreparedTrials PrepareTrials(const TrialsRequest& r, const nlohmann::json& scena
   p.options = OptionsFromRequest(r, scenario, file);
   p.factory = r.clear > 0          ? ClearingWorkers(file, r.clear)
               : r.evaluate_all > 0 ? EvaluateAllWorkers(file, r.evaluate_all)
-                                   : PickTrialWorkers(file, r.planner_timeout_s, r.setup);
+                                   : PickTrialWorkers(file, PlannerSettingsOf(r), r.setup);
   return p;
 }
 
@@ -135,7 +160,12 @@ PointExtras FinishTrialsPoint(const TrialsRequest& r, const RunOptions& options,
     // Replays of the chosen trials after the run: the same pictures at any thread count.
     SnapshotOptions shot_options;
     shot_options.replay = r.replay;
-    shot_options.setup_trial = r.setup;
+    // The replays pick as the run did: the same planners, named ones and attempts too.
+    shot_options.setup_trial = [planners = PlannerSettingsOf(r), setup = r.setup](
+                                   sim::PickTrial& trial) {
+      ApplyPlannerSettings(planners, &trial);
+      if (setup) setup(trial);
+    };
     extras.snapshots = WriteRunSnapshots(dir, r.snapshots, options.threads, shot_options);
   }
   if (r.evaluate_all > 0) {

@@ -26,6 +26,8 @@ struct TrialsRequest {
   std::string criteria;                ///< "A,B"; "": the scenario's planner.criterion
   std::vector<std::string> planners;   ///< --planner: grasp source names after the criteria
   double planner_timeout_s = 30.0;
+  int planner_attempts = 1;  ///< --planner-attempts K (sim::PickTrial::set_planner_attempts)
+  bool planner_log = false;  ///< --planner-log: OUT/planner_logs/<trial>_<name>.log
   std::string shard = "0/1";
   bool resume = false;
   std::vector<SetOption> sets;  ///< --set: several values sweep
@@ -53,6 +55,9 @@ struct PreparedTrials {
 /// --clear and --evaluate-all run the paper's ranking criteria.
 PreparedTrials PrepareTrials(const TrialsRequest& request, const nlohmann::json& scenario,
                              const std::string& file);
+
+/// The grasp-source settings of a plain run: timeout, attempts, named planners, logs.
+PlannerSettings PlannerSettingsOf(const TrialsRequest& request);
 
 /// The folder of point `point` of a run into `out`.
 std::string PointFolder(const std::string& out, const SweepPoint& point);
