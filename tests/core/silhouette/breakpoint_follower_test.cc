@@ -190,12 +190,20 @@ TEST(BreakpointFollowerTest, RingHasHole) {
   }
 }
 
-TEST(BreakpointFollowerTest, OverlappingIsolatesTheUpperPart) {
+// The upper of the two overlapping parts of OverlappingParts (6 cm high).
+Rings UpperOverlappingPart() { return {Rectangle({0.05, 0.02}, 0.16, 0.06, -0.7)}; }
+
+// Two overlapping rectangular parts on the floor: a lower one 3 cm high, the upper 6 cm.
+HeightMap OverlappingParts() {
   HeightMap map = Floor();
-  const Rings lower{Rectangle({-0.05, 0.0}, 0.18, 0.08, 0.2)};
-  const Rings upper{Rectangle({0.05, 0.02}, 0.16, 0.06, -0.7)};
-  PaintRegion(map, lower, 0.03);
-  PaintRegion(map, upper, 0.06);
+  PaintRegion(map, {Rectangle({-0.05, 0.0}, 0.18, 0.08, 0.2)}, 0.03);
+  PaintRegion(map, UpperOverlappingPart(), 0.06);
+  return map;
+}
+
+TEST(BreakpointFollowerTest, OverlappingIsolatesTheUpperPart) {
+  const HeightMap map = OverlappingParts();
+  const Rings upper = UpperOverlappingPart();
   int restarted = 0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     HeightMapSensor sensor(map, {});
@@ -417,11 +425,7 @@ TEST(BreakpointFollowerTest, BinWallBoundsAPartAgainstItInsteadOfBecomingTheOrig
 }
 
 TEST(BreakpointFollowerTest, ExcludedPartIsNeitherTheOriginNorARestart) {
-  HeightMap map = Floor();
-  const Rings lower{Rectangle({-0.05, 0.0}, 0.18, 0.08, 0.2)};
-  const Rings upper{Rectangle({0.05, 0.02}, 0.16, 0.06, -0.7)};
-  PaintRegion(map, lower, 0.03);
-  PaintRegion(map, upper, 0.06);
+  const HeightMap map = OverlappingParts();
   SearchRegion region = RegionOf(map);
   region.floor_z = 0.0;
   HeightMapSensor first_sensor(map, {});

@@ -79,6 +79,14 @@ PickRun PickCentredBox(double aperture, const GripperDef& def = {},
                  def, {}, grip_check_tolerance);
 }
 
+// PickCentredBox at 4 cm with `grip_force` newtons per finger and the given shake.
+PickRun PickCentredBoxHeldWith(double grip_force, const ShakeDef& shake = {}) {
+  GripperDef def;
+  def.grip_force = grip_force;
+  def.shake = shake;
+  return PickCentredBox(0.04, def);
+}
+
 // A 20 x 2 x 2 cm steel bar along x.
 const Eigen::Vector3d kBarHalf(0.1, 0.01, 0.01);
 
@@ -288,9 +296,7 @@ TEST(PickExecutionTest, GripCheckPassesAGripOnThePlannedContacts) {
 
 TEST(PickExecutionTest, WeakGripDropsThePartDuringLift) {
   // 1 N per finger: friction 1.6 N cannot carry the 5.5 N box.
-  GripperDef def;
-  def.grip_force = 1.0;
-  const PickRun run = PickCentredBox(0.04, def);
+  const PickRun run = PickCentredBoxHeldWith(1.0);
   EXPECT_EQ(run.result.outcome, PickOutcome::kDroppedLift) << run.result.detail;
   EXPECT_TRUE(run.result.target_gripped);
 }
@@ -298,12 +304,11 @@ TEST(PickExecutionTest, WeakGripDropsThePartDuringLift) {
 TEST(PickExecutionTest, ShakeLosesALooselyHeldPartDuringTheLiftPhase) {
   // 6 N per finger holds the box at rest (9.6 N > 5.5 N) but a 4 cm, 4 Hz shake
   // (25 m/s^2 peak) shakes it out.
-  GripperDef def;
-  def.grip_force = 6.0;
-  const PickRun still = PickCentredBox(0.04, def);
-  def.shake.amplitude = 0.04;
-  def.shake.frequency = 4.0;
-  const PickRun shaken = PickCentredBox(0.04, def);
+  const PickRun still = PickCentredBoxHeldWith(6.0);
+  ShakeDef shake;
+  shake.amplitude = 0.04;
+  shake.frequency = 4.0;
+  const PickRun shaken = PickCentredBoxHeldWith(6.0, shake);
   EXPECT_EQ(still.result.outcome, PickOutcome::kSuccess) << still.result.detail;
   EXPECT_EQ(shaken.result.outcome, PickOutcome::kDroppedLift) << shaken.result.detail;
 }

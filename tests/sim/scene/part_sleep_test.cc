@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sim/scene/mujoco_handles.h"
+#include "tests/sim/scene/no_mujoco_warnings.h"
 
 namespace binpick::sim {
 namespace {
@@ -45,7 +46,11 @@ struct Stack {
   }
 };
 
-TEST(PartSleepTest, PartsAtRestSleepAndStopCollidingWithTheFloorAndEachOther) {
+// Every test fails if MuJoCo warns (the Stack is compiled in the test body, after SetUp
+// installed the handlers).
+class PartSleepTest : public NoMujocoWarnings {};
+
+TEST_F(PartSleepTest, PartsAtRestSleepAndStopCollidingWithTheFloorAndEachOther) {
   Stack s;
   s.Step(nullptr, 500);  // settle.
   EXPECT_GT(s.data->ncon, 0);
@@ -65,7 +70,7 @@ TEST(PartSleepTest, PartsAtRestSleepAndStopCollidingWithTheFloorAndEachOther) {
   EXPECT_LT(sleep.AsleepFraction(), 1.0);
 }
 
-TEST(PartSleepTest, EndRestoresTheContactBitmasksAndTheContacts) {
+TEST_F(PartSleepTest, EndRestoresTheContactBitmasksAndTheContacts) {
   Stack s;
   s.Step(nullptr, 500);
   const int ncon_awake = s.data->ncon;
@@ -88,7 +93,7 @@ TEST(PartSleepTest, EndRestoresTheContactBitmasksAndTheContacts) {
   EXPECT_EQ(s.data->ncon, ncon_awake);
 }
 
-TEST(PartSleepTest, AMovingBodyWakesWhatItTouchesAndTheWakeSpreadsToWhatMovesWithIt) {
+TEST_F(PartSleepTest, AMovingBodyWakesWhatItTouchesAndTheWakeSpreadsToWhatMovesWithIt) {
   Stack s;
   s.Step(nullptr, 500);
   PartSleepDef def;
@@ -115,7 +120,7 @@ TEST(PartSleepTest, AMovingBodyWakesWhatItTouchesAndTheWakeSpreadsToWhatMovesWit
   EXPECT_EQ(s.Pose(s.b), pose_b);
 }
 
-TEST(PartSleepTest, APartTouchingTheGripperNeverSleeps) {
+TEST_F(PartSleepTest, APartTouchingTheGripperNeverSleeps) {
   Stack s;
   // Park the pusher on box b, pressing it onto the floor, and keep it there.
   const int mocap = s.model->body_mocapid[mj_name2id(s.model.get(), mjOBJ_BODY, "pusher")];
@@ -131,7 +136,7 @@ TEST(PartSleepTest, APartTouchingTheGripperNeverSleeps) {
   EXPECT_FALSE(sleep.Asleep(s.b));
 }
 
-TEST(PartSleepTest, RefusesAModelThatUsesEveryContactBit) {
+TEST_F(PartSleepTest, RefusesAModelThatUsesEveryContactBit) {
   Stack s;
   s.model->geom_contype[0] = 0x7fffffff;
   EXPECT_THROW(PartSleep(s.model.get(), {s.a}), std::invalid_argument);
