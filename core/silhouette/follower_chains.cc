@@ -1,0 +1,231 @@
+// Break-point following, steps iv) to vi): a break followed both ways into a chain, the
+// sectors the chains cover seen from the origin, the marches until they cover the circle,
+// and the chains made the silhouette's contours.
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "core/geometry/polyline_approximation.h"
+#include "core/silhouette/follower.h"
+
+namespace binpick::core::breakpoint_internal {
+namespace {
+
+double AngleOf(const Vec2& v) { return std::atan2(v.y(), v.x()); }
+
+}  // namespace
+
+// Step iv) in one direction. Around the last break point P, on the circle of radius
+// follow_step, the probe straight ahead tells on which side the break continues: if it
+// is top, turn away from the part (towards the bottom side) until a bottom probe; if
+// bottom, turn towards the part until a top probe. The bracket [top, bottom] is then
+// bisected. Ends when no bracket is found within max_turn, when the chain closes, meets
+// a known chain, leaves the disc of radius d or the budget is spent.
+std::vector<Vec2> Follower::FollowOneWay(const Located& start, double heading, int side,
+                                         const std::vector<Vec2>& forward, bool* closed) {
+  std::vector<Vec2> points;
+  const double r = params_.follow_step;
+  const Vec2 o = origin_.head<2>();
+  Vec2 p = start.point;
+  double top_ref = start.top_z;
+  double travelled = 0.0;
+  const int max_k = static_cast<int>(std::floor(params_.max_turn / params_.turn_step + 1e-9));
+  while (!Exhausted()) {
+    // Probe ahead, then turn: towards the bottom (away from the part) if ahead is top.
+    struct Probe {
+      Vec2 q;
+      Side side;
+    };
+    // A probe is top, bottom (including a higher surface) or unknown (no return twice).
+    auto probe = [&](int k) -> std::optional<Probe> {
+      const double a = heading + side * k * params_.turn_step;
+      const Vec2 q = p + r * Direction(a);
+      const Vec2 aside = p + r * Direction(a + side * 0.25 * params_.turn_step);
+      const auto z = MeasureRetry(q, aside, MeasurementKind::kFollow);
+      if (!z) return std::nullopt;
+      const Side s = Classify(*z, top_ref);
+      if (s == Side::kTop) top_ref += 0.5 * (*z - top_ref);
+      if (s == Side::kHigher && !higher_ && result_.restarts < params_.max_restarts &&
+          !Bounding(q)) {
+        // Confirm with a second reading a little farther on before moving the origin.
+        const Vec2 q2 = p + 1.25 * r * Direction(a);
+        const auto z2 = MeasureZ(q2, MeasurementKind::kFollow);
+        if (z2 && Classify(*z2, top_ref) == Side::kHigher) higher_ = Vec3(q2.x(), q2.y(), *z2);
+      }
+      return Probe{q, s == Side::kTop ? Side::kTop : Side::kBottom};
+    };
+    // Straight ahead; when that gives nothing, one step towards the part.
+    int k0 = 0;
+    std::optional<Probe> ahead = probe(0);
+    if (!ahead && !higher_) ahead = probe(k0 = 1);
+    if (higher_) return points;
+    if (!ahead) return points;
+    std::optional<Probe> top, bottom;
+    // Turn away from the part after a top probe, towards it after a bottom one; unknown
+    // probes are skipped.
+    const int dir = ahead->side == Side::kTop ? -1 : 1;
+    (ahead->side == Side::kTop ? top : bottom) = ahead;
+    for (int k = k0 + dir; std::abs(k) <= max_k && !(top && bottom) && !Exhausted(); k += dir) {
+      const std::optional<Probe> next = probe(k);
+      if (higher_) return points;
+      if (!next) continue;
+      (next->side == Side::kTop ? top : bottom) = next;
+    }
+    if (!top || !bottom) return points;  // no break point found: the chain ends here
+    const Located next = Bisect(top->q, top_ref, bottom->q, top_ref);
+    const double step = (next.point - p).norm();
+    if (step < 0.25 * r) return points;  // stuck (noise): end rather than loop
+    // Closure: back at the start after going round.
+    const Vec2 first = start.point;
+    if (side > 0 && travelled > 3.0 * r && DistanceToSegment(first, p, next.point) < 0.5 * r) {
+      *closed = true;
+      return points;
+    }
+    if ((next.point - o).norm() > params_.max_distance) return points;
+    // Met a known chain, the other half of this one, or itself.
+    if (NearKnownChain(next.point, 0.5 * r)) return points;
+    for (size_t i = 0; i + 1 < forward.size(); ++i) {
+      if (DistanceToSegment(next.point, forward[i], forward[i + 1]) < 0.5 * r) return points;
+    }
+    for (size_t i = 0; i + 3 < points.size(); ++i) {
+      if (DistanceToSegment(next.point, points[i], points[i + 1]) < 0.5 * r) return points;
+    }
+    heading = AngleOf(next.point - p);
+    travelled += step;
+    p = next.point;
+    top_ref += 0.5 * (next.top_z - top_ref);
+    points.push_back(p);
+  }
+  return points;
+}
+
+// Sector of directions, seen from the origin, that a chain covers: the range of its
+// unwrapped polar angles; the whole circle when it winds round the origin.
+Arc Follower::ChainArc(const BreakChain& chain) const {
+  const Vec2 o = origin_.head<2>();
+  double angle = AngleOf(chain.points.front() - o);
+  double lo = angle, hi = angle;
+  const size_t n = chain.points.size();
+  const size_t steps = chain.closed ? n : n - 1;
+  for (size_t i = 0; i < steps; ++i) {
+    const Vec2 a = chain.points[i] - o;
+    const Vec2 b = chain.points[(i + 1) % n] - o;
+    angle += std::atan2(Cross(a, b), a.dot(b));
+    lo = std::min(lo, angle);
+    hi = std::max(hi, angle);
+  }
+  if (hi - lo >= kTwoPi - 1e-9) return {0.0, kTwoPi};
+  // A closed outer contour (counter-clockwise: the part on its left is inside) that the
+  // origin lies on, within a step, also surrounds it: every direction is observed.
+  if (chain.closed) {
+    double area2 = 0.0;
+    for (size_t i = 0; i < n; ++i) area2 += Cross(chain.points[i], chain.points[(i + 1) % n]);
+    bool near = false;
+    for (size_t i = 0; i < n && !near; ++i) {
+      near =
+          DistanceToSegment(o, chain.points[i], chain.points[(i + 1) % n]) <= params_.follow_step;
+    }
+    if (area2 > 0.0 && near) return {0.0, kTwoPi};
+  }
+  return {lo, hi - lo};
+}
+
+void Follower::MarchAround(const Vec2& o) {
+  std::vector<Arc> observed;    // sectors covered by chains and single directions
+  std::vector<Arc> directions;  // the marched directions alone
+  double angle = kTwoPi * Random01();
+  for (int marches = 0; marches < params_.max_directions && !Exhausted(); ++marches) {
+    const double limit = RayLimitAtChains(angle);
+    const MarchResult march = March(angle, limit);
+    if (march.outcome == Outcome::kHigher && result_.restarts < params_.max_restarts) {
+      higher_ = march.higher;
+      break;
+    }
+    observed.push_back({angle, 0.0});
+    directions.push_back({angle, 0.0});
+    if (march.outcome != Outcome::kBreak && result_.chains.empty() &&
+        marches + 1 >= params_.empty_directions) {
+      break;  // nothing within d this many times: a surface larger than any part
+    }
+    if (march.outcome == Outcome::kBreak && !FollowBreak(march, angle, o, &observed)) break;
+    // Step vi): enough directions observed?
+    const Arc gap = LargestGap(observed);
+    if (gap.length <= params_.max_unobserved_sector) {
+      if (marches + 1 >= params_.min_directions) break;
+      const Arc dir_gap = LargestGap(directions);  // look between the marches
+      angle = dir_gap.start + 0.5 * dir_gap.length;
+    } else {
+      angle = gap.start + 0.5 * gap.length;
+    }
+  }
+}
+
+bool Follower::FollowBreak(const MarchResult& march, double angle, const Vec2& o,
+                           std::vector<Arc>* observed) {
+  const Located first = Bisect(march.top, march.top_z, march.bottom, march.top_z);
+  if (!NearKnownChain(first.point, params_.follow_step) &&
+      (first.point - o).norm() <= params_.max_distance) {
+    // Step iv): the break, part on the left: heading = march direction turned left.
+    bool closed = false;
+    const double heading = angle + 0.5 * M_PI;
+    std::vector<Vec2> fwd = FollowOneWay(first, heading, +1, {}, &closed);
+    BreakChain chain;
+    if (!higher_ && !closed) {
+      std::vector<Vec2> with_start{first.point};
+      with_start.insert(with_start.end(), fwd.begin(), fwd.end());
+      bool unused = false;
+      std::vector<Vec2> back = FollowOneWay(first, heading + M_PI, -1, with_start, &unused);
+      chain.points.assign(back.rbegin(), back.rend());
+    }
+    if (higher_) return false;
+    chain.points.push_back(first.point);
+    chain.points.insert(chain.points.end(), fwd.begin(), fwd.end());
+    // Two ends that almost meet (a sharp corner the turn could not take) close too.
+    if (!closed && chain.points.size() >= 4 &&
+        (chain.points.front() - chain.points.back()).norm() < 2.0 * params_.follow_step) {
+      closed = true;
+    }
+    chain.closed = closed;
+    if (chain.points.size() >= 2) {
+      observed->push_back(ChainArc(chain));
+      result_.chains.push_back(std::move(chain));
+    }
+  }
+  return true;
+}
+
+void Follower::ChainsToSilhouette() {
+  // Closed chains first, largest first (the outer contour leads), then open ones.
+  auto area = [](const BreakChain& c) {
+    double a = 0.0;
+    for (size_t i = 0; i < c.points.size(); ++i) {
+      a += Cross(c.points[i], c.points[(i + 1) % c.points.size()]);
+    }
+    return c.closed ? std::abs(a) : -1.0;
+  };
+  std::stable_sort(result_.chains.begin(), result_.chains.end(),
+                   [&](const BreakChain& a, const BreakChain& b) { return area(a) > area(b); });
+  // Polylines: corners put back, then fitted. A contour that would cross itself or an
+  // earlier one falls back to the plain subsequence of break points, else is dropped.
+  std::vector<BreakChain> kept_chains;
+  for (BreakChain& chain : result_.chains) {
+    Contour contour;
+    contour.closed = chain.closed;
+    const std::vector<Vec2> refined = RefineCorners(
+        chain.points, chain.closed, params_.corner_min_turn, 1.5 * params_.follow_step);
+    contour.points =
+        FitPolyline(refined, params_.polyline_tolerance, chain.closed, params_.follow_step);
+    if (!UsableContour(contour, result_.silhouette.contours)) {
+      contour.points = ApproximatePolyline(chain.points, params_.polyline_tolerance, chain.closed);
+    }
+    if (!UsableContour(contour, result_.silhouette.contours)) continue;
+    result_.silhouette.contours.push_back(std::move(contour));
+    kept_chains.push_back(std::move(chain));
+  }
+  result_.chains = std::move(kept_chains);
+}
+
+}  // namespace binpick::core::breakpoint_internal
