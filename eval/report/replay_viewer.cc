@@ -59,7 +59,8 @@ constexpr const char* kDataOpen = R"HTML(
 </script>
 <script type="application/json" id="replay-data">)HTML";
 
-// The viewer's script is one string on purpose: it is JavaScript, not C++ to split.
+// The viewer's script is one string on purpose: it is JavaScript, not C++ to split (its
+// 200-line closure below reads as one long function to a C++ line counter).
 constexpr const char* kViewer = R"HTML(</script>
 <script>
 "use strict";
