@@ -400,18 +400,36 @@ TEST(BreakpointFollowerTest, SparsePileDrawsMoreRandomPointsUntilOneHitsAPart) {
   EXPECT_GT(missed_with_n, 0);  // the extra draws were needed, not just lucky seeds
 }
 
+// An empty 75 cm bin: 2 cm walls `wall_height` high around the floor (z = 0), 2 mm cells.
+HeightMap EmptyBin(double wall_height) {
+  HeightMap map = MakeFlatHeightMap(0.002, Vec2(-0.395, -0.395), 396, 396, wall_height);
+  PaintRegion(map, {Rectangle({0.0, 0.0}, 0.75, 0.75, 0.0)}, 0.0);
+  return map;
+}
+
+// The search region's bin: EmptyBin's inner rectangle and floor.
+void SetBinInterior(SearchRegion* region) {
+  region->interior_min_W = Vec2(-0.375, -0.375);
+  region->interior_max_W = Vec2(0.375, 0.375);
+  region->floor_z = 0.0;
+}
+
+// Walls 15 cm high, one part inside.
+HeightMap Bin() {
+  HeightMap map = EmptyBin(0.15);
+  PaintRegion(map, {Rectangle({0.1, -0.05}, 0.12, 0.08, 0.5)}, 0.05);
+  return map;
+}
+
 TEST(BreakpointFollowerTest, BinWallBoundsAPartAgainstItInsteadOfBecomingTheOrigin) {
   // A part pushed against the +x wall: marches towards the wall meet a higher surface.
-  HeightMap map = MakeFlatHeightMap(0.002, Vec2(-0.395, -0.395), 396, 396, 0.5);
-  PaintRegion(map, {Rectangle({0.0, 0.0}, 0.75, 0.75, 0.0)}, 0.0);
+  HeightMap map = EmptyBin(0.5);
   const Rings part{Rectangle({0.33, 0.0}, 0.09, 0.12, 0.0)};  // x from 0.285 to 0.375
   PaintRegion(map, part, 0.05);
   SearchRegion region;
   region.min_W = Vec2(0.29, -0.05);  // every random point on the part
   region.max_W = Vec2(0.37, 0.05);
-  region.interior_min_W = Vec2(-0.375, -0.375);
-  region.interior_max_W = Vec2(0.375, 0.375);
-  region.floor_z = 0.0;
+  SetBinInterior(&region);
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     HeightMapSensor sensor(map, {});
     const BreakpointResult r = FollowBreakpoints(sensor, region, {}, seed);
@@ -447,20 +465,10 @@ TEST(BreakpointFollowerTest, ExcludedPartIsNeitherTheOriginNorARestart) {
   }
 }
 
-// A 75 cm bin: 2 cm walls 15 cm high around the floor, one part inside.
-HeightMap Bin() {
-  HeightMap map = MakeFlatHeightMap(0.002, Vec2(-0.395, -0.395), 396, 396, 0.15);
-  PaintRegion(map, {Rectangle({0.0, 0.0}, 0.75, 0.75, 0.0)}, 0.0);
-  PaintRegion(map, {Rectangle({0.1, -0.05}, 0.12, 0.08, 0.5)}, 0.05);
-  return map;
-}
-
 TEST(BreakpointFollowerTest, RandomPointsOnTheBinWallAreNotDrawn) {
   const HeightMap map = Bin();
   SearchRegion region = RegionOf(map);  // the sensor's field covers the walls (10% of it)
-  region.interior_min_W = Vec2(-0.375, -0.375);
-  region.interior_max_W = Vec2(0.375, 0.375);
-  region.floor_z = 0.0;
+  SetBinInterior(&region);
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     HeightMapSensor sensor(map, {});
     const BreakpointResult r = FollowBreakpoints(sensor, region, {}, seed);
