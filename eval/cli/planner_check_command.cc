@@ -14,6 +14,7 @@
 #include "core/errors.h"
 #include "eval/cli/command_registry.h"
 #include "eval/cli/options.h"
+#include "sim/pick/external_planner.h"
 #include "sim/pick/grasp_source.h"
 #include "sim/pick/pick_trial.h"
 #include "sim/pick/silhouette_trial.h"
@@ -77,6 +78,10 @@ void RunPlannerCheck(const PlannerCheckArgs& args) {
       ++failed;
       std::printf("  protocol failure: %s\n", plan.error.c_str());
     } else {
+      if (plan.request_protocol != sim::kPlannerProtocol) {
+        std::printf("  refused the %s request; asked again as %s\n", sim::kPlannerProtocol,
+                    plan.request_protocol.c_str());
+      }
       std::printf("  reply read as %s: %zu grasps%s\n", plan.reply_protocol.c_str(),
                   plan.grasps.size(), plan.info.is_null() ? "" : ", info kept");
     }

@@ -51,6 +51,9 @@ TrialRecord PickJsonToRecord(const OrderedJson& pick) {
   for (const char* key : kDetailKeys) d[key] = nlohmann::json(pick.at(key));
   // A protocol-2 planner's own diagnostics (bounded, see sim/pick/external_planner.h).
   if (pick.contains("planner_info")) d["planner_info"] = nlohmann::json(pick.at("planner_info"));
+  if (pick.contains("planner_request_protocol")) {
+    d["planner_request_protocol"] = nlohmann::json(pick.at("planner_request_protocol"));
+  }
   if (pick.contains("execution")) {
     d["slip_after_close_mm"] = Slip(pick, "after_close", "mm");
     d["slip_after_lift_mm"] = Slip(pick, "after_lift", "mm");

@@ -88,6 +88,21 @@ class TempDir {
   std::string path_;
 };
 
+// A planner that exited with a non-zero status and wrote no reply (not one that timed out,
+// crashed on a signal or replied with an error document).
+bool RefusedTheRequest(const PlannerProcessResult& run) {
+  return !run.error.empty() && run.exit_status > 0 && run.output.find_first_not_of(" \t\r\n") ==
+                                                          std::string::npos;
+}
+
+// The request as protocol 1 wrote it: the same fields but the version and reply_protocols.
+std::string AsProtocolV1(const std::string& request) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(request);
+  j["protocol"] = kPlannerProtocolV1;
+  j.erase("reply_protocols");
+  return j.dump() + "\n";
+}
+
 class ExecSource : public GraspSource {
  public:
   ExecSource(std::string name, std::string command, const Scenario& scenario, double timeout_s)
@@ -118,9 +133,20 @@ class ExecSource : public GraspSource {
       plan.depth = std::move(frame.image);
       return plan;
     }
-    const PlannerProcessResult run = RunPlannerProcess(command_, request, timeout_s_);
-    plan.planning_time_s = run.wall_time_s;
-    if (run.cpu_time_s >= 0.0) plan.planning_cpu_time_s = run.cpu_time_s;
+    PlannerProcessResult run = RunPlannerProcess(command_, request, timeout_s_);
+    double wall = run.wall_time_s, cpu = run.cpu_time_s;
+    if (RefusedTheRequest(run)) {
+      // A protocol-1 planner may insist on "binpick-planner/1": ask it again in those words.
+      PlannerProcessResult v1 = RunPlannerProcess(command_, AsProtocolV1(request), timeout_s_);
+      wall += v1.wall_time_s;
+      cpu = cpu >= 0.0 && v1.cpu_time_s >= 0.0 ? cpu + v1.cpu_time_s : -1.0;
+      if (v1.error.empty()) {
+        plan.request_protocol = kPlannerProtocolV1;
+        run = std::move(v1);
+      }
+    }
+    plan.planning_time_s = wall;
+    if (cpu >= 0.0) plan.planning_cpu_time_s = cpu;
     plan.stderr_log = run.stderr_log;
     plan.depth = std::move(frame.image);
     if (!run.error.empty()) {

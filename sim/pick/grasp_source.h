@@ -84,6 +84,9 @@ struct SourcePlan {
   std::optional<double> planning_cpu_time_s;
   nlohmann::json info;       ///< the reply's "info" object (protocol 2), or null.
   std::string reply_protocol;  ///< the protocol the reply was read by ("" if none).
+  /// The request's protocol: kPlannerProtocol, or kPlannerProtocolV1 when the planner
+  /// refused the protocol-2 request (non-zero exit, no reply) and replied to it in v1.
+  std::string request_protocol = "binpick-planner/2";
   std::string stderr_log;    ///< the tail of the planner's standard error.
   /// The depth frame the plan was made on (for PartTopFromDepth); empty pixels if none.
   core::DepthImage depth;

@@ -97,6 +97,9 @@ struct PickTrialResult {
   /// An external planner's CPU time (user + system, wait4), s; nullopt for the others.
   std::optional<double> planning_cpu_time_s;
   nlohmann::json planner_info;  ///< a protocol-2 reply's "info" object, or null.
+  /// "binpick-planner/1" when the planner refused the protocol-2 request and was asked
+  /// again in protocol 1 (SourcePlan::request_protocol); "" otherwise.
+  std::string planner_request_protocol;
   std::string planner_stderr;   ///< the tail of an external planner's standard error.
 };
 

@@ -84,6 +84,9 @@ nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
   j["landing_max_z"] = r.landing_max_z;
   j["attempts"] = PartAttemptsToJson(r.attempts);
   if (!r.planner_info.is_null()) j["planner_info"] = r.planner_info;
+  if (!r.planner_request_protocol.empty()) {
+    j["planner_request_protocol"] = r.planner_request_protocol;
+  }
   if (e) {
     j["execution"] = {{"descent_stopped", e->descent_stopped},
                       {"tip_z_reached", e->tip_z_reached},

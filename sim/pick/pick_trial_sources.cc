@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/errors.h"
+#include "sim/pick/external_planner.h"
 #include "sim/pick/pick_trial.h"
 
 namespace binpick::sim {
@@ -88,6 +89,7 @@ void PickTrial::PickWithSource(GraspSource& source, const mjData& state, std::ui
   r->planning_time_s += plan.planning_time_s;
   r->planning_cpu_time_s = plan.planning_cpu_time_s;
   r->planner_info = plan.info;
+  if (plan.request_protocol != kPlannerProtocol) r->planner_request_protocol = plan.request_protocol;
   r->planner_stderr = plan.stderr_log;
   if (!plan.error.empty()) {
     r->outcome = PickOutcome::kPlannerError;

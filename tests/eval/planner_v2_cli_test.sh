@@ -103,4 +103,27 @@ assert r['criterion'] == 'mine', r['criterion']
 assert r['grasp']['pre_grasp_opening'] == 0.01, r['grasp']
 assert r['planner_info']['mode'] == 'ranked', r
 " || fail "pick record of a named planner"
+# A protocol-1 planner that insists on "binpick-planner/1" keeps working unchanged: it
+# refuses the /2 request (exit 3, no reply) and is asked again in protocol 1; its picks are
+# those of the same grasps from a planner that accepts both.
+"$binpick" planner-check --scenario "$scenario" --seed 11 --captures 1 \
+  --planner "exec:sh $planners/v1_strict.sh" >"$tmp/check4.out" 2>&1 ||
+  fail "planner-check of a strict v1 planner: $(cat "$tmp/check4.out")"
+grep -q 'refused the binpick-planner/2 request; asked again as binpick-planner/1' "$tmp/check4.out" ||
+  fail "strict v1 check: $(cat "$tmp/check4.out")"
+"$binpick" trials --scenario "$scenario" --seed 11 --trials 2 --threads 1 --criteria paper \
+  --planner "strict=exec:sh $planners/v1_strict.sh" --planner "both=exec:sh $planners/good.sh" \
+  --out "$tmp/strict" >/dev/null 2>"$tmp/err" || fail "trials, strict v1: $(cat "$tmp/err")"
+"$py" - "$tmp/strict" <<'PY' || fail "strict v1 planner records wrong"
+import json, sys
+rs = [json.loads(l) for l in open(sys.argv[1] + "/trials.jsonl")]
+strict = [r for r in rs if r["criterion"] == "strict"]
+both = [r for r in rs if r["criterion"] == "both"]
+assert len(strict) == len(both) == 2, rs
+for a, b in zip(strict, both):
+    assert a["outcome"] != "planner_error", a
+    assert a["details"]["planner_request_protocol"] == "binpick-planner/1", a["details"]
+    assert "planner_request_protocol" not in b["details"], b["details"]
+    assert (a["outcome"], a["grasp_type"], a["points"]) == (b["outcome"], b["grasp_type"], b["points"]), (a, b)
+PY
 echo "planner_v2_cli_test: ok"
