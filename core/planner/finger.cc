@@ -152,7 +152,10 @@ Interval ValleyRange(const Context& ctx, int k, const Frame& frame) {
   }
   // A slot bridge touches only where the jaw covers both corners (else it is a V).
   if (p.bridge) return {s1 - 0.5 * L, s0 + 0.5 * L};
-  return {s0 - 0.5 * L + ctx.eps, s1 + 0.5 * L - ctx.eps};
+  // The jaw overlaps the edge by at least m = min(M, l, L) (Grasper::min_jaw_overlap): the
+  // paper's rule (M >= L) gives |delta - d| <= |l - L| / 2; M = 0 any positive overlap.
+  const double m = std::max(ctx.eps, std::min({ctx.grasper.min_jaw_overlap, s1 - s0, L}));
+  return {s0 - 0.5 * L + m, s1 + 0.5 * L - m};
 }
 
 bool Flush(const Context& ctx, int k, double phi) {

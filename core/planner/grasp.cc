@@ -73,6 +73,10 @@ void ValidateGrasper(const Grasper& g) {
   RequirePositive(g.finger_thickness, "finger_thickness", kPositive);
   RequirePositive(g.max_opening, "max_opening", kPositive);
   RequireNonNegative(g.friction, "friction", {"grasper ", " must be finite and >= 0"});
+  if (g.min_jaw_overlap != kPaperJawRule) {
+    RequireNonNegative(g.min_jaw_overlap, "min_jaw_overlap",
+                       {"grasper ", " must be >= 0 (or infinite: the paper's rule)"});
+  }
 }
 
 const char* GraspTypeName(GraspType type) {

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -20,16 +21,29 @@
 
 namespace binpick::core {
 
+/// The paper's finger positions on a straight primitive (Grasper::min_jaw_overlap).
+constexpr double kPaperJawRule = std::numeric_limits<double>::infinity();
+
 /// The two-finger parallel grasper.
 struct Grasper {
   double finger_length = 0.03;     ///< L: length of the contact edge, m.
   double finger_thickness = 0.01;  ///< jaw thickness behind the contact edge, m.
   double max_opening = 0.12;       ///< largest aperture, m.
   double friction = 0.0;           ///< Coulomb mu >= 0 between pad and part; 0 = paper.
+  /// M: how much of a jaw must rest on a straight primitive (S) of length l. A jaw at
+  /// lateral offset delta overlaps the edge (its projection, midpoint d) over
+  /// min(delta + L/2, d + l/2) - max(delta - L/2, d - l/2); the overlap must be at least
+  /// min(M, l, L). The default, kPaperJawRule (M = infinity, or any M >= L), is the
+  /// paper's condition ii, |delta - d| <= |l - L| / 2: the whole jaw on the edge when
+  /// l >= L, the whole edge under the jaw when l < L. A finite M lets the jaw hang over a
+  /// convex end down to an overlap of M; M = 0 (any positive overlap) was the planner's
+  /// rule before 0.2.0.
+  double min_jaw_overlap = kPaperJawRule;
 };
 
-/// Throws InputError unless every field is finite and finger_length, finger_thickness
-/// and max_opening are > 0 and friction >= 0.
+/// Throws InputError unless every field is finite (min_jaw_overlap may be +infinity) and
+/// finger_length, finger_thickness and max_opening are > 0, friction and min_jaw_overlap
+/// >= 0.
 void ValidateGrasper(const Grasper& grasper);
 
 enum class GraspType { kTrapezoid, kTriangle, kButterfly, kTunnel };

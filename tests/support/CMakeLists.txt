@@ -11,3 +11,8 @@ binpick_set_warnings(binpick_test_support)
 if(BINPICK_BUILD_TESTS)
   binpick_add_tests_in_dir(LABEL unit LIBS binpick_test_support)
 endif()
+# The planner's grasps of the property tests' polygon set, for before/after comparisons
+# (scripts/compare_oracle_grasps.py).
+add_executable(oracle_set_grasps oracle_set_grasps.cc)
+target_link_libraries(oracle_set_grasps PRIVATE binpick_test_support)
+binpick_set_warnings(oracle_set_grasps)

@@ -491,6 +491,31 @@ std::vector<ApertureOracle::Touch> ApertureOracle::Touches(double theta, double 
   return touches;
 }
 
+std::vector<ApertureOracle::FlushPiece> ApertureOracle::FlushPieces(double theta, double delta,
+                                                                    double height,
+                                                                    double tolerance) const {
+  const Vec2 u = Direction(theta), n = LeftNormal(theta);
+  const double e = delta - centre_.dot(u);
+  const double h = height - centre_.dot(n);
+  const double half = 0.5 * grasper_.finger_length - tolerances_.jaw_end_clearance;
+  std::vector<FlushPiece> pieces;
+  for (const Segment& segment : segments_) {
+    const Vec2& pa = points_[static_cast<size_t>(segment.a)];
+    const Vec2& pb = points_[static_cast<size_t>(segment.b)];
+    const double sa = pa.dot(u) - e, sb = pb.dot(u) - e;
+    double lo = 0.0, hi = 1.0;
+    if (!ClipSegmentToStrip(sa, sb, half, &lo, &hi)) continue;
+    const double na = pa.dot(n), nb = pb.dot(n);
+    if (std::abs(na + lo * (nb - na) - h) > tolerance ||
+        std::abs(na + hi * (nb - na) - h) > tolerance) {
+      continue;
+    }
+    const double length = (pb - pa).norm();
+    if ((hi - lo) * length > 0.0) pieces.push_back({length, (hi - lo) * length});
+  }
+  return pieces;
+}
+
 ContactKind ApertureOracle::ClassifyContact(double theta, double delta, int finger, double height,
                                             double tolerance) const {
   (void)finger;  // both fingers touch at their contact height; kept for the call sites

@@ -187,6 +187,17 @@ class ApertureOracle {
   /// indices in the order of the input contours).
   std::string DescribeContact(double theta, double delta, double height, double tolerance) const;
 
+  /// A boundary segment lying along a jaw: its length and the length of its part inside
+  /// the jaw's strip (how much of the edge the jaw covers, or of the jaw the edge).
+  struct FlushPiece {
+    double length = 0.0;
+    double overlap = 0.0;
+  };
+  /// Every boundary segment whose part inside the strip at pose (theta, delta) lies within
+  /// `tolerance` of the contact height `height` at both ends and is longer than zero.
+  std::vector<FlushPiece> FlushPieces(double theta, double delta, double height,
+                                      double tolerance) const;
+
   /// Bounding-box centre and the radius of the silhouette around it.
   const Vec2& Centre() const { return centre_; }
   double Radius() const { return radius_; }

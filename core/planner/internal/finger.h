@@ -55,9 +55,11 @@ struct FingerContact {
 FingerContact ContactAt(const Context& ctx, int k, const Frame& frame, double c);
 
 /// Lateral range (own frame) of jaw positions touching an S or V primitive (the valley):
-/// S: the window overlaps the edge's projection [s0, s1] with positive length; V: the
-/// vertex strictly inside the window. Open ranges, returned shrunk by eps. A slot bridge
-/// (S chord): the window contains both corners, |delta - d| <= (L - l) / 2.
+/// S: the window overlaps the edge's projection [s0, s1] (length l) by at least
+/// m = max(eps, min(M, l, L)), M = Grasper::min_jaw_overlap: the paper's rule by default,
+/// |delta - d| <= |l - L| / 2 (the jaw within the edge, or the edge within the jaw); V: the
+/// vertex strictly inside the window (an open range shrunk by eps). A slot bridge (S
+/// chord): the window contains both corners, |delta - d| <= (L - l) / 2.
 Interval ValleyRange(const Context& ctx, int k, const Frame& frame);
 
 /// Valley pieces narrower than this (m) are ill-conditioned (a jaw end exactly against a

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 namespace binpick::core::planner {
@@ -75,11 +76,45 @@ TEST(ContactAt, AFlushJawTouchesTheEdgeAlongItsWindow) {
   EXPECT_TRUE(Flush(ctx, k, 0.0));
   // A window beyond the edge's end does not touch it.
   EXPECT_FALSE(ContactAt(ctx, k, FrameAt(0.0), 0.04).valid);
-  // The valley: windows overlapping the edge with positive length, shrunk by eps.
+  // The valley, the paper's rule (the default): the whole 3 cm jaw on the 4 cm edge,
+  // |delta - d| <= (l - L) / 2 = 5 mm.
   const Interval valley = ValleyRange(ctx, k, FrameAt(0.0));
-  EXPECT_NEAR(valley.lo, -0.035, 1e-9);
-  EXPECT_NEAR(valley.hi, 0.035, 1e-9);
-  EXPECT_LT(valley.hi, 0.035);
+  EXPECT_NEAR(valley.lo, -0.005, 1e-15);
+  EXPECT_NEAR(valley.hi, 0.005, 1e-15);
+}
+
+// The overhanging model: the jaw rests on the edge by at least M; M = 0 means any positive
+// overlap (shrunk by eps); M >= L is the paper's rule again.
+TEST(ValleyRange, AMinimumJawOverlapLetsTheJawOverhangTheEdge) {
+  Grasper g;
+  for (const double m : {0.0, 0.01, 0.03, 0.5}) {
+    g.min_jaw_overlap = m;
+    Scratch scratch;
+    const Context ctx(Square(), g, &scratch);
+    const int k = BottomEdge(ctx);
+    ASSERT_GE(k, 0);
+    const Interval valley = ValleyRange(ctx, k, FrameAt(0.0));
+    const double half = 0.02 + 0.015 - std::min(m, 0.03);  // l/2 + L/2 - min(M, l, L)
+    EXPECT_NEAR(valley.lo, -half, 1e-9) << "M = " << m;
+    EXPECT_NEAR(valley.hi, half, 1e-9) << "M = " << m;
+    if (m == 0.0) {
+      EXPECT_LT(valley.hi, half);  // positive overlap: open, shrunk by eps
+    }
+  }
+}
+
+// An edge shorter than the jaw: under the paper's rule the whole edge lies under the
+// jaw, |delta - d| <= (L - l) / 2.
+TEST(ValleyRange, AnEdgeShorterThanTheJawLiesWhollyUnderIt) {
+  Grasper g;
+  g.finger_length = 0.05;  // longer than the square's 4 cm edges
+  Scratch scratch;
+  const Context ctx(Square(), g, &scratch);
+  const int k = BottomEdge(ctx);
+  ASSERT_GE(k, 0);
+  const Interval valley = ValleyRange(ctx, k, FrameAt(0.0));
+  EXPECT_NEAR(valley.lo, -0.005, 1e-15);
+  EXPECT_NEAR(valley.hi, 0.005, 1e-15);
 }
 
 }  // namespace

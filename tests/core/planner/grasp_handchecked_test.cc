@@ -4,9 +4,12 @@
 // the aperture with that value, and find no strict minimum outside them (apart from
 // vertex-versus-bridged-notch minima, which are not one of the paper's four types).
 //
-// Delta ranges are the flat valleys (planner convention since d844f21): every lateral
-// position where both jaws still touch their contacts (partly off an edge is fine) and no
-// jaw collides, up to where a jaw end just touches a corner.
+// Delta ranges are the flat valleys: every lateral position where both jaws rest on their
+// contacts as the finger rule asks and no jaw collides. Each shape is checked under the
+// paper's rule (the default: a jaw on an edge at least as long lies wholly on it, an edge
+// shorter than the jaw wholly under it, |delta - d| <= |l - L| / 2) and under the
+// overhanging model with min_jaw_overlap = 0 (the planner's rule before 0.2.0: partly off
+// an edge is fine, up to where a jaw end just touches a corner).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -43,6 +46,12 @@ Grasper MakeGrasper(double length, double thickness, double opening) {
   g.finger_length = length;
   g.finger_thickness = thickness;
   g.max_opening = opening;
+  return g;
+}
+
+// The overhanging model: any positive overlap of a jaw with its edge.
+Grasper Overhanging(Grasper g) {
+  g.min_jaw_overlap = 0.0;
   return g;
 }
 
@@ -123,22 +132,29 @@ void CheckGrasps(const Silhouette& silhouette, const Grasper& grasper,
 }
 
 TEST(GraspHandcheckedTest, Rectangle) {
-  // 0.06 x 0.04 about the origin, L = 0.03. Jaws flush on the long sides: w = 0.04 while
-  // the strip meets the edges, |delta| <= 0.03 + L/2. On the short sides: w = 0.06,
-  // |delta| <= 0.02 + L/2. Corners are never V contacts: at theta = 0 the opposite finger
-  // is flush on the next edge. So two trapezoids.
+  // 0.06 x 0.04 about the origin, L = 0.03. Jaws flush on the long sides: w = 0.04 with
+  // both jaws on the edges, |delta| <= (0.06 - L)/2. On the short sides: w = 0.06,
+  // |delta| <= (0.04 - L)/2. Corners are never V contacts: at theta = 0 the opposite
+  // finger is flush on the next edge. So two trapezoids.
   CheckGrasps(Polygon({{-0.03, -0.02}, {0.03, -0.02}, {0.03, 0.02}, {-0.03, 0.02}}),
               MakeGrasper(0.03, 0.01, 0.12),
+              {{GraspType::kTrapezoid, 0.0, {0, 0}, 0.04, {-0.015, 0}, {0.015, 0}},
+               {GraspType::kTrapezoid, M_PI / 2, {0, 0}, 0.06, {0, -0.005}, {0, 0.005}}});
+}
+
+TEST(GraspHandcheckedTest, RectangleOverhanging) {
+  // Overhanging: w = 0.04 while the strip meets the long edges, |delta| <= 0.03 + L/2; on
+  // the short sides |delta| <= 0.02 + L/2.
+  CheckGrasps(Polygon({{-0.03, -0.02}, {0.03, -0.02}, {0.03, 0.02}, {-0.03, 0.02}}),
+              Overhanging(MakeGrasper(0.03, 0.01, 0.12)),
               {{GraspType::kTrapezoid, 0.0, {0, 0}, 0.04, {-0.045, 0}, {0.045, 0}},
                {GraspType::kTrapezoid, M_PI / 2, {0, 0}, 0.06, {0, -0.035}, {0, 0.035}}});
 }
 
-TEST(GraspHandcheckedTest, EquilateralTriangle) {
-  // Side s = 0.05, height h = s sqrt(3)/2. Finger 1 flush on a side, finger 2 on the
-  // opposite vertex (which projects on the side's midpoint d): w = h while the vertex is in
-  // the strip and over the part of the side under the jaw: |delta - d| <= L/2 = 0.015.
-  // One triangle per side, the others by rotations of 2pi/3 about the centroid.
-  const double s = 0.05, h = s * std::sqrt(3.0) / 2;
+// One triangle grasp per side of an equilateral triangle of side s, L = 0.03, with
+// |delta - d| <= half (d the side's midpoint, over which the opposite vertex lies).
+std::vector<Expected> TriangleGrasps(double s, double half) {
+  const double h = s * std::sqrt(3.0) / 2;
   const Vec2 centroid(s / 2, h / 3);
   std::vector<Expected> expected;
   for (int k = 0; k < 3; ++k) {
@@ -148,13 +164,47 @@ TEST(GraspHandcheckedTest, EquilateralTriangle) {
       return Vec2(centroid + d.x() * Direction(turn) + d.y() * LeftNormal(turn));
     };
     expected.push_back({GraspType::kTriangle, turn, rotate({s / 2, h / 2}), h,
-                        rotate({s / 2 - 0.015, h / 2}), rotate({s / 2 + 0.015, h / 2})});
+                        rotate({s / 2 - half, h / 2}), rotate({s / 2 + half, h / 2})});
   }
-  CheckGrasps(Polygon({{0, 0}, {s, 0}, {s / 2, h}}), MakeGrasper(0.03, 0.01, 0.12), expected);
+  return expected;
+}
+
+TEST(GraspHandcheckedTest, EquilateralTriangle) {
+  // Side s = 0.05, height h = s sqrt(3)/2. Finger 1 flush on a side, its jaw wholly on it
+  // (|delta - d| <= (s - L)/2 = 0.01), finger 2 on the opposite vertex, which projects on
+  // the side's midpoint d and so lies under the jaw: w = h. One triangle per side, the
+  // others by rotations of 2pi/3 about the centroid.
+  const double s = 0.05, h = s * std::sqrt(3.0) / 2;
+  CheckGrasps(Polygon({{0, 0}, {s, 0}, {s / 2, h}}), MakeGrasper(0.03, 0.01, 0.12),
+              TriangleGrasps(s, 0.01));
+}
+
+TEST(GraspHandcheckedTest, EquilateralTriangleOverhanging) {
+  // Overhanging: w = h while the vertex is in the strip and over the part of the side
+  // under the jaw: |delta - d| <= L/2 = 0.015.
+  const double s = 0.05, h = s * std::sqrt(3.0) / 2;
+  CheckGrasps(Polygon({{0, 0}, {s, 0}, {s / 2, h}}), Overhanging(MakeGrasper(0.03, 0.01, 0.12)),
+              TriangleGrasps(s, 0.015));
 }
 
 TEST(GraspHandcheckedTest, LShape) {
   // Arms 0.03 wide, 0.08 long: (0,0) (0.08,0) (0.08,0.03) (0.03,0.03) (0.03,0.08) (0,0.08),
+  // L = 0.02. Across each arm (w = 0.03): the inner jaw lies on the inner edge (0.03..0.08
+  // along the arm: centre 0.04..0.07), the outer one on the outer edge (0..0.08: centre
+  // 0.01..0.07): centre 0.04..0.07. Along the arms' ends (w = 0.08): the bottom edge
+  // against the vertical arm's top (0 <= x <= 0.03): centre x in 0.01..0.02, and the left
+  // edge against the horizontal arm's end: y in 0.01..0.02.
+  CheckGrasps(
+      Polygon({{0, 0}, {0.08, 0}, {0.08, 0.03}, {0.03, 0.03}, {0.03, 0.08}, {0, 0.08}}),
+      MakeGrasper(0.02, 0.005, 0.12),
+      {{GraspType::kTrapezoid, 0.0, {0.055, 0.015}, 0.03, {0.04, 0.015}, {0.07, 0.015}},
+       {GraspType::kTrapezoid, M_PI / 2, {0.015, 0.055}, 0.03, {0.015, 0.04}, {0.015, 0.07}},
+       {GraspType::kTrapezoid, 0.0, {0.015, 0.04}, 0.08, {0.01, 0.04}, {0.02, 0.04}},
+       {GraspType::kTrapezoid, M_PI / 2, {0.04, 0.015}, 0.08, {0.04, 0.01}, {0.04, 0.02}}});
+}
+
+TEST(GraspHandcheckedTest, LShapeOverhanging) {
+  // Overhanging. Arms 0.03 wide, 0.08 long: (0,0) (0.08,0) (0.08,0.03) (0.03,0.03) (0.03,0.08) (0,0.08),
   // L = 0.02. Across each arm (w = 0.03): the inner finger must clear the other arm
   // (jaw start >= 0.03, centre >= 0.04) and touch the inner edge (centre <= 0.08 + L/2):
   // centre 0.04..0.09 along the arm. Along the arms' ends (w = 0.08): bottom edge against
@@ -162,7 +212,7 @@ TEST(GraspHandcheckedTest, LShape) {
   // against the horizontal arm's end: y in -0.01..0.04.
   CheckGrasps(
       Polygon({{0, 0}, {0.08, 0}, {0.08, 0.03}, {0.03, 0.03}, {0.03, 0.08}, {0, 0.08}}),
-      MakeGrasper(0.02, 0.005, 0.12),
+      Overhanging(MakeGrasper(0.02, 0.005, 0.12)),
       {{GraspType::kTrapezoid, 0.0, {0.065, 0.015}, 0.03, {0.04, 0.015}, {0.09, 0.015}},
        {GraspType::kTrapezoid, M_PI / 2, {0.015, 0.065}, 0.03, {0.015, 0.04}, {0.015, 0.09}},
        {GraspType::kTrapezoid, 0.0, {0.015, 0.04}, 0.08, {-0.01, 0.04}, {0.04, 0.04}},
@@ -171,6 +221,34 @@ TEST(GraspHandcheckedTest, LShape) {
 
 TEST(GraspHandcheckedTest, UShape) {
   // 0.09 x 0.06 with a slot 0.03 wide and 0.04 deep from the top: prongs 0 <= x <= 0.03 and
+  // 0.06 <= x <= 0.09, slot bottom at y = 0.02. L = 0.02, fingers 0.005 thick (one fits in
+  // the slot). Across a prong (w = 0.03, one finger in the slot): its jaw on the slot wall
+  // (0.02..0.06: centre y 0.03..0.05), the other on the outer side (0..0.06: 0.01..0.05):
+  // y in 0.03..0.05. Across the whole U (w = 0.09): y in 0.01..0.05. Bottom against a prong
+  // top (w = 0.06): the jaw on that 3 cm top, x in 0.01..0.02 or 0.07..0.08. Bottom
+  // against the slot bottom (w = 0.02, a finger down the slot, its jaw on the slot bottom
+  // and between the walls): x in 0.04..0.05. The slot walls face each other across free
+  // space: no grasp.
+  CheckGrasps(
+      Polygon({{0, 0},
+               {0.09, 0},
+               {0.09, 0.06},
+               {0.06, 0.06},
+               {0.06, 0.02},
+               {0.03, 0.02},
+               {0.03, 0.06},
+               {0, 0.06}}),
+      MakeGrasper(0.02, 0.005, 0.12),
+      {{GraspType::kTrapezoid, M_PI / 2, {0.015, 0.04}, 0.03, {0.015, 0.03}, {0.015, 0.05}},
+       {GraspType::kTrapezoid, M_PI / 2, {0.075, 0.04}, 0.03, {0.075, 0.03}, {0.075, 0.05}},
+       {GraspType::kTrapezoid, M_PI / 2, {0.045, 0.03}, 0.09, {0.045, 0.01}, {0.045, 0.05}},
+       {GraspType::kTrapezoid, 0.0, {0.015, 0.03}, 0.06, {0.01, 0.03}, {0.02, 0.03}},
+       {GraspType::kTrapezoid, 0.0, {0.075, 0.03}, 0.06, {0.07, 0.03}, {0.08, 0.03}},
+       {GraspType::kTrapezoid, 0.0, {0.045, 0.01}, 0.02, {0.04, 0.01}, {0.05, 0.01}}});
+}
+
+TEST(GraspHandcheckedTest, UShapeOverhanging) {
+  // Overhanging. 0.09 x 0.06 with a slot 0.03 wide and 0.04 deep from the top: prongs 0 <= x <= 0.03 and
   // 0.06 <= x <= 0.09, slot bottom at y = 0.02. L = 0.02, fingers 0.005 thick (one fits in
   // the slot). Across a prong (w = 0.03, one finger in the slot): its jaw clears the slot
   // bottom (centre y >= 0.02 + L/2) and may stick out above the U (y <= 0.06 + L/2): y in
@@ -188,7 +266,7 @@ TEST(GraspHandcheckedTest, UShape) {
                {0.03, 0.02},
                {0.03, 0.06},
                {0, 0.06}}),
-      MakeGrasper(0.02, 0.005, 0.12),
+      Overhanging(MakeGrasper(0.02, 0.005, 0.12)),
       {{GraspType::kTrapezoid, M_PI / 2, {0.015, 0.05}, 0.03, {0.015, 0.03}, {0.015, 0.07}},
        {GraspType::kTrapezoid, M_PI / 2, {0.075, 0.05}, 0.03, {0.075, 0.03}, {0.075, 0.07}},
        {GraspType::kTrapezoid, M_PI / 2, {0.045, 0.03}, 0.09, {0.045, -0.01}, {0.045, 0.07}},
@@ -199,12 +277,27 @@ TEST(GraspHandcheckedTest, UShape) {
 
 TEST(GraspHandcheckedTest, Ring) {
   // Square 0.08 with a centred square hole 0.04 (clockwise), L = 0.03, fingers 0.01 thick.
-  // Across the ring (w = 0.08): while the strip meets it, |delta| <= 0.04 + L/2, twice.
+  // Across the ring (w = 0.08): both jaws on the outer sides, |delta| <= (0.08 - L)/2,
+  // twice. Each of the four walls (w = 0.02) with one finger in the hole: its jaw on the
+  // hole's side and between the hole's side walls, |delta| <= (0.04 - L)/2 = 0.005.
+  Silhouette ring = Polygon({{-0.04, -0.04}, {0.04, -0.04}, {0.04, 0.04}, {-0.04, 0.04}});
+  ring.contours.push_back({{{-0.02, -0.02}, {-0.02, 0.02}, {0.02, 0.02}, {0.02, -0.02}}, true});
+  CheckGrasps(ring, MakeGrasper(0.03, 0.01, 0.12),
+              {{GraspType::kTrapezoid, 0.0, {0, 0}, 0.08, {-0.025, 0}, {0.025, 0}},
+               {GraspType::kTrapezoid, M_PI / 2, {0, 0}, 0.08, {0, -0.025}, {0, 0.025}},
+               {GraspType::kTrapezoid, 0.0, {0, -0.03}, 0.02, {-0.005, -0.03}, {0.005, -0.03}},
+               {GraspType::kTrapezoid, 0.0, {0, 0.03}, 0.02, {-0.005, 0.03}, {0.005, 0.03}},
+               {GraspType::kTrapezoid, M_PI / 2, {-0.03, 0}, 0.02, {-0.03, -0.005}, {-0.03, 0.005}},
+               {GraspType::kTrapezoid, M_PI / 2, {0.03, 0}, 0.02, {0.03, -0.005}, {0.03, 0.005}}});
+}
+
+TEST(GraspHandcheckedTest, RingOverhanging) {
+  // Overhanging, the same ring. Across the ring (w = 0.08): while the strip meets it, |delta| <= 0.04 + L/2, twice.
   // Each of the four walls (w = 0.02) with one finger in the hole: its jaw between the
   // hole's side walls, |delta| <= 0.02 - L/2 = 0.005.
   Silhouette ring = Polygon({{-0.04, -0.04}, {0.04, -0.04}, {0.04, 0.04}, {-0.04, 0.04}});
   ring.contours.push_back({{{-0.02, -0.02}, {-0.02, 0.02}, {0.02, 0.02}, {0.02, -0.02}}, true});
-  CheckGrasps(ring, MakeGrasper(0.03, 0.01, 0.12),
+  CheckGrasps(ring, Overhanging(MakeGrasper(0.03, 0.01, 0.12)),
               {{GraspType::kTrapezoid, 0.0, {0, 0}, 0.08, {-0.055, 0}, {0.055, 0}},
                {GraspType::kTrapezoid, M_PI / 2, {0, 0}, 0.08, {0, -0.055}, {0, 0.055}},
                {GraspType::kTrapezoid, 0.0, {0, -0.03}, 0.02, {-0.005, -0.03}, {0.005, -0.03}},

@@ -12,7 +12,12 @@
 //      edge, sampled exactly at the edge's direction, belongs to some grasp (same
 //      orientation, contact lines and aperture);
 //   3. FindGrasps and FindGraspsAllPairs return the same grasps.
-// Each family is one test; it prints its agreement figures and asserts them at 100%.
+// Minima of w where a jaw flush on an edge rests on less of it than the finger rule asks
+// (Grasper::min_jaw_overlap; the paper's rule by default: the whole jaw on the edge, or the
+// whole edge under the jaw), checked here from the oracle's own geometry, are not grasps:
+// properties 2 and 2b count them apart. Each family is one test under the paper's rule;
+// one more test runs a sample of every family under the overhanging model. Each prints
+// its agreement figures and asserts them at 100%.
 // Under AddressSanitizer the same checks run on 12 polygons per family on a coarser grid.
 //
 // Tolerances: kAperture (planner aperture vs oracle w, 1 nm); the oracle's own
@@ -42,9 +47,11 @@ namespace {
 
 #if defined(__SANITIZE_ADDRESS__)
 constexpr int kPolygonsPerFamily = 12;  // ASan: a smoke run of the same checks
+constexpr int kOverhangingPerFamily = 4;
 constexpr GridSettings kGrid{90, 48};
 #else
 constexpr int kPolygonsPerFamily = 220;  // 5 families: 1,100 polygons
+constexpr int kOverhangingPerFamily = 44;  // the overhanging model: a fifth of them
 constexpr GridSettings kGrid{180, 96};
 #endif
 
@@ -58,6 +65,26 @@ Grasper TestGrasper() {
   g.max_opening = 0.15;
   g.friction = 0.0;
   return g;
+}
+
+// The same grasper under the overhanging model: a jaw may hang over an edge's end while
+// it rests on at least a third of its length.
+Grasper OverhangingGrasper() {
+  Grasper g = TestGrasper();
+  g.min_jaw_overlap = 0.01;
+  return g;
+}
+
+// Whether every edge flush with the jaw at contact height `height` of pose (theta, delta)
+// is covered as the finger rule asks: by at least min(M, l, L), to 1e-9 m.
+bool FollowsFingerRule(const ApertureOracle& oracle, const Grasper& g, double theta, double delta,
+                       double height, double tolerance) {
+  for (const ApertureOracle::FlushPiece& piece :
+       oracle.FlushPieces(theta, delta, height, tolerance)) {
+    const double need = std::min({g.min_jaw_overlap, piece.length, g.finger_length});
+    if (piece.overlap < need - 1e-9) return false;
+  }
+  return true;
 }
 
 // The planner allows a jaw end to touch a wall (planner-notes); GRASP-MODEL blocks it. A
@@ -150,6 +177,7 @@ struct Figures {
   int strict_exact = 0;  // covered by the refined minimum itself (1e-6), not only the grid
   std::map<std::string, int> uncovered_types;  // uncovered strict minima, by contacts
   std::map<std::string, int> outside_types;    // strict minima outside the four types
+  std::map<std::string, int> outside_rule;     // uncovered, a jaw resting on too little edge
   int flat_from_grid = 0;                      // grid minima refined onto a flat valley
   int unconfirmed_minima = 0;    // grid minima whose refinement descends away (ravines)
   int boundary_minima = 0;       // grid minima at the edge of the domain
@@ -160,6 +188,7 @@ struct Figures {
   int valley_points = 0;
   int valley_in_range = 0;
   int valley_beside = 0;  // same grasp line and aperture, outside its delta range
+  int valley_outside_rule = 0;  // minima with a jaw resting on too little edge
   // property 3
   int same_polygons = 0;
   std::vector<std::string> failures;
@@ -176,7 +205,7 @@ void Report(Figures* f, const std::string& property, const std::string& line) {
   ++count;
 }
 
-void CheckValleys(const Silhouette& input, const ApertureOracle& oracle,
+void CheckValleys(const Silhouette& input, const Grasper& grasper, const ApertureOracle& oracle,
                   const std::vector<Grasp>& grasps, const std::string& where, Figures* f);
 
 // The contacts of both fingers at a refined minimum ("C/S", ...). `outside` when a finger
@@ -196,8 +225,7 @@ std::string ContactPair(const ApertureOracle& oracle, const GridMinimum& r, bool
   return std::string(ContactKindName(std::min(k1, k2))) + "/" + ContactKindName(std::max(k1, k2));
 }
 
-void CheckPolygon(PolygonFamily family, uint64_t seed, Figures* f) {
-  const Grasper grasper = TestGrasper();
+void CheckPolygon(PolygonFamily family, uint64_t seed, const Grasper& grasper, Figures* f) {
   const Silhouette input = MakeRandomPolygon(family, seed);
   const std::string where = std::string(PolygonFamilyName(family)) + " seed " +
                             std::to_string(seed) + " " + PointsOf(input);
@@ -323,6 +351,11 @@ void CheckPolygon(PolygonFamily family, uint64_t seed, Figures* f) {
       if (exact) ++f->strict_exact;
       continue;
     }
+    if (!FollowsFingerRule(oracle, grasper, r.theta, r.delta, r.t1, 1e-8) ||
+        !FollowsFingerRule(oracle, grasper, r.theta, r.delta, r.t2, 1e-8)) {
+      ++f->outside_rule[pair];
+      continue;
+    }
     ++f->strict_minima;
     ++f->uncovered_types[pair];
     std::ostringstream line;
@@ -358,7 +391,7 @@ void CheckPolygon(PolygonFamily family, uint64_t seed, Figures* f) {
       Report(f, "2u", line.str());
     }
   }
-  CheckValleys(input, oracle, grasps, where, f);
+  CheckValleys(input, grasper, oracle, grasps, where, f);
 }
 
 // 2b. Flat valleys, which a grid cannot see as strict minima: at theta = the direction of
@@ -367,10 +400,10 @@ void CheckPolygon(PolygonFamily family, uint64_t seed, Figures* f) {
 // orientation, contact lines and aperture (exactly, to 1e-9): inside its delta range, or
 // beside it (the same grasp line, outside the range: a range narrower than the valley, e.g.
 // another collision-free piece of it; counted separately, 0 with the planner at d844f21).
-void CheckValleys(const Silhouette& input, const ApertureOracle& oracle,
+void CheckValleys(const Silhouette& input, const Grasper& grasper, const ApertureOracle& oracle,
                   const std::vector<Grasp>& grasps, const std::string& where, Figures* f) {
   constexpr int kSamples = 12;
-  const double half = 0.5 * TestGrasper().finger_length;
+  const double half = 0.5 * grasper.finger_length;
   for (const Contour& contour : input.contours) {
     const size_t count = contour.points.size();
     const size_t edges = contour.closed ? count : count - 1;
@@ -386,6 +419,11 @@ void CheckValleys(const Silhouette& input, const ApertureOracle& oracle,
         for (const Candidate& c : oracle.Evaluate(theta, delta).candidates) {
           if (!c.within_opening || std::abs(c.t1 - p.dot(n)) > 1e-10) continue;
           if (!oracle.CheckLocalMinimum(theta, delta, c.t1, c.t2).is_local_minimum) continue;
+          if (!FollowsFingerRule(oracle, grasper, theta, delta, c.t1, 1e-10) ||
+              !FollowsFingerRule(oracle, grasper, theta, delta, c.t2, 1e-10)) {
+            ++f->valley_outside_rule;
+            continue;
+          }
           ++f->valley_points;
           const Vec2 centre = delta * u + 0.5 * (c.t1 + c.t2) * n;
           int best = 0;  // 0 none, 1 beside, 2 in range
@@ -417,10 +455,13 @@ void CheckValleys(const Silhouette& input, const ApertureOracle& oracle,
   }
 }
 
-void RunFamily(PolygonFamily family) {
+void RunFamily(PolygonFamily family, const Grasper& grasper = TestGrasper(),
+               int polygons = kPolygonsPerFamily) {
   Figures f;
-  for (int k = 0; k < kPolygonsPerFamily; ++k) CheckPolygon(family, static_cast<uint64_t>(k), &f);
-  const char* name = PolygonFamilyName(family);
+  for (int k = 0; k < polygons; ++k) CheckPolygon(family, static_cast<uint64_t>(k), grasper, &f);
+  const std::string label = std::string(PolygonFamilyName(family)) +
+                            (grasper.min_jaw_overlap == kPaperJawRule ? "" : ", overhanging");
+  const char* name = label.c_str();
   std::printf("[%s] %d polygons (%d rejected by the planner), %d grasps\n", name, f.polygons,
               f.planner_threw, f.grasps);
   std::printf(
@@ -434,28 +475,32 @@ void RunFamily(PolygonFamily family) {
     for (const auto& [pair, count] : counts) out += " " + pair + ":" + std::to_string(count);
     return out.empty() ? std::string(" none") : out;
   };
-  int outside = 0;
+  int outside = 0, rule = 0;
   for (const auto& entry : f.outside_types) outside += entry.second;
+  for (const auto& entry : f.outside_rule) rule += entry.second;
   std::printf(
       "[%s] property 2: %d/%d strict minima covered (%d of them to 1e-6 at the refined "
       "minimum); uncovered by contacts:%s; not counted: "
-      "%d outside the four types (%s), %d grid minima refined onto a flat valley, %d not "
+      "%d outside the four types (%s), %d with a jaw on too little edge (%s), %d grid minima "
+      "refined onto a flat valley, %d not "
       "confirmed by refinement, %d at the edge of the domain; refinement not converged: %d "
       "outside the types, %d near a grasp, %d with no grasp near\n",
       name, f.strict_covered, f.strict_minima, f.strict_exact, list(f.uncovered_types).c_str(),
-      outside, list(f.outside_types).c_str() + 1, f.flat_from_grid, f.unconfirmed_minima,
+      outside, list(f.outside_types).c_str() + 1, rule, list(f.outside_rule).c_str() + 1,
+      f.flat_from_grid, f.unconfirmed_minima,
       f.boundary_minima, f.unresolved_outside, f.unresolved_covered, f.unresolved_uncovered);
   std::printf(
       "[%s] property 2b: %d/%d flat-valley minima at edge directions match a grasp "
-      "(%d inside its delta range, %d beside it with partial contact)\n",
+      "(%d inside its delta range, %d beside it with partial contact); not counted: %d with "
+      "a jaw on too little edge\n",
       name, f.valley_in_range + f.valley_beside, f.valley_points, f.valley_in_range,
-      f.valley_beside);
+      f.valley_beside, f.valley_outside_rule);
   std::printf(
       "[%s] property 3: %d/%d polygons with identical grasps from FindGrasps and "
       "FindGraspsAllPairs\n",
       name, f.same_polygons, f.polygons - f.planner_threw);
   for (const std::string& line : f.failures) std::printf("  %s\n", line.c_str());
-  EXPECT_EQ(f.polygons, kPolygonsPerFamily);
+  EXPECT_EQ(f.polygons, polygons);
   EXPECT_EQ(f.planner_threw, 0);
   EXPECT_EQ(f.grasps_minimum, f.grasps);
   EXPECT_EQ(f.flat_points_minimum, f.flat_points);
@@ -469,6 +514,13 @@ TEST(GraspOracleTest, StarPolygons) { RunFamily(PolygonFamily::kStar); }
 TEST(GraspOracleTest, NotchedPolygons) { RunFamily(PolygonFamily::kNotched); }
 TEST(GraspOracleTest, PolygonsWithHoles) { RunFamily(PolygonFamily::kWithHoles); }
 TEST(GraspOracleTest, ShortEdgesAndSharpVertices) { RunFamily(PolygonFamily::kShortEdges); }
+TEST(GraspOracleTest, OverhangingModelOnEveryFamily) {
+  for (const PolygonFamily family :
+       {PolygonFamily::kConvex, PolygonFamily::kStar, PolygonFamily::kNotched,
+        PolygonFamily::kWithHoles, PolygonFamily::kShortEdges}) {
+    RunFamily(family, OverhangingGrasper(), kOverhangingPerFamily);
+  }
+}
 
 }  // namespace
 }  // namespace binpick::core::oracle

@@ -33,6 +33,12 @@ Grasper Default(double L = 0.03) {
   return g;
 }
 
+// The overhanging finger model: any positive overlap of a jaw with its edge.
+Grasper Overhanging(Grasper g) {
+  g.min_jaw_overlap = 0.0;
+  return g;
+}
+
 int Count(const std::vector<Grasp>& grasps, GraspType type) {
   return static_cast<int>(std::count_if(grasps.begin(), grasps.end(),
                                         [type](const Grasp& g) { return g.type == type; }));
@@ -59,12 +65,59 @@ std::string Describe(const std::vector<Grasp>& grasps) {
 }
 
 TEST(GraspTest, RectangleHasExactlyTheTwoTrapezoids) {
-  // 0.06 x 0.04, L = 0.03: bottom/top at theta = 0, aperture 0.04; w is flat while both
+  // 0.06 x 0.04, L = 0.03: bottom/top at theta = 0, aperture 0.04; the paper's rule puts
+  // both jaws wholly on the edges: delta in [L/2, 0.06 - L/2] = [0.015, 0.045]. Right/left
+  // at theta = pi/2, aperture 0.06, delta = y in [0.015, 0.025]. No vertex lies strictly
+  // between the directions of its edges opposite an edge, so no triangle.
+  const auto s = Polygon({{0, 0}, {0.06, 0}, {0.06, 0.04}, {0, 0.04}});
+  const auto grasps = FindGrasps(s, Default());
+  ASSERT_EQ(grasps.size(), 2u) << Describe(grasps);
+  const Grasp* a = Find(grasps, GraspType::kTrapezoid, 0.04);
+  ASSERT_NE(a, nullptr) << Describe(grasps);
+  EXPECT_NEAR(a->delta_range.lo, 0.015, 1e-12);
+  EXPECT_NEAR(a->delta_range.hi, 0.045, 1e-12);
+  EXPECT_NEAR(std::abs(a->theta), 0.0, 1e-12);
+  EXPECT_NEAR(a->theta_range.Width(), 0.0, 1e-15);
+  EXPECT_NEAR(a->center.x(), 0.03, 1e-12);
+  EXPECT_NEAR(a->center.y(), 0.02, 1e-12);
+  const Grasp* b = Find(grasps, GraspType::kTrapezoid, 0.06);
+  ASSERT_NE(b, nullptr) << Describe(grasps);
+  EXPECT_NEAR(b->theta, M_PI / 2, 1e-12);
+  EXPECT_NEAR(b->delta_range.lo, 0.015, 1e-12);
+  EXPECT_NEAR(b->delta_range.hi, 0.025, 1e-12);
+  EXPECT_NEAR(b->center.x(), 0.03, 1e-12);
+  EXPECT_NEAR(b->center.y(), 0.02, 1e-12);
+  // Contacts: the parts of the two edges under the jaws at the representative pose.
+  EXPECT_NEAR((a->contacts[0].b - a->contacts[0].a).norm(), 0.03, 1e-12);
+  EXPECT_NEAR(a->contacts[0].a.y(), 0.0, 1e-12);
+  EXPECT_NEAR(a->contacts[1].a.y(), 0.04, 1e-12);
+}
+
+// With min_jaw_overlap M the jaws may overhang the edges' ends down to an overlap of M:
+// delta in [M - L/2, 0.06 + L/2 - M]; M >= L is the paper's rule.
+TEST(GraspTest, AMinimumJawOverlapWidensTheRectanglesRanges) {
+  const auto s = Polygon({{0, 0}, {0.06, 0}, {0.06, 0.04}, {0, 0.04}});
+  for (const double m : {0.005, 0.02, 0.03, 0.1}) {
+    Grasper g = Default();
+    g.min_jaw_overlap = m;
+    const auto grasps = FindGrasps(s, g);
+    ASSERT_EQ(grasps.size(), 2u) << Describe(grasps);
+    const Grasp* a = Find(grasps, GraspType::kTrapezoid, 0.04);
+    ASSERT_NE(a, nullptr) << Describe(grasps);
+    const double overlap = std::min(m, 0.03);
+    EXPECT_NEAR(a->delta_range.lo, overlap - 0.015, 1e-12) << "M = " << m;
+    EXPECT_NEAR(a->delta_range.hi, 0.075 - overlap, 1e-12) << "M = " << m;
+    EXPECT_NEAR(a->center.x(), 0.03, 1e-12);
+  }
+}
+
+TEST(GraspTest, RectangleOverhanging) {
+  // The overhanging model (M = 0). 0.06 x 0.04, L = 0.03: bottom/top at theta = 0, aperture 0.04; w is flat while both
   // jaws overlap both edges: delta in (0 - L/2, 0.06 + L/2) = (-0.015, 0.075). Right/left
   // at theta = pi/2, aperture 0.06, delta = y in (-0.015, 0.055). No vertex lies strictly between
   // the directions of its edges opposite an edge, so no triangle.
   const auto s = Polygon({{0, 0}, {0.06, 0}, {0.06, 0.04}, {0, 0.04}});
-  const auto grasps = FindGrasps(s, Default());
+  const auto grasps = FindGrasps(s, Overhanging(Default()));
   ASSERT_EQ(grasps.size(), 2u) << Describe(grasps);
   const Grasp* a = Find(grasps, GraspType::kTrapezoid, 0.04);
   ASSERT_NE(a, nullptr) << Describe(grasps);
@@ -137,7 +190,27 @@ TEST(GraspTest, EquilateralTriangleHasThreeTriangleGrasps) {
 }
 
 TEST(GraspTest, LBracket) {
-  // Arms 0.02 thick, 0.08 long. Trapezoids (w flat while both jaws overlap the common
+  // Arms 0.02 thick, 0.08 long, L = 0.03. Trapezoids (w flat while both jaws lie on their
+  // edges, the paper's rule, trimmed where a finger body would enter the part):
+  //  bottom / inner horizontal (x in [0.02, 0.08]): w 0.02, delta in [0.035, 0.065];
+  //  inner vertical / left: w 0.02, delta = y in [0.035, 0.065] likewise.
+  // Across the arms' ends (w 0.08) the 2 cm ends must lie under the 3 cm jaw (delta in
+  // [0.005, 0.015]) and the jaw on the long edge (delta >= 0.015): a single delta, no
+  // tolerance, no grasp. The inner corner is a C, but no edge is in its open orientation
+  // window: no tunnel.
+  const auto s = Polygon({{0, 0}, {0.08, 0}, {0.08, 0.02}, {0.02, 0.02}, {0.02, 0.08}, {0, 0.08}});
+  const auto grasps = FindGrasps(s, Default());
+  ASSERT_EQ(grasps.size(), 2u) << Describe(grasps);
+  for (const auto& g : grasps) {
+    EXPECT_EQ(g.type, GraspType::kTrapezoid);
+    EXPECT_NEAR(g.aperture, 0.02, 1e-12);
+    EXPECT_NEAR(g.delta_range.lo, 0.035, 1e-9) << Describe(grasps);
+    EXPECT_NEAR(g.delta_range.hi, 0.065, 1e-9);
+  }
+}
+
+TEST(GraspTest, LBracketOverhanging) {
+  // The overhanging model (M = 0). Arms 0.02 thick, 0.08 long. Trapezoids (w flat while both jaws overlap the common
   // part of the two edges' projections, trimmed where a finger body would enter the part):
   //  bottom / inner horizontal: w 0.02, common part x in [0.02, 0.08], so delta in
   //    (0.005, 0.095), trimmed to [0.035, 0.095) by the vertical arm (finger 2's body lies
@@ -147,7 +220,7 @@ TEST(GraspTest, LBracket) {
   //  right end (y in [0, 0.02]) / left: w 0.08, delta in (-0.015, 0.035).
   // The inner corner is a C, but no edge is in its open orientation window: no tunnel.
   const auto s = Polygon({{0, 0}, {0.08, 0}, {0.08, 0.02}, {0.02, 0.02}, {0.02, 0.08}, {0, 0.08}});
-  const auto grasps = FindGrasps(s, Default());
+  const auto grasps = FindGrasps(s, Overhanging(Default()));
   ASSERT_EQ(grasps.size(), 4u) << Describe(grasps);
   EXPECT_EQ(Count(grasps, GraspType::kTrapezoid), 4);
   int thin = 0, wide = 0;
@@ -166,45 +239,47 @@ TEST(GraspTest, LBracket) {
   EXPECT_EQ(wide, 2);
 }
 
+// The U of examples/silhouettes/u_channel.json.
+Silhouette UChannel() {
+  return Polygon({{0, 0},
+                  {0.1, 0},
+                  {0.1, 0.06},
+                  {0.07, 0.06},
+                  {0.07, 0.02},
+                  {0.03, 0.02},
+                  {0.03, 0.06},
+                  {0, 0.06}});
+}
+
 TEST(GraspTest, UChannelBridgesItsSlotWhenTheFingerIsLonger) {
   // Slot 0.04 wide between arms 0.03 wide, 0.04 deep, base 0.02 thick.
-  const auto s = Polygon({{0, 0},
-                          {0.1, 0},
-                          {0.1, 0.06},
-                          {0.07, 0.06},
-                          {0.07, 0.02},
-                          {0.03, 0.02},
-                          {0.03, 0.06},
-                          {0, 0.06}});
+  const auto s = UChannel();
   {
-    // L = 0.03 < slot: no bridge; a finger fits in the slot (width 0.04 > 0.01): the slot
-    // floor with the bottom (w 0.02, delta in [0.045, 0.055]: the jaw inside the floor);
-    // each arm top (x in [0, 0.03] and [0.07, 0.1]) with the bottom: w 0.06, delta in
-    // (-0.015, 0.045) and (0.055, 0.115); each slot wall (y in [0.02, 0.06]) with the outer
-    // wall behind it: w 0.03, delta = y in (0.005, 0.075) trimmed to [0.035, 0.075) by the
-    // slot floor under the finger body; the two outer walls: w 0.1. Six in all.
+    // L = 0.03 < slot: no bridge; a finger fits in the slot (width 0.04 > 0.01). The
+    // paper's rule: the slot floor with the bottom (w 0.02, delta in [0.045, 0.055]: the
+    // jaw on the floor); each slot wall (y in [0.02, 0.06]) with the outer wall behind it:
+    // w 0.03, delta = y in [0.035, 0.045]; the two outer walls (l = 0.06): w 0.1, delta in
+    // [0.015, 0.045], l - L = 3 cm wide. The arm tops are exactly L long: the jaw fits
+    // them at one delta only, no tolerance, no grasp. Four in all.
     const auto grasps = FindGrasps(s, Default(0.03));
-    ASSERT_EQ(grasps.size(), 6u) << Describe(grasps);
+    ASSERT_EQ(grasps.size(), 4u) << Describe(grasps);
     const Grasp* floor = Find(grasps, GraspType::kTrapezoid, 0.02);
     ASSERT_NE(floor, nullptr) << Describe(grasps);
     EXPECT_NEAR(floor->delta_range.lo, 0.045, 1e-9);
     EXPECT_NEAR(floor->delta_range.hi, 0.055, 1e-9);
-    std::vector<double> tops;
     int walls = 0;
     for (const auto& g : grasps) {
-      if (std::abs(g.aperture - 0.06) < 1e-12) tops.push_back(g.delta);
       if (std::abs(g.aperture - 0.03) < 1e-12) {
         ++walls;
         EXPECT_NEAR(g.delta_range.lo, 0.035, 1e-9);
-        EXPECT_NEAR(g.delta_range.hi, 0.075, 1e-9);
+        EXPECT_NEAR(g.delta_range.hi, 0.045, 1e-9);
       }
     }
-    std::sort(tops.begin(), tops.end());
-    ASSERT_EQ(tops.size(), 2u) << Describe(grasps);
-    EXPECT_NEAR(tops[0], 0.015, 1e-9);
-    EXPECT_NEAR(tops[1], 0.085, 1e-9);
     EXPECT_EQ(walls, 2);
-    EXPECT_NE(Find(grasps, GraspType::kTrapezoid, 0.1), nullptr);
+    const Grasp* across = Find(grasps, GraspType::kTrapezoid, 0.1);
+    ASSERT_NE(across, nullptr) << Describe(grasps);
+    EXPECT_NEAR(across->delta_range.Width(), 0.03, 1e-12);
+    EXPECT_NEAR(std::abs(across->delta), 0.03, 1e-12);  // y = 0.03, whichever finger first
   }
   {
     // L = 0.05 > slot: the jaw bridges the slot resting on the corners (0.07, 0.06) and
@@ -227,6 +302,43 @@ TEST(GraspTest, UChannelBridgesItsSlotWhenTheFingerIsLonger) {
     EXPECT_EQ(std::count_if(primitives.begin(), primitives.end(),
                             [](const Primitive& p) { return p.bridge; }),
               1);
+  }
+}
+
+TEST(GraspTest, UChannelOverhanging) {
+  // The overhanging model (M = 0) on the same U.
+  const auto s = UChannel();
+  {
+    // L = 0.03 < slot: no bridge; a finger fits in the slot (width 0.04 > 0.01): the slot
+    // floor with the bottom (w 0.02, delta in [0.045, 0.055]: the jaw inside the floor);
+    // each arm top (x in [0, 0.03] and [0.07, 0.1]) with the bottom: w 0.06, delta in
+    // (-0.015, 0.045) and (0.055, 0.115); each slot wall (y in [0.02, 0.06]) with the outer
+    // wall behind it: w 0.03, delta = y in (0.005, 0.075) trimmed to [0.035, 0.075) by the
+    // slot floor under the finger body; the two outer walls: w 0.1. Six in all.
+    const auto grasps = FindGrasps(s, Overhanging(Default(0.03)));
+    ASSERT_EQ(grasps.size(), 6u) << Describe(grasps);
+    const Grasp* floor = Find(grasps, GraspType::kTrapezoid, 0.02);
+    ASSERT_NE(floor, nullptr) << Describe(grasps);
+    EXPECT_NEAR(floor->delta_range.lo, 0.045, 1e-9);
+    EXPECT_NEAR(floor->delta_range.hi, 0.055, 1e-9);
+    std::vector<double> tops;
+    int walls = 0;
+    for (const auto& g : grasps) {
+      if (std::abs(g.aperture - 0.06) < 1e-12) tops.push_back(g.delta);
+      if (std::abs(g.aperture - 0.03) < 1e-12) {
+        ++walls;
+        EXPECT_NEAR(g.delta_range.lo, 0.035, 1e-9);
+        EXPECT_NEAR(g.delta_range.hi, 0.075, 1e-9);
+      }
+    }
+    std::sort(tops.begin(), tops.end());
+    ASSERT_EQ(tops.size(), 2u) << Describe(grasps);
+    EXPECT_NEAR(tops[0], 0.015, 1e-9);
+    EXPECT_NEAR(tops[1], 0.085, 1e-9);
+    EXPECT_EQ(walls, 2);
+    const Grasp* across = Find(grasps, GraspType::kTrapezoid, 0.1);
+    ASSERT_NE(across, nullptr) << Describe(grasps);
+    EXPECT_NEAR(across->delta_range.Width(), 0.09, 1e-9);  // l + L: down to a corner
   }
 }
 
