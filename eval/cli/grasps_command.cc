@@ -65,6 +65,10 @@ void SetupGrasps(CLI::App& app) {
   AddNumberOption(app, "--max-opening", &g.max_opening, Above(0.0), "largest aperture, m (0.12)");
   AddNumberOption(app, "--friction", &g.friction, AtLeast(0.0),
                   "Coulomb friction mu >= 0 (0: the paper)");
+  AddNumberOption(app, "--min-jaw-overlap", &g.min_jaw_overlap, AtLeast(0.0),
+                  "let a jaw overhang a straight edge, resting on it by at least M m "
+                  "(default: the paper's rule, the whole jaw on the edge or the whole edge "
+                  "under the jaw)");
   app.add_option("--criterion", options->criterion,
                  "ranking criterion (see `binpick criteria`; default paper)");
   AddIntOption(app, "--top", &options->top, Positive(), "print only the K best grasps");

@@ -184,7 +184,7 @@ SensedPart PickTrial::Sense(const mjData& state, std::uint64_t sensor_seed,
   const auto plan_start = Clock::now();
   try {
     out.normalized = core::NormalizeSilhouette(out.silhouette.silhouette);
-    out.grasps = core::FindGrasps(out.normalized, ToGrasper(scenario.gripper));
+    out.grasps = core::FindGrasps(out.normalized, PlannerGrasper(scenario));
   } catch (const core::InputError& e) {
     // A measured outline can cross itself (noise at a tight corner): nothing to plan on.
     out.plan_error = e.what();
@@ -443,7 +443,7 @@ void PickTrial::RankCheckExecute(const SensedPart& sensed, int k, const core::Cr
   }
   const auto rank_start = Clock::now();
   std::vector<core::Grasp> order = sensed.grasps;
-  core::RankingContext context(sensed.normalized, ToGrasper(scenario.gripper));
+  core::RankingContext context(sensed.normalized, PlannerGrasper(scenario));
   context.seed = ranking_seed_;
   core::RankGrasps(criterion, context, &order);
   r->planning_time_s += Seconds(rank_start);
@@ -664,7 +664,7 @@ CandidateEvaluation PickTrial::EvaluateAll(std::uint64_t seed, std::int64_t inde
 std::vector<bool> PickTrial::ScoreCandidates(const std::vector<const core::Criterion*>& ranked,
                                              int k, CandidateEvaluation* out) {
   // Every criterion's scores, and its k best grasps not ruled out by known geometry.
-  core::RankingContext context(out->silhouette, ToGrasper(scene_.scenario().gripper));
+  core::RankingContext context(out->silhouette, PlannerGrasper(scene_.scenario()));
   context.seed = ranking_seed_;
   std::vector<bool> wanted(out->grasps.size(), false);
   for (const core::Grasp& g : out->grasps) out->feasible.push_back(RuledOutByGeometry(g).empty());

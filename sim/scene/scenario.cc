@@ -280,9 +280,13 @@ core::BreakpointParams ParseSilhouette(const json& j, const std::string& file) {
 
 PlannerDef ParsePlanner(const json& j, const std::string& file) {
   PlannerDef p;
-  Section s(j, file, "planner", {"criterion", "silhouette"});
+  Section s(j, file, "planner", {"criterion", "min_jaw_overlap", "silhouette"});
   s.String("criterion", &p.criterion);
   if (p.criterion.empty()) s.Fail("criterion", "expected a criterion name");
+  // null = absent (the paper's rule), so that a sweep can compare it with overlaps.
+  if (s.Has("min_jaw_overlap") && !s.At("min_jaw_overlap").is_null()) {
+    s.Number("min_jaw_overlap", &p.min_jaw_overlap, 0.0, 1.0);
+  }
   if (s.Has("silhouette")) p.silhouette = ParseSilhouette(s.At("silhouette"), file);
   return p;
 }
@@ -546,7 +550,7 @@ json PhysicsToJson(const PhysicsDef& p) {
 
 json PlannerToJson(const PlannerDef& planner) {
   const core::BreakpointParams& b = planner.silhouette;
-  return {{"criterion", planner.criterion},
+  json out = {{"criterion", planner.criterion},
           {"silhouette",
            {{"num_random_points", b.num_random_points},
             {"max_random_points", b.max_random_points},
@@ -563,6 +567,10 @@ json PlannerToJson(const PlannerDef& planner) {
             {"polyline_tolerance", b.polyline_tolerance},
             {"max_restarts", b.max_restarts},
             {"max_measurements", b.max_measurements}}}};
+  if (planner.min_jaw_overlap != core::kPaperJawRule) {
+    out["min_jaw_overlap"] = planner.min_jaw_overlap;
+  }
+  return out;
 }
 
 json DepthCameraToJson(const DepthCameraDef& c) {
@@ -615,6 +623,12 @@ std::string DefaultScenarioPath() {
                     "cannot find scenarios/paper.json: pass --scenario or set BINPICK_SOURCE_DIR "
                     "to the binpick source tree");
   return (fs::path(dir) / "paper.json").string();
+}
+
+core::Grasper PlannerGrasper(const Scenario& scenario) {
+  core::Grasper g = ToGrasper(scenario.gripper);
+  g.min_jaw_overlap = scenario.planner.min_jaw_overlap;
+  return g;
 }
 
 }  // namespace binpick::sim

@@ -109,6 +109,11 @@ core::BreakpointParams DefaultSilhouetteParams();
 /// `planner`: grasp ranking and the silhouette search.
 struct PlannerDef {
   std::string criterion = "paper";  ///< ranking criterion name.
+  /// `planner.min_jaw_overlap` (m, >= 0): the overhanging finger model, a jaw resting on a
+  /// straight edge by at least this much (core::Grasper::min_jaw_overlap). Absent or null:
+  /// core::kPaperJawRule, the paper's rule (the whole jaw on the edge, or the whole edge
+  /// under the jaw).
+  double min_jaw_overlap = core::kPaperJawRule;
   /// `planner.silhouette`: same field names.
   core::BreakpointParams silhouette = DefaultSilhouetteParams();
 };
@@ -190,7 +195,12 @@ Scenario LoadScenario(const std::string& path);
 Scenario ParseScenario(const nlohmann::json& j, const std::string& file);
 
 /// Every field as JSON (what a run records; ParseScenario(ScenarioToJson(s)) == s).
+/// planner.min_jaw_overlap is written only when it is not the paper's rule.
 nlohmann::json ScenarioToJson(const Scenario& scenario);
+
+/// The planner's grasper of a scenario: its gripper's fingers (ToGrasper) with the
+/// planner's finger-position rule (planner.min_jaw_overlap).
+core::Grasper PlannerGrasper(const Scenario& scenario);
 
 /// scenarios/paper.json, found with FindDataDir("scenarios") (see workpiece.h).
 std::string DefaultScenarioPath();

@@ -138,6 +138,14 @@ void ParseCameras(const SensorSection& s, SensorDef& def) {
   }
 }
 
+// `diodes`: the diodes of every camera, default or given, over any cameras[i].diodes (one
+// key to sweep the cameras' resolution).
+void ParseAllDiodes(const SensorSection& s, SensorDef& def) {
+  if (!s.Has("diodes")) return;
+  const int diodes = IntegerIn(s.j["diodes"], s.file, s.Path("diodes"), 8, 1 << 20);
+  for (LineCameraDef& cam : def.cameras) cam.diodes = diodes;
+}
+
 // The diode arrays' imaging and signal model.
 void ParseDiodes(const SensorSection& s, SensorDef& def) {
   const json& j = s.j;
@@ -253,6 +261,7 @@ SensorDef ParseSensorDef(const json& j, const std::string& file, const std::stri
                              "spot_rays",
                              "max_range",
                              "cameras",
+                             "diodes",
                              "interpolation_steps",
                              "optics_blur_diodes",
                              "signal_electrons",
@@ -273,6 +282,7 @@ SensorDef ParseSensorDef(const json& j, const std::string& file, const std::stri
   SensorDef def;
   ParseLaser(s, def);
   ParseCameras(s, def);
+  ParseAllDiodes(s, def);
   ParseDiodes(s, def);
   ParseTriangulation(s, def);
   ParseTiming(s, def);

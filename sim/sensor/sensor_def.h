@@ -108,6 +108,9 @@ struct SensorDef {
 /// Parses the `sensor` section of a scenario. `j` must be an object; every key is
 /// optional (default above); unknown keys, wrong types, non-finite numbers and values out
 /// of range throw core::InputError "<file>: <json_path>.<key>: <what>, got <value>".
+/// Besides the fields above, the key `diodes` (an integer in [8, 2^20]) sets the diodes of
+/// every camera (the default three or the given `cameras`), overriding their own
+/// `cameras[i].diodes`; SensorDefToJson writes the per-camera values only.
 SensorDef ParseSensorDef(const nlohmann::json& j, const std::string& file,
                          const std::string& json_path);
 

@@ -7,8 +7,9 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-# 1. JSON out, best first, the binding fields, and an SVG.
-"$bin" grasps --silhouette "$src/examples/silhouettes/l_bracket.json" --top 3 \
+# 1. JSON out, best first, the binding fields, and an SVG (the overhanging model, under
+# which the L has four grasps; the paper's rule leaves two).
+"$bin" grasps --silhouette "$src/examples/silhouettes/l_bracket.json" --top 3 --min-jaw-overlap 0 \
   --svg "$tmp/l.svg" > "$tmp/l.json"
 python3 - "$tmp/l.json" <<'PY'
 import json, sys
@@ -29,11 +30,26 @@ grep -q "<svg" "$tmp/l.svg" || fail "no svg"
 python3 -c "import sys, xml.dom.minidom; xml.dom.minidom.parse(sys.argv[1])" "$tmp/l.svg" || fail "svg not well-formed"
 
 # 2. Options change the result: a 0.05 opening keeps only the 0.02 grasps of the L.
-"$bin" grasps --silhouette "$src/examples/silhouettes/l_bracket.json" --max-opening 0.05 \
+"$bin" grasps --silhouette "$src/examples/silhouettes/l_bracket.json" --max-opening 0.05 --min-jaw-overlap 0 \
   --criterion tolerance > "$tmp/narrow.json"
 python3 -c "
 import json,sys; g=json.load(open(sys.argv[1]))['grasps']
 assert len(g)==2 and all(abs(x['aperture']-0.02)<1e-9 for x in g), g" "$tmp/narrow.json"
+
+# 2b. The finger rule: on u_channel.json the trapezoid across the 6 cm outer sides (w 0.1)
+# has a delta_range of l - L = 3 cm under the paper's rule (the default), l + L - 2M with
+# --min-jaw-overlap M (9 cm at M = 0: down to a jaw touching one corner).
+U="$src/examples/silhouettes/u_channel.json"
+for m in paper 0 0.01; do
+  if [ "$m" = paper ]; then want=0.03; opt=(); else opt=(--min-jaw-overlap "$m"); fi
+  [ "$m" = 0 ] && want=0.09
+  [ "$m" = 0.01 ] && want=0.07
+  "$bin" grasps --silhouette "$U" "${opt[@]}" > "$tmp/u.json"
+  python3 -c "
+import json,sys; g=json.load(open(sys.argv[1]))['grasps']
+w=[x['delta_range'][1]-x['delta_range'][0] for x in g if abs(x['aperture']-0.1)<1e-9]
+assert len(w)==1 and abs(w[0]-float(sys.argv[2]))<1e-9, (sys.argv[3], w)" "$tmp/u.json" "$want" "$m"
+done
 
 # 3. criteria lists the built-ins as JSON.
 "$bin" criteria > "$tmp/c.json"
@@ -65,6 +81,7 @@ L="$src/examples/silhouettes/l_bracket.json"
 expect_error "--finger-length" "$bin" grasps --silhouette "$L" --finger-length -1 --svg "$tmp/bad.svg"
 expect_error "'nan'" "$bin" grasps --silhouette "$L" --max-opening nan --svg "$tmp/bad.svg"
 expect_error "--friction" "$bin" grasps --silhouette "$L" --friction -0.5 --svg "$tmp/bad.svg"
+expect_error "--min-jaw-overlap" "$bin" grasps --silhouette "$L" --min-jaw-overlap -0.01 --svg "$tmp/bad.svg"
 expect_error "--finger-thickness" "$bin" grasps --silhouette "$L" --finger-thickness 0 --svg "$tmp/bad.svg"
 expect_error "'1e-310' is out of the range of a normal double" "$bin" grasps --silhouette "$L" --finger-length 1e-310 --svg "$tmp/bad.svg"
 expect_error "'1e400' is out of the range" "$bin" grasps --silhouette "$L" --max-opening 1e400 --svg "$tmp/bad.svg"

@@ -106,6 +106,29 @@ TEST(ScenarioTest, OutOfRangeValuesAreErrors) {
   ExpectError({{"planner", {{"silhouette", {{"dz", -0.01}}}}}}, {"planner.silhouette.dz", "-0.01"});
 }
 
+// planner.min_jaw_overlap: absent or null is the paper's finger rule (and is not written
+// back); a number is the overhanging model, recorded and passed to the planner's grasper.
+TEST(ScenarioTest, MinJawOverlapSelectsTheFingerRule) {
+  const Scenario paper = ParseScenario(json::object(), "x.json");
+  EXPECT_EQ(paper.planner.min_jaw_overlap, core::kPaperJawRule);
+  EXPECT_EQ(PlannerGrasper(paper).min_jaw_overlap, core::kPaperJawRule);
+  EXPECT_FALSE(ScenarioToJson(paper)["planner"].contains("min_jaw_overlap"));
+  const Scenario null = ParseScenario({{"planner", {{"min_jaw_overlap", nullptr}}}}, "x.json");
+  EXPECT_EQ(null.planner.min_jaw_overlap, core::kPaperJawRule);
+  const Scenario overhang = ParseScenario({{"planner", {{"min_jaw_overlap", 0.005}}}}, "x.json");
+  EXPECT_EQ(overhang.planner.min_jaw_overlap, 0.005);
+  const core::Grasper g = PlannerGrasper(overhang);
+  EXPECT_EQ(g.min_jaw_overlap, 0.005);
+  EXPECT_EQ(g.finger_length, ToGrasper(overhang.gripper).finger_length);
+  const json j = ScenarioToJson(overhang);
+  EXPECT_EQ(j["planner"]["min_jaw_overlap"], 0.005);
+  EXPECT_EQ(ScenarioToJson(ParseScenario(j, "again.json")), j);
+  ExpectError({{"planner", {{"min_jaw_overlap", -0.01}}}},
+              {"test.json", "planner.min_jaw_overlap", "-0.01"});
+  ExpectError({{"planner", {{"min_jaw_overlap", "paper"}}}},
+              {"planner.min_jaw_overlap", "\"paper\""});
+}
+
 TEST(ScenarioTest, NanAndInfinityAreErrors) {
   // JSON text cannot hold NaN; documents built in code (e.g. by --set sweeps) can.
   ExpectError({{"bin", {{"height", std::nan("")}}}}, {"bin.height", "finite"});

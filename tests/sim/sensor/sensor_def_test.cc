@@ -59,7 +59,34 @@ TEST(SensorDef, ParsesValuesAndRoundTrips) {
   EXPECT_EQ(SensorDefToJson(again), SensorDefToJson(def));
 }
 
+// `diodes` sets every camera's array, the default cameras or given ones, over their own
+// `diodes`; the record keeps the per-camera values.
+TEST(SensorDef, DiodesSetsEveryCamera) {
+  const SensorDef defaults = ParseSensorDef({{"diodes", 256}}, "scene.json", "sensor");
+  ASSERT_EQ(defaults.cameras.size(), 3u);
+  for (const LineCameraDef& cam : defaults.cameras) EXPECT_EQ(cam.diodes, 256);
+  const json given = {{"diodes", 128},
+                      {"cameras",
+                       {{{"position", {0.3, 0, 4}}, {"diodes", 2048}},
+                        {{"position", {-0.3, 0, 4}}}}}};
+  const SensorDef def = ParseSensorDef(given, "scene.json", "sensor");
+  ASSERT_EQ(def.cameras.size(), 2u);
+  EXPECT_EQ(def.cameras[0].diodes, 128);
+  EXPECT_EQ(def.cameras[1].diodes, 128);
+  const json record = SensorDefToJson(def);
+  EXPECT_FALSE(record.contains("diodes"));
+  EXPECT_EQ(record["cameras"][0]["diodes"], 128);
+  EXPECT_EQ(SensorDefToJson(ParseSensorDef(record, "x", "")), record);
+}
+
 TEST(SensorDef, ErrorsNameFilePathAndValue) {
+  EXPECT_NE(ErrorOf({{"diodes", 4}}).find(
+                "scene.json: sensor.diodes: expected an integer in [8, 1048576], got 4"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf({{"diodes", 512.5}}).find("sensor.diodes: expected an integer, got 512.5"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf({{"diodes", "1024"}}).find("sensor.diodes: expected an integer"),
+            std::string::npos);
   EXPECT_EQ(ErrorOf({{"spot_diamter", 1}}).rfind("scene.json: sensor.spot_diamter: unknown key", 0),
             0u);
   EXPECT_NE(
