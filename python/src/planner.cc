@@ -14,13 +14,14 @@ core::Grasper GrasperFromPython(py::handle h) {
   if (h.is_none()) return g;
   core::ThrowUnless(py::isinstance<py::dict>(h),
                     "grasper: expected a dict {finger_length, finger_thickness, max_opening, "
-                    "friction}");
+                    "friction, min_jaw_overlap}");
   for (const auto& item : h.cast<py::dict>()) {
     const std::string key = py::str(item.first);
     double* field = key == "finger_length"      ? &g.finger_length
                     : key == "finger_thickness" ? &g.finger_thickness
                     : key == "max_opening"      ? &g.max_opening
                     : key == "friction"         ? &g.friction
+                    : key == "min_jaw_overlap"  ? &g.min_jaw_overlap
                                                 : nullptr;
     core::ThrowUnless(field != nullptr, "grasper." + key + ": unknown key");
     try {
@@ -66,7 +67,8 @@ void BindPlanner(py::module_& m) {
         "polygons: a list of N x 2 arrays (closed contours, part on the left: outer\n"
         "counter-clockwise, holes clockwise) or of {'points', 'closed'} dicts, or a\n"
         "silhouette dict {'contours': [...]}. grasper: {'finger_length', 'finger_thickness',\n"
-        "'max_opening', 'friction'} (defaults 0.03, 0.01, 0.12, 0: as `binpick grasps`).\n"
+        "'max_opening', 'friction', 'min_jaw_overlap'} (defaults 0.03, 0.01, 0.12, 0 and the\n"
+        "paper's finger rule: as `binpick grasps`).\n"
         "Returns a list of dicts with every field `binpick grasps` prints.");
   m.def(
       "criteria",

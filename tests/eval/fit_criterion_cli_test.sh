@@ -34,10 +34,12 @@ for line in open(f"{tmp}/ea/trials.jsonl"):
             positives += c["outcome"] == "success"
             piles.add(r["index"])
 assert model["training"]["samples"] == samples, (model["training"], samples)
-assert cv["samples"] == samples and cv["piles"] == len(piles) == 6, (cv, samples, piles)
-assert cv["folds"] == 3 and cv["first_choice"]["piles"] == 6, cv
+# Piles with a candidate executed (5 of the 6 under the paper's finger rule: one pile
+# has no admissible grasp).
+assert cv["samples"] == samples and cv["piles"] == len(piles) >= 5, (cv, samples, piles)
+assert cv["folds"] == 3 and cv["first_choice"]["piles"] == len(piles), cv
 assert abs(cv["base_rate"] - positives / samples) < 1e-12, (cv["base_rate"], positives)
-assert 0 <= cv["first_choice"]["successes"] <= 6 and 0 <= cv["accuracy"] <= 1, cv
+assert 0 <= cv["first_choice"]["successes"] <= len(piles) and 0 <= cv["accuracy"] <= 1, cv
 PY
 
 # The model as a criterion: paired with paper on new piles, and offline on the same run.

@@ -1,7 +1,8 @@
 #!/bin/bash
 # End-to-end: `binpick render --replay` writes OUT/replay.html (self-contained: three.js
 # inlined, the recording's JSON inside) and names it in its output; without --replay there
-# is none; `trials --replay` without --snapshots is one error line, exit 2.
+# is none; `trials --replay` without --snapshots is one error line, exit 2. (Seed 1: a
+# trial that executes a grasp; seed 3 finds none under the paper's finger rule.)
 # $1 = binpick executable, $2 = source dir.
 set -u
 BIN=$1
@@ -11,7 +12,7 @@ trap 'rm -rf "$TMP"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 SC="$SRC/tests/data/trials_tiny.json"
 
-"$BIN" render --scenario "$SC" --seed 3 --index 0 --out "$TMP/r" --width 64 --height 48 \
+"$BIN" render --scenario "$SC" --seed 1 --index 0 --out "$TMP/r" --width 64 --height 48 \
   --replay > "$TMP/out.json" || fail "render --replay"
 H="$TMP/r/replay.html"
 [ -s "$H" ] || fail "no replay.html"

@@ -29,6 +29,19 @@ def test_find_grasps_grasper_and_top():
     assert len(binpick.find_grasps([square], top=1)) == 1
 
 
+def test_find_grasps_finger_rule():
+    # A 4 cm square, 3 cm jaws: the paper's rule keeps the jaw on the edge (|delta - d| <=
+    # 5 mm); min_jaw_overlap M lets it overhang to an overlap of M (as --min-jaw-overlap).
+    square = np.array([[0, 0], [0.04, 0], [0.04, 0.04], [0, 0.04]])
+    for grasper, width in [(None, 0.01), ({"min_jaw_overlap": 0.01}, 0.05)]:
+        grasps = binpick.find_grasps([square], grasper=grasper)
+        assert len(grasps) == 2
+        for g in grasps:
+            assert g["delta_range"][1] - g["delta_range"][0] == pytest.approx(width, abs=1e-12)
+    with pytest.raises(binpick.InputError, match="min_jaw_overlap"):
+        binpick.find_grasps([square], grasper={"min_jaw_overlap": -1})
+
+
 def test_pile_truth_and_silhouette_equal_cli(tiny_cell):
     cli = cli_json("silhouette", "--scenario", TINY, "--seed", "11", "--index", "1")
     pile = tiny_cell.settle(seed=11, index=1)
