@@ -269,7 +269,7 @@ CandidateEvaluation PickTrial::EvaluateAll(std::uint64_t seed, std::int64_t inde
 std::vector<bool> PickTrial::ScoreCandidates(const std::vector<const core::Criterion*>& ranked,
                                              int k, CandidateEvaluation* out) {
   // Every criterion's scores, and its k best grasps not ruled out by known geometry.
-  core::RankingContext context(out->silhouette, ToGrasper(scene_.scenario().gripper));
+  core::RankingContext context(out->silhouette, PlannerGrasper(scene_.scenario()));
   context.seed = ranking_seed_;
   std::vector<bool> wanted(out->grasps.size(), false);
   for (const core::Grasp& g : out->grasps) out->feasible.push_back(RuledOutByGeometry(g).empty());

@@ -283,7 +283,7 @@ void PickTrial::RankCheckExecute(const SensedPart& sensed, int k, const core::Cr
   }
   const auto rank_start = Clock::now();
   std::vector<core::Grasp> order = sensed.grasps;
-  core::RankingContext context(sensed.normalized, ToGrasper(scenario.gripper));
+  core::RankingContext context(sensed.normalized, PlannerGrasper(scenario));
   context.seed = ranking_seed_;
   core::RankGrasps(criterion, context, &order);
   r->planning_time_s += Seconds(rank_start);

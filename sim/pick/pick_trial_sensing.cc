@@ -42,7 +42,7 @@ SensedPart PickTrial::Sense(const mjData& state, std::uint64_t sensor_seed,
   const auto plan_start = Clock::now();
   try {
     out.normalized = core::NormalizeSilhouette(out.silhouette.silhouette);
-    out.grasps = core::FindGrasps(out.normalized, ToGrasper(scenario.gripper));
+    out.grasps = core::FindGrasps(out.normalized, PlannerGrasper(scenario));
   } catch (const core::InputError& e) {
     // A measured outline can cross itself (noise at a tight corner): nothing to plan on.
     out.plan_error = e.what();

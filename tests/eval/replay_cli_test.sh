@@ -1,14 +1,15 @@
 #!/bin/bash
 # End-to-end: `binpick render --replay` writes OUT/replay.html (self-contained: three.js
 # inlined, the recording's JSON inside) and names it in its output; without --replay there
-# is none; `trials --replay` without --snapshots is one error line, exit 2.
+# is none; `trials --replay` without --snapshots is one error line, exit 2. (Seed 1: a
+# trial that executes a grasp; seed 3 finds none under the paper's finger rule.)
 # $1 = binpick executable, $2 = source dir.
 # binpick, tmp, fail, expect and json_get:
 source "$(dirname "$0")/../support/cli_test_lib.sh" "$@"
 SRC=$2
 SC="$SRC/tests/data/trials_tiny.json"
 
-"$binpick" render --scenario "$SC" --seed 3 --index 0 --out "$tmp/r" --width 64 --height 48 \
+"$binpick" render --scenario "$SC" --seed 1 --index 0 --out "$tmp/r" --width 64 --height 48 \
   --replay > "$tmp/out.json" || fail "render --replay"
 H="$tmp/r/replay.html"
 [ -s "$H" ] || fail "no replay.html"
