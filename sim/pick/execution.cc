@@ -90,7 +90,7 @@ class SleepScope {
 
 // A request naming bodies that are not parts of this model is a caller's error.
 void CheckRequestBodies(const mjModel& model, const GripperIds& ids, const PickRequest& request) {
-  if (request.target_body <= 0 || request.target_body >= model.nbody) {
+  if (request.target_body == 0 || request.target_body < -1 || request.target_body >= model.nbody) {
     throw std::invalid_argument("pick: target body " + std::to_string(request.target_body) +
                                 " is not a body of the model");
   }
@@ -99,8 +99,8 @@ void CheckRequestBodies(const mjModel& model, const GripperIds& ids, const PickR
       throw std::invalid_argument("pick: part body " + std::to_string(b) + " is not a part");
     }
   }
-  if (std::find(request.part_bodies.begin(), request.part_bodies.end(), request.target_body) ==
-      request.part_bodies.end()) {
+  if (request.target_body >= 0 && std::find(request.part_bodies.begin(), request.part_bodies.end(),
+                                            request.target_body) == request.part_bodies.end()) {
     throw std::invalid_argument("pick: the target body is not among the part bodies");
   }
   if (request.sleep != nullptr && request.sleep->model() != &model) {

@@ -2,11 +2,14 @@
 //
 // Phases (hand frame H and names: sim/gripper_model.h; motion parameters: GripperDef):
 //  1. approach: from wherever the hand is, up to the transport height, over the grasp,
-//     turning to theta; the fingers open to aperture + 2 approach_margin meanwhile;
+//     turning to theta; the fingers open to aperture + 2 approach_margin meanwhile; any
+//     contact felt on the way is an approach collision;
 //  2. descent: fast to guarded_height above the part's measured top, then at
-//     descent_speed to the requested fingertip height; it stops on the first contact of
-//     the gripper. A contact with a part other than the target aborts the pick
-//     (approach_collision); a contact with the target or the bin ends the descent there;
+//     descent_speed to the requested fingertip height; it stops on the first contact the
+//     hand feels. A contact higher than the measured top plus landing_tolerance aborts
+//     the pick (approach_collision), whatever it touched; a lower one ends the descent
+//     there (sim/pick/hand_sensing.h: decisions from what the hand senses, never from
+//     which body it touched);
 //  3. close: the finger set points close at closing_speed until both fingers touch, then
 //     the force rises to the grip force (actuator limit) and the grip settles; with a
 //     grip check (PickRequest::grip_check_tolerance), fingers that closed far inside the
@@ -27,12 +30,14 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "sim/pick/gripper_def.h"
 #include "sim/pick/gripper_model.h"
+#include "sim/pick/hand_sensing.h"
 #include "sim/scene/part_sleep.h"
 #include "sim/scene/step_observer.h"
 #include "sim/pick/outcome.h"
@@ -66,13 +71,19 @@ struct PickRequest {
   double part_top_z = 0.0;
   /// Height the fingertips descend to (world z); see DescentTipHeight.
   double tip_z = 0.0;
-  /// MuJoCo body id of the intended part.
+  /// MuJoCo body id of the intended part (ground truth: it labels the outcome, never
+  /// steers the pick); -1 when no part lies under the silhouette's origin (any part
+  /// lifted is then wrong_part).
   int target_body = -1;
   /// Body ids of every workpiece in the scene (the target included).
   std::vector<int> part_bodies;
   /// Height of the bin's rim (top of the walls) and of its inner floor, world z.
   double rim_z = 0.75;
   double floor_z = 0.0;
+  /// A contact felt during the guarded descent higher than part_top_z + this (m) aborts
+  /// the pick (approach_collision), whatever was touched; one lower is where the fingers
+  /// meet the planned contacts, and they close from there (JudgeLanding).
+  double landing_tolerance = kLandingHeightTolerance;
   /// Grip check after closing (m; negative: none): if the fingers close to less than
   /// `aperture - grip_check_tolerance`, they are not on the planned contacts; the pick
   /// then releases, backs off above the part and ends as missed with
@@ -149,6 +160,9 @@ struct PickResult {
   double closing_push_deg = 0.0;
   /// The descent stopped on a contact before the requested height (the body touched).
   bool descent_stopped = false;
+  /// Height of the highest contact felt where it stopped (NaN: it did not stop), and the
+  /// body touched there (ground truth, for the record only).
+  double descent_contact_z = std::numeric_limits<double>::quiet_NaN();
   int descent_contact_body = -1;
   double tip_z_reached = 0.0;       ///< fingertip height at the end of the descent.
   bool target_gripped = false;      ///< both fingers touched the target after closing.

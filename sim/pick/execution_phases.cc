@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace binpick::sim::pick_internal {
 namespace {
@@ -12,6 +13,23 @@ std::string PartIndexName(const PickRequest& request, int body) {
   const auto it = std::find(request.part_bodies.begin(), request.part_bodies.end(), body);
   if (it == request.part_bodies.end()) return "body " + std::to_string(body);
   return std::to_string(it - request.part_bodies.begin());
+}
+
+// "part N", "the bin or the table (body N)" or "nothing": what a contact was with, for a
+// record's detail (ground truth, after the fact).
+std::string BodyName(const PickRequest& request, int body) {
+  if (body < 0) return "nothing";
+  const auto it = std::find(request.part_bodies.begin(), request.part_bodies.end(), body);
+  if (it == request.part_bodies.end())
+    return "the bin or the table (body " + std::to_string(body) + ")";
+  return "part " + std::to_string(it - request.part_bodies.begin());
+}
+
+// "12.3 mm".
+std::string Millimetres(double metres) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f mm", metres * 1e3);
+  return text;
 }
 
 bool Contains(const std::vector<int>& v, int b) {
@@ -141,67 +159,61 @@ bool Finish(PickState& s, PickOutcome outcome, const std::string& detail) {
   return false;
 }
 
-// 1. Approach: up, over the grasp, turned to the yaw; a contact with a part on the way is
-// an approach collision.
+// 1. Approach: up, over the grasp, turned to the yaw; any contact felt on the way (the
+// hand moves through free space) is an approach collision.
 bool Approach(PickState& s) {
   s.Phase("approach");
   PickRunner& run = s.run;
-  int collided = -1;
-  const auto part_contact = [&]() {
-    run.ForEachGripperContact([&](int, int other, int, double) {
-      if (run.IsPart(other) && collided < 0) collided = other;
-    });
-    return collided >= 0;
-  };
+  const auto felt = [&]() { return Touches(run.SenseHand()); };
   run.SetClosing(s.open_closing, s.def.closing_speed);
   MoveEnd end = MoveEnd::kDone;
   if (run.cmd_pos().z() < s.z_high) {
     Eigen::Vector3d up = run.cmd_pos();
     up.z() = s.z_high;
-    end = run.MoveHand(up, run.cmd_yaw(), s.def.transport_speed, part_contact);
+    end = run.MoveHand(up, run.cmd_yaw(), s.def.transport_speed, felt);
   }
-  if (end == MoveEnd::kDone)
-    end = run.MoveHand(s.above, s.yaw, s.def.transport_speed, part_contact);
+  if (end == MoveEnd::kDone) end = run.MoveHand(s.above, s.yaw, s.def.transport_speed, felt);
   while (end == MoveEnd::kDone && !run.ClosingReached()) {
     end = run.Step() ? MoveEnd::kDone : MoveEnd::kFailed;
   }
   if (end == MoveEnd::kFailed) return Failed(s);
   if (end == MoveEnd::kStopped) {
-    return Finish(
-        s, PickOutcome::kApproachCollision,
-        "the gripper touched part " + PartIndexName(s.request, collided) + " while approaching");
+    return Finish(s, PickOutcome::kApproachCollision,
+                  "the gripper touched " + BodyName(s.request, run.BodyAtHighestContact()) +
+                      " while approaching");
   }
   return true;
 }
 
 // 2. Descent: fast to guarded_height above the part's top, then guarded; stop on the
-// first contact (another part: abort).
+// first contact felt. Where it was felt decides (JudgeLanding): at the planned contacts'
+// height the fingers close from there; well above it the pick aborts, whatever was
+// touched.
 bool Descend(PickState& s) {
   PickRunner& run = s.run;
-  const int target = s.request.target_body;
-  int touched = -1;
-  const auto any_contact = [&]() {
-    run.ForEachGripperContact([&](int, int other, int, double) {
-      if (touched < 0 || (run.IsPart(other) && other != target)) touched = other;
-    });
-    return touched >= 0;
-  };
+  const auto felt = [&]() { return Touches(run.SenseHand()); };
   MoveEnd end = MoveEnd::kDone;
   if (s.z_guard < run.cmd_pos().z()) {
     end = run.MoveHand(Eigen::Vector3d(s.above.x(), s.above.y(), s.z_guard), s.yaw,
-                       s.def.transport_speed, any_contact);
+                       s.def.transport_speed, felt);
   }
   if (end == MoveEnd::kDone) {
     end = run.MoveHand(Eigen::Vector3d(s.above.x(), s.above.y(), s.request.tip_z), s.yaw,
-                       s.def.descent_speed, any_contact);
+                       s.def.descent_speed, felt);
   }
   if (end == MoveEnd::kFailed) return Failed(s);
   if (end == MoveEnd::kStopped) {
+    const HandSensing hand = run.SenseHand();
     s.result.descent_stopped = true;
-    s.result.descent_contact_body = touched;
-    if (run.IsPart(touched) && touched != target) {
+    s.result.descent_contact_z = HighestContactZ(hand);
+    s.result.descent_contact_body = run.BodyAtHighestContact();  // the record's label only.
+    const LandingPlan plan{s.request.part_top_z, s.request.landing_tolerance};
+    if (JudgeLanding(hand, plan) == LandingVerdict::kAbort) {
       return Finish(s, PickOutcome::kApproachCollision,
-                    "a finger landed on part " + PartIndexName(s.request, touched));
+                    "a finger landed " +
+                        Millimetres(s.result.descent_contact_z - plan.contact_top_z) +
+                        " above the part's measured top (on " +
+                        BodyName(s.request, s.result.descent_contact_body) + ")");
     }
   }
   if (run.Idle(0.05) == MoveEnd::kFailed) return Failed(s);  // let the weld catch up.
@@ -214,9 +226,13 @@ bool Close(PickState& s) {
   s.Phase("close");
   PickRunner& run = s.run;
   const GripperDef& def = s.def;
+  // The target (ground truth; -1: the origin lay on no part) only labels what happens.
   const int target = s.request.target_body;
-  const Eigen::Vector3d p_target_open = run.BodyPosition(target);
-  const Eigen::Quaterniond q_target_open = run.BodyOrientation(target);
+  const bool labelled = target >= 0;
+  const Eigen::Vector3d p_target_open =
+      labelled ? run.BodyPosition(target) : Eigen::Vector3d::Zero();
+  const Eigen::Quaterniond q_target_open =
+      labelled ? run.BodyOrientation(target) : Eigen::Quaterniond::Identity();
   run.SetClosing(run.MaxClosing(), def.closing_speed);
   bool both = false;
   const double close_start = s.data->time;
@@ -233,9 +249,11 @@ bool Close(PickState& s) {
     return Failed(s);
   }
   s.result.grip_opening = run.Opening();
-  s.result.target_gripped = run.FingerTouches(0, target) && run.FingerTouches(1, target);
-  s.result.closing_push_mm = (run.BodyPosition(target) - p_target_open).norm() * 1e3;
-  s.result.closing_push_deg = RotationDegrees(q_target_open, run.BodyOrientation(target));
+  if (labelled) {
+    s.result.target_gripped = run.FingerTouches(0, target) && run.FingerTouches(1, target);
+    s.result.closing_push_mm = (run.BodyPosition(target) - p_target_open).norm() * 1e3;
+    s.result.closing_push_deg = RotationDegrees(q_target_open, run.BodyOrientation(target));
+  }
   Observe(s, PickCheckpoint::kClosed);
   return true;
 }
@@ -266,9 +284,11 @@ bool CheckGrip(PickState& s) {
 void RecordGrip(PickState& s) {
   const PickRunner& run = s.run;
   const int target = s.request.target_body;
-  s.close_pose = PoseInHand(run, target);
-  if (run.FingerTouches(0, target) || run.FingerTouches(1, target))
-    s.result.after_close = s.close_pose;
+  if (target >= 0) {
+    s.close_pose = PoseInHand(run, target);
+    if (run.FingerTouches(0, target) || run.FingerTouches(1, target))
+      s.result.after_close = s.close_pose;
+  }
   s.hand_close = run.HandPosition();
   s.com_close.clear();
   for (int b : s.request.part_bodies) s.com_close.push_back(run.BodyCom(b));
@@ -298,9 +318,11 @@ bool Lift(PickState& s) {
                : Finish(s, PickOutcome::kMissed, "the fingers closed without lifting a part");
   }
   if (!Contains(s.result.lifted_bodies, target)) {
-    return Finish(s, PickOutcome::kWrongPart,
-                  "lifted part " + PartIndexName(s.request, s.result.lifted_bodies[0]) +
-                      " instead of the target part " + PartIndexName(s.request, target));
+    return Finish(
+        s, PickOutcome::kWrongPart,
+        "lifted part " + PartIndexName(s.request, s.result.lifted_bodies[0]) +
+            (target >= 0 ? " instead of the target part " + PartIndexName(s.request, target)
+                         : " where the silhouette's origin lay on no part"));
   }
   s.result.after_lift = TargetSlip(s);
   return true;

@@ -16,6 +16,7 @@
 
 #include "core/checks.h"
 #include "sim/pick/execution.h"
+#include "sim/pick/hand_sensing.h"
 
 namespace binpick::sim::pick_internal {
 
@@ -203,6 +204,64 @@ class PickRunner {
     }
   }
 
+  // What the hand senses now: fingertips, opening, per-finger and palm contact forces and
+  // heights, the wrist's force; never which body a contact is with.
+  HandSensing SenseHand() const {
+    HandSensing hand;
+    const Eigen::Quaterniond q = HandOrientation();
+    const Eigen::Vector3d tcp = HandPosition();
+    for (int f = 0; f < 2; ++f) {
+      const double y = f == 0 ? -d_->qpos[ids_.finger_qpos[0]] : d_->qpos[ids_.finger_qpos[1]];
+      const Eigen::Vector3d tip = tcp + q * Eigen::Vector3d(0.0, y, 0.0);
+      hand.fingertip_W[static_cast<size_t>(f)] = {tip.x(), tip.y(), tip.z()};
+    }
+    hand.opening = Opening();
+    Eigen::Vector3d wrist = Eigen::Vector3d::Zero();
+    for (int i = 0; i < d_->ncon; ++i) {
+      const mjContact& c = d_->contact[i];
+      const int b1 = m_.geom_bodyid[c.geom1];
+      const int b2 = m_.geom_bodyid[c.geom2];
+      const bool g1 = ids_.IsGripperBody(b1);
+      if (g1 == ids_.IsGripperBody(b2)) continue;
+      mjtNum force[6];
+      mj_contactForce(&m_, d_, i, force);
+      const int body = g1 ? b1 : b2;
+      ContactSensing& sensed = body == ids_.finger_body[0]   ? hand.fingers[0]
+                               : body == ids_.finger_body[1] ? hand.fingers[1]
+                                                             : hand.palm;
+      Touch(c.pos[2], force[0], &sensed);
+      // The contact frame's rows are its axes, the normal first, from geom1 to geom2.
+      Eigen::Vector3d f_W = Eigen::Vector3d::Zero();
+      for (int k = 0; k < 3; ++k) {
+        f_W += force[k] * Eigen::Vector3d(c.frame[3 * k], c.frame[3 * k + 1], c.frame[3 * k + 2]);
+      }
+      wrist += g1 ? Eigen::Vector3d(-f_W) : f_W;
+    }
+    hand.wrist_force = wrist.norm();
+    return hand;
+  }
+
+  // Ground truth, for the record only: the body at the highest pushing contact of the
+  // gripper (-1: none).
+  int BodyAtHighestContact() const {
+    int best = -1;
+    double best_z = 0.0;
+    for (int i = 0; i < d_->ncon; ++i) {
+      const mjContact& c = d_->contact[i];
+      const int b1 = m_.geom_bodyid[c.geom1];
+      const int b2 = m_.geom_bodyid[c.geom2];
+      const bool g1 = ids_.IsGripperBody(b1);
+      if (g1 == ids_.IsGripperBody(b2)) continue;
+      mjtNum force[6];
+      mj_contactForce(&m_, d_, i, force);
+      if (force[0] > 0.0 && (best < 0 || c.pos[2] > best_z)) {
+        best = g1 ? b2 : b1;
+        best_z = c.pos[2];
+      }
+    }
+    return best;
+  }
+
   // True when finger i (any of its pad tiles) presses on a non-gripper body (any body if
   // `body` < 0).
   bool FingerTouches(int finger, int body = -1) const {
@@ -227,6 +286,15 @@ class PickRunner {
   }
 
  private:
+  // Adds a contact at height z pushing with normal force fn (N) to `sensed`.
+  static void Touch(double z, double fn, ContactSensing* sensed) {
+    if (!(fn > 0.0)) return;  // a contact within the margin that does not push: not felt.
+    const bool first = !(sensed->force > 0.0);
+    sensed->force += fn;
+    sensed->high_z = first ? z : std::max(sensed->high_z, z);
+    sensed->low_z = first ? z : std::min(sensed->low_z, z);
+  }
+
   void WriteMocap() {
     for (int k = 0; k < 3; ++k) d_->mocap_pos[3 * ids_.mocap + k] = cmd_pos_[k];
     mjtNum* q = d_->mocap_quat + 4 * ids_.mocap;

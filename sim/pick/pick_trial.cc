@@ -247,9 +247,9 @@ CandidateEvaluation PickTrial::EvaluateAll(std::uint64_t seed, std::int64_t inde
     Record(sensed, &common);
     if (sensed.silhouette.status == core::BreakpointStatus::kNoWorkpiece) return finish();
     if (sensed.grasps.empty()) continue;
-    if (sensed.target < 0) {
+    if (!OriginAboveFloor(sensed.origin)) {
       common.outcome = PickOutcome::kNoWorkpiece;
-      common.detail = "the silhouette's origin lies on no part";
+      common.detail = OriginOnFloorReason(sensed.origin);
       continue;
     }
     chosen = &sensed;

@@ -19,18 +19,19 @@
 #include <utility>
 #include <vector>
 
-#include "core/silhouette/breakpoint_follower.h"
 #include "core/planner/grasp.h"
 #include "core/planner/ranking.h"
+#include "core/silhouette/breakpoint_follower.h"
+#include "sim/pick/execution.h"
 #include "sim/pick/grasp_source.h"
 #include "sim/pick/gripper_model.h"
-#include "sim/sensor/laser_sensor.h"
-#include "sim/scene/mujoco_handles.h"
-#include "sim/pick/execution.h"
+#include "sim/pick/hand_sensing.h"
 #include "sim/pick/outcome.h"
+#include "sim/scene/mujoco_handles.h"
 #include "sim/scene/pile.h"
 #include "sim/scene/scenario.h"
 #include "sim/scene/scene.h"
+#include "sim/sensor/laser_sensor.h"
 
 namespace binpick::sim {
 
@@ -106,7 +107,11 @@ struct SensedPart {
   double plan_time = 0.0;             ///< wall-clock seconds of planning.
   std::int64_t points = 0;
   double sensor_time = 0.0;
-  int target = -1;  ///< the scene part under the origin, -1 if none.
+  /// The origin as the laser measured it, against the bin floor and the sensor's noise:
+  /// what decides whether there is anything to pick (OriginAboveFloor).
+  OriginReading origin;
+  /// The scene part under the origin, -1 if none: ground truth, the records' label only.
+  int target = -1;
 };
 
 /// Watches a trial as it happens (snapshots, debugging). Every call is optional; none may

@@ -252,7 +252,9 @@ void PickTrial::Execute(const SensedPart& sensed, const core::Grasp& grasp,
   request.aperture = grasp.aperture;
   request.part_top_z = admission.part_top_z;
   request.tip_z = DescentTipHeight(gripper, admission.grip_z, admission.landing_max_z);
-  request.target_body = scene_.parts()[static_cast<size_t>(sensed.target)].body_id;
+  // The label only: which part the pick was meant for, none if the origin lay on none.
+  request.target_body =
+      sensed.target >= 0 ? scene_.parts()[static_cast<size_t>(sensed.target)].body_id : -1;
   for (const ScenePart& p : scene_.parts()) request.part_bodies.push_back(p.body_id);
   request.rim_z = scenario.bin.height;
   request.floor_z = 0.0;
@@ -275,10 +277,10 @@ void PickTrial::RankCheckExecute(const SensedPart& sensed, int k, const core::Cr
                                  std::uint64_t check_seed, mjData* data, PickTrialResult* r,
                                  bool grip_check) {
   const Scenario& scenario = scene_.scenario();
-  if (sensed.target < 0) {
-    // The origin is on no part (the floor seen through a gap, say): nothing to aim at.
+  if (!OriginAboveFloor(sensed.origin)) {
+    // The origin is the floor seen through a gap, as far as the laser can tell.
     r->outcome = PickOutcome::kNoWorkpiece;
-    r->detail = "the silhouette's origin lies on no part";
+    r->detail = OriginOnFloorReason(sensed.origin);
     return;
   }
   const auto rank_start = Clock::now();

@@ -1,4 +1,6 @@
 // The JSON records of a pick trial (PickTrialResultToJson, PartAttemptsToJson).
+#include <cmath>
+
 #include "core/planner/grasp.h"
 #include "sim/pick/pick_trial.h"
 
@@ -83,6 +85,9 @@ nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
   j["attempts"] = PartAttemptsToJson(r.attempts);
   if (e) {
     j["execution"] = {{"descent_stopped", e->descent_stopped},
+                      {"descent_contact_z", std::isnan(e->descent_contact_z)
+                                                ? nlohmann::ordered_json(nullptr)
+                                                : nlohmann::ordered_json(e->descent_contact_z)},
                       {"tip_z_reached", e->tip_z_reached},
                       {"target_gripped", e->target_gripped},
                       {"grip_opening", e->grip_opening},

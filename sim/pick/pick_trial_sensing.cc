@@ -9,6 +9,7 @@
 #include "sim/pick/pick_trial_common.h"
 #include "sim/pick/silhouette_trial.h"
 #include "sim/sensor/laser_sensor.h"
+#include "sim/sensor/precision.h"
 
 namespace binpick::sim {
 
@@ -17,6 +18,25 @@ using pick_trial_internal::GripperBodies;
 using pick_trial_internal::kExclusionMargin;
 using pick_trial_internal::kPartStride;
 using pick_trial_internal::Seconds;
+
+namespace {
+
+// The origin's reading against the floor (z = 0, the bin's inner floor) and the laser's
+// sigma_z there: at the origin's xy, or under the sensor's pivot if fewer than three
+// cameras see that spot.
+OriginReading MeasuredOrigin(const LaserSensor& sensor, const core::Vec3& origin_W) {
+  OriginReading origin;
+  origin.origin_z = origin_W.z();
+  origin.floor_z = 0.0;
+  ExpectedPrecision precision =
+      ExpectedPrecisionAt(sensor, core::Vec3(origin_W.x(), origin_W.y(), origin.floor_z));
+  if (!precision.valid)
+    precision = ExpectedPrecisionAt(sensor, core::Vec3(0.0, 0.0, origin.floor_z));
+  origin.sigma_z = precision.valid ? precision.sigma_z : 0.0;
+  return origin;
+}
+
+}  // namespace
 
 std::vector<core::SearchRegion::Disc> PickTrial::Exclusions(const std::vector<SensedPart>& parts) {
   std::vector<core::SearchRegion::Disc> discs;
@@ -48,6 +68,7 @@ SensedPart PickTrial::Sense(const mjData& state, std::uint64_t sensor_seed,
     out.plan_error = e.what();
   }
   out.plan_time = Seconds(plan_start);
+  out.origin = MeasuredOrigin(sensor, out.silhouette.origin_W);
   out.target = PartAtPoint(scene_, state, out.silhouette.origin_W, scenario.sensor.laser_pivot);
   return out;
 }

@@ -230,6 +230,48 @@ TEST(PickExecutionTest, FingerLandingOnAnotherPartIsApproachCollision) {
   EXPECT_EQ(run.result.outcome, PickOutcome::kApproachCollision) << run.result.detail;
   EXPECT_TRUE(run.result.descent_stopped);
   EXPECT_EQ(run.result.descent_contact_body, 2);  // part1 (body 0 is the world).
+  EXPECT_NEAR(run.result.descent_contact_z, 0.08, 0.002);
+}
+
+// The hand cannot tell which part it touched: a finger coming down on a neighbour at the
+// height of the target's contacts is the same event as one coming down on the target's own
+// top, and the pick goes on alike (here: closing above both, nothing lifted).
+TEST(PickExecutionTest, LandingOnANeighbourAtTheContactsHeightIsLandingOnTheTarget) {
+  // Grasp centred 3 cm off the box along +y: finger 1 comes down on the box's top.
+  const Eigen::Vector2d center(0.0, 0.03);
+  const PickRun on_target =
+      RunPick(BoxPart("part0", kBoxHalf, 0.0, 0.0), "part0", center, 0.0, 0.04, 0.03);
+  // The same box under finger 1 is now a neighbour; the target lies 20 cm away.
+  const PickRun on_neighbour =
+      RunPick(BoxPart("part0", kBoxHalf, 0.2, 0.0) + BoxPart("part1", kBoxHalf, 0.0, 0.0), "part0",
+              center, 0.0, 0.04, 0.03);
+  Print(on_target.result);
+  Print(on_neighbour.result);
+  for (const PickRun* run : {&on_target, &on_neighbour}) {
+    EXPECT_EQ(run->warnings, 0);
+    EXPECT_TRUE(run->result.descent_stopped);
+    EXPECT_NEAR(run->result.descent_contact_z, 0.03, 0.002);
+    EXPECT_NE(run->result.outcome, PickOutcome::kApproachCollision) << run->result.detail;
+  }
+  EXPECT_EQ(on_target.result.descent_contact_body, 1);     // part0, the target
+  EXPECT_EQ(on_neighbour.result.descent_contact_body, 2);  // part1, the neighbour
+  EXPECT_EQ(on_neighbour.result.outcome, on_target.result.outcome);
+  EXPECT_NEAR(on_neighbour.result.tip_z_reached, on_target.result.tip_z_reached, 5e-4);
+  EXPECT_NEAR(on_neighbour.result.grip_opening, on_target.result.grip_opening, 1e-3);
+}
+
+// Landing well above the planned contacts aborts whatever was touched: here the target
+// itself, 5 cm taller than its measured top says.
+TEST(PickExecutionTest, LandingWellAboveTheContactsAbortsEvenOnTheTarget) {
+  const PickRun run = RunPick(BoxPart("part0", {0.03, 0.02, 0.04}, 0.0, 0.0), "part0", {0.0, 0.03},
+                              0.0, 0.04, 0.03);
+  Print(run.result);
+  EXPECT_EQ(run.warnings, 0);
+  EXPECT_EQ(run.result.outcome, PickOutcome::kApproachCollision) << run.result.detail;
+  EXPECT_TRUE(run.result.descent_stopped);
+  EXPECT_NEAR(run.result.descent_contact_z, 0.08, 0.002);
+  EXPECT_EQ(run.result.descent_contact_body, 1);  // the target: the label, not the reason.
+  EXPECT_NE(run.result.detail.find("above the part's measured top"), std::string::npos);
 }
 
 TEST(PickExecutionTest, ClosingOnEmptyFloorIsMissed) {
