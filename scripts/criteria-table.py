@@ -23,6 +23,16 @@ def interval(w):
     return "[%.1f, %.1f]" % (100 * w[0], 100 * w[1])
 
 
+def wilson(k, n, z=1.959963984540054):
+    """Wilson score interval of k successes in n."""
+    if n == 0:
+        return [0.0, 1.0]
+    p = k / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z / (1 + z * z / n) * (p * (1 - p) / n + z * z / (4 * n * n)) ** 0.5
+    return [centre - half, centre + half]
+
+
 def paired_against_paper(summary, name):
     """Paired first choices against `paper` (the trials' own records)."""
     for c in summary["comparisons"]:
@@ -63,9 +73,12 @@ def scenario_table(out, name, names):
         print("| %s | %s | %s | %s | %s | %s | %s |" % (
             crit, pct(f["success_rate"]), interval(f["wilson95"]), precision(e, 1),
             precision(e, k), rho(e), vs))
+    # Over every pile, as the rows above: a pile without an executed candidate is a failure
+    # of every criterion.
     fc = fit["first_choice"]
+    n = rank["trials"]
     print("| learned (5-fold CV by pile) | %s (%d/%d) | %s | - | - | - | - |" % (
-        pct(fc["success_rate"]), fc["successes"], fc["piles"], interval(fc["wilson95"])))
+        pct(fc["successes"] / n), fc["successes"], n, interval(wilson(fc["successes"], n))))
     for other in names:
         path = os.path.join(out, "%s_model_on_%s_rank.json" % (other, name))
         if other == name or not os.path.exists(path):
@@ -77,7 +90,8 @@ def scenario_table(out, name, names):
             other, pct(f["success_rate"]), interval(f["wilson95"]), precision(e, 1),
             precision(e, k), rho(e)))
     print("\nLearned CV: log loss %.3f, accuracy %.3f against a base rate of %.3f, %d "
-          "candidates.\n" % (fit["log_loss"], fit["accuracy"], fit["base_rate"], fit["samples"]))
+          "candidates of %d piles.\n" % (fit["log_loss"], fit["accuracy"], fit["base_rate"],
+                                        fit["samples"], fc["piles"]))
 
 
 def main():
