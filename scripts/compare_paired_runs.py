@@ -6,8 +6,9 @@ and trial indices, one criterion; e.g. the same run with and without a --set val
 
 Prints a Markdown table, one row per run: successes, the Wilson 95% interval, median and
 p95 points per pick, failures by outcome; then the paired counts (trials only A picked,
-only B) with McNemar's exact two-sided p-value: the same statistics as `binpick trials`
-computes between the criteria of one run (docs/trials.md, "Statistics").
+only B) with McNemar's exact two-sided p-value, and each discordant trial with B's detail:
+the same statistics as `binpick trials` computes between the criteria of one run
+(docs/trials.md, "Statistics").
 """
 import collections
 import json
@@ -83,6 +84,10 @@ def main(name_a, dir_a, name_b, dir_b):
           "only %s %d, neither %d; McNemar exact p = %.3g" %
           (len(a), same_pile, both, name_a, only_a, name_b, only_b,
            len(a) - both - only_a - only_b, mcnemar_exact_p(only_a, only_b)))
+    for k in sorted(a, key=lambda key: key[1]):
+        if (a[k]["outcome"] == "success") != (b[k]["outcome"] == "success"):
+            print("  index %d: %s -> %s: %s" % (k[1], a[k]["outcome"], b[k]["outcome"],
+                                               b[k]["details"].get("detail", "")))
 
 
 if __name__ == "__main__":

@@ -183,25 +183,28 @@ class PickRunner {
 
   bool IsPart(int body) const { return is_part_[static_cast<size_t>(body)]; }
 
+  // Calls f(contact, gripper_is_geom1, force) for every contact between the gripper and
+  // anything else; force is mj_contactForce's (normal first, in the contact frame).
+  template <typename F>
+  void ForEachGripperContactForce(F f) const {
+    for (int i = 0; i < d_->ncon; ++i) {
+      const mjContact& c = d_->contact[i];
+      const bool g1 = ids_.IsGripperBody(m_.geom_bodyid[c.geom1]);
+      if (g1 == ids_.IsGripperBody(m_.geom_bodyid[c.geom2])) continue;
+      mjtNum force[6];
+      mj_contactForce(&m_, d_, i, force);
+      f(c, g1, force);
+    }
+  }
+
   // Calls f(gripper_geom, other_body, other_geom, normal_force) for every contact between
   // the gripper and anything else.
   template <typename F>
   void ForEachGripperContact(F f) const {
-    for (int i = 0; i < d_->ncon; ++i) {
-      const mjContact& c = d_->contact[i];
-      const int b1 = m_.geom_bodyid[c.geom1];
-      const int b2 = m_.geom_bodyid[c.geom2];
-      const bool g1 = ids_.IsGripperBody(b1);
-      const bool g2 = ids_.IsGripperBody(b2);
-      if (g1 == g2) continue;
-      mjtNum force[6];
-      mj_contactForce(&m_, d_, i, force);
-      if (g1) {
-        f(c.geom1, b2, c.geom2, force[0]);
-      } else {
-        f(c.geom2, b1, c.geom1, force[0]);
-      }
-    }
+    ForEachGripperContactForce([&](const mjContact& c, bool g1, const mjtNum* force) {
+      const int mine = g1 ? c.geom1 : c.geom2, other = g1 ? c.geom2 : c.geom1;
+      f(mine, m_.geom_bodyid[other], other, force[0]);
+    });
   }
 
   // What the hand senses now: fingertips, opening, per-finger and palm contact forces and
@@ -217,15 +220,8 @@ class PickRunner {
     }
     hand.opening = Opening();
     Eigen::Vector3d wrist = Eigen::Vector3d::Zero();
-    for (int i = 0; i < d_->ncon; ++i) {
-      const mjContact& c = d_->contact[i];
-      const int b1 = m_.geom_bodyid[c.geom1];
-      const int b2 = m_.geom_bodyid[c.geom2];
-      const bool g1 = ids_.IsGripperBody(b1);
-      if (g1 == ids_.IsGripperBody(b2)) continue;
-      mjtNum force[6];
-      mj_contactForce(&m_, d_, i, force);
-      const int body = g1 ? b1 : b2;
+    ForEachGripperContactForce([&](const mjContact& c, bool g1, const mjtNum* force) {
+      const int body = m_.geom_bodyid[g1 ? c.geom1 : c.geom2];
       ContactSensing& sensed = body == ids_.finger_body[0]   ? hand.fingers[0]
                                : body == ids_.finger_body[1] ? hand.fingers[1]
                                                              : hand.palm;
@@ -236,7 +232,7 @@ class PickRunner {
         f_W += force[k] * Eigen::Vector3d(c.frame[3 * k], c.frame[3 * k + 1], c.frame[3 * k + 2]);
       }
       wrist += g1 ? Eigen::Vector3d(-f_W) : f_W;
-    }
+    });
     hand.wrist_force = wrist.norm();
     return hand;
   }
@@ -246,19 +242,12 @@ class PickRunner {
   int BodyAtHighestContact() const {
     int best = -1;
     double best_z = 0.0;
-    for (int i = 0; i < d_->ncon; ++i) {
-      const mjContact& c = d_->contact[i];
-      const int b1 = m_.geom_bodyid[c.geom1];
-      const int b2 = m_.geom_bodyid[c.geom2];
-      const bool g1 = ids_.IsGripperBody(b1);
-      if (g1 == ids_.IsGripperBody(b2)) continue;
-      mjtNum force[6];
-      mj_contactForce(&m_, d_, i, force);
+    ForEachGripperContactForce([&](const mjContact& c, bool g1, const mjtNum* force) {
       if (force[0] > 0.0 && (best < 0 || c.pos[2] > best_z)) {
-        best = g1 ? b2 : b1;
+        best = m_.geom_bodyid[g1 ? c.geom2 : c.geom1];
         best_z = c.pos[2];
       }
-    }
+    });
     return best;
   }
 

@@ -280,6 +280,9 @@ class PickTrial {
   GraspSource* Source(const std::string& name);
   /// One pick by a grasp source: senses `state`, plans, and executes its first executable
   /// grasp on `data` (after prepare()). `seed` is the depth frame's noise seed.
+  // The request's cell fields: every part's body (for the outcome label), the bin's rim
+  // and floor, the sleep manager and the observer's hooks for `criterion`.
+  void FillCellRequest(const std::string& criterion, PickRequest* request) const;
   void PickWithSource(GraspSource& source, const mjData& state, std::uint64_t seed,
                       const std::function<void()>& prepare, mjData* data, PickTrialResult* result);
   /// Executes one grasp of a source on `data` (its request built by ToPickRequest).

@@ -255,18 +255,8 @@ void PickTrial::Execute(const SensedPart& sensed, const core::Grasp& grasp,
   // The label only: which part the pick was meant for, none if the origin lay on none.
   request.target_body =
       sensed.target >= 0 ? scene_.parts()[static_cast<size_t>(sensed.target)].body_id : -1;
-  for (const ScenePart& p : scene_.parts()) request.part_bodies.push_back(p.body_id);
-  request.rim_z = scenario.bin.height;
-  request.floor_z = 0.0;
   request.grip_check_tolerance = grip_check ? GripCheckTolerance(grasp.aperture) : -1.0;
-  request.sleep = sleep_.get();
-  if (observer_ != nullptr) {
-    const std::string criterion = r->criterion;
-    request.on_checkpoint = [this, criterion](PickCheckpoint checkpoint, const mjData& d) {
-      observer_->OnCheckpoint(criterion, checkpoint, d);
-    };
-    request.step_observer = observer_->StepsOf(criterion);
-  }
+  FillCellRequest(r->criterion, &request);
   r->execution = ExecutePick(*pick_model_, data, ids_, gripper, request);
   r->outcome = r->execution->outcome;
   r->detail = r->execution->detail;
@@ -324,6 +314,19 @@ void PickTrial::RankCheckExecute(const SensedPart& sensed, int k, const core::Cr
     return;
   }
   Execute(sensed, *chosen, *admission, data, r, grip_check);
+}
+
+void PickTrial::FillCellRequest(const std::string& criterion, PickRequest* request) const {
+  for (const ScenePart& p : scene_.parts()) request->part_bodies.push_back(p.body_id);
+  request->rim_z = scene_.scenario().bin.height;
+  request->floor_z = 0.0;
+  request->sleep = sleep_.get();
+  if (observer_ != nullptr) {
+    request->on_checkpoint = [this, criterion](PickCheckpoint checkpoint, const mjData& d) {
+      observer_->OnCheckpoint(criterion, checkpoint, d);
+    };
+    request->step_observer = observer_->StepsOf(criterion);
+  }
 }
 
 }  // namespace binpick::sim

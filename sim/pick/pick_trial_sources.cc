@@ -60,17 +60,7 @@ void PickTrial::ExecutePlanned(const PlannedGrasp& grasp, PickRequest request, i
   r->part_top_z = request.part_top_z;
   r->grip_z = request.tip_z;
   request.target_body = target.body_id;
-  for (const ScenePart& p : scene_.parts()) request.part_bodies.push_back(p.body_id);
-  request.rim_z = scenario.bin.height;
-  request.floor_z = 0.0;
-  request.sleep = sleep_.get();
-  if (observer_ != nullptr) {
-    const std::string criterion = r->criterion;
-    request.on_checkpoint = [this, criterion](PickCheckpoint checkpoint, const mjData& d) {
-      observer_->OnCheckpoint(criterion, checkpoint, d);
-    };
-    request.step_observer = observer_->StepsOf(criterion);
-  }
+  FillCellRequest(r->criterion, &request);
   r->execution = ExecutePick(*pick_model_, data, ids_, scenario.gripper, request);
   r->outcome = r->execution->outcome;
   r->detail = r->execution->detail;
