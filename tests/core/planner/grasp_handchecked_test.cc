@@ -173,8 +173,8 @@ TEST(GraspHandcheckedTest, EquilateralTriangleOverhanging) {
   // Overhanging: w = h while the vertex is in the strip and over the part of the side
   // under the jaw: |delta - d| <= L/2 = 0.015.
   const double s = 0.05, h = s * std::sqrt(3.0) / 2;
-  CheckGrasps(ClosedPolygon({{0, 0}, {s, 0}, {s / 2, h}}), Overhanging(MakeGrasper(0.03, 0.01, 0.12)),
-              TriangleGrasps(s, 0.015));
+  CheckGrasps(ClosedPolygon({{0, 0}, {s, 0}, {s / 2, h}}),
+              Overhanging(MakeGrasper(0.03, 0.01, 0.12)), TriangleGrasps(s, 0.015));
 }
 
 TEST(GraspHandcheckedTest, LShape) {
@@ -194,12 +194,12 @@ TEST(GraspHandcheckedTest, LShape) {
 }
 
 TEST(GraspHandcheckedTest, LShapeOverhanging) {
-  // Overhanging. Arms 0.03 wide, 0.08 long: (0,0) (0.08,0) (0.08,0.03) (0.03,0.03) (0.03,0.08) (0,0.08),
-  // L = 0.02. Across each arm (w = 0.03): the inner finger must clear the other arm
-  // (jaw start >= 0.03, centre >= 0.04) and touch the inner edge (centre <= 0.08 + L/2):
-  // centre 0.04..0.09 along the arm. Along the arms' ends (w = 0.08): bottom edge against
-  // the vertical arm's top (0 <= x <= 0.03): centre x in -0.01..0.04, and the left edge
-  // against the horizontal arm's end: y in -0.01..0.04.
+  // Overhanging. Arms 0.03 wide, 0.08 long: (0,0) (0.08,0) (0.08,0.03) (0.03,0.03) (0.03,0.08)
+  // (0,0.08), L = 0.02. Across each arm (w = 0.03): the inner finger must clear the other arm (jaw
+  // start >= 0.03, centre >= 0.04) and touch the inner edge (centre <= 0.08 + L/2): centre
+  // 0.04..0.09 along the arm. Along the arms' ends (w = 0.08): bottom edge against the vertical
+  // arm's top (0 <= x <= 0.03): centre x in -0.01..0.04, and the left edge against the horizontal
+  // arm's end: y in -0.01..0.04.
   CheckGrasps(
       ClosedPolygon({{0, 0}, {0.08, 0}, {0.08, 0.03}, {0.03, 0.03}, {0.03, 0.08}, {0, 0.08}}),
       Overhanging(MakeGrasper(0.02, 0.005, 0.12)),
@@ -219,27 +219,26 @@ TEST(GraspHandcheckedTest, UShape) {
   // against the slot bottom (w = 0.02, a finger down the slot, its jaw on the slot bottom
   // and between the walls): x in 0.04..0.05. The slot walls face each other across free
   // space: no grasp.
-  CheckGrasps(
-      ClosedPolygon({{0, 0},
-               {0.09, 0},
-               {0.09, 0.06},
-               {0.06, 0.06},
-               {0.06, 0.02},
-               {0.03, 0.02},
-               {0.03, 0.06},
-               {0, 0.06}}),
-      MakeGrasper(0.02, 0.005, 0.12),
-      {{GraspType::kTrapezoid, M_PI / 2, {0.015, 0.04}, 0.03, {0.015, 0.03}, {0.015, 0.05}},
-       {GraspType::kTrapezoid, M_PI / 2, {0.075, 0.04}, 0.03, {0.075, 0.03}, {0.075, 0.05}},
-       {GraspType::kTrapezoid, M_PI / 2, {0.045, 0.03}, 0.09, {0.045, 0.01}, {0.045, 0.05}},
-       {GraspType::kTrapezoid, 0.0, {0.015, 0.03}, 0.06, {0.01, 0.03}, {0.02, 0.03}},
-       {GraspType::kTrapezoid, 0.0, {0.075, 0.03}, 0.06, {0.07, 0.03}, {0.08, 0.03}},
-       {GraspType::kTrapezoid, 0.0, {0.045, 0.01}, 0.02, {0.04, 0.01}, {0.05, 0.01}}});
+  CheckGrasps(ClosedPolygon({{0, 0},
+                             {0.09, 0},
+                             {0.09, 0.06},
+                             {0.06, 0.06},
+                             {0.06, 0.02},
+                             {0.03, 0.02},
+                             {0.03, 0.06},
+                             {0, 0.06}}),
+              MakeGrasper(0.02, 0.005, 0.12),
+              {{GraspType::kTrapezoid, M_PI / 2, {0.015, 0.04}, 0.03, {0.015, 0.03}, {0.015, 0.05}},
+               {GraspType::kTrapezoid, M_PI / 2, {0.075, 0.04}, 0.03, {0.075, 0.03}, {0.075, 0.05}},
+               {GraspType::kTrapezoid, M_PI / 2, {0.045, 0.03}, 0.09, {0.045, 0.01}, {0.045, 0.05}},
+               {GraspType::kTrapezoid, 0.0, {0.015, 0.03}, 0.06, {0.01, 0.03}, {0.02, 0.03}},
+               {GraspType::kTrapezoid, 0.0, {0.075, 0.03}, 0.06, {0.07, 0.03}, {0.08, 0.03}},
+               {GraspType::kTrapezoid, 0.0, {0.045, 0.01}, 0.02, {0.04, 0.01}, {0.05, 0.01}}});
 }
 
 TEST(GraspHandcheckedTest, UShapeOverhanging) {
-  // Overhanging. 0.09 x 0.06 with a slot 0.03 wide and 0.04 deep from the top: prongs 0 <= x <= 0.03 and
-  // 0.06 <= x <= 0.09, slot bottom at y = 0.02. L = 0.02, fingers 0.005 thick (one fits in
+  // Overhanging. 0.09 x 0.06 with a slot 0.03 wide and 0.04 deep from the top: prongs 0 <= x <=
+  // 0.03 and 0.06 <= x <= 0.09, slot bottom at y = 0.02. L = 0.02, fingers 0.005 thick (one fits in
   // the slot). Across a prong (w = 0.03, one finger in the slot): its jaw clears the slot
   // bottom (centre y >= 0.02 + L/2) and may stick out above the U (y <= 0.06 + L/2): y in
   // 0.03..0.07. Across the whole U (w = 0.09): y in -0.01..0.07. Bottom against a prong top
@@ -249,13 +248,13 @@ TEST(GraspHandcheckedTest, UShapeOverhanging) {
   // The slot walls face each other across free space: no grasp.
   CheckGrasps(
       ClosedPolygon({{0, 0},
-               {0.09, 0},
-               {0.09, 0.06},
-               {0.06, 0.06},
-               {0.06, 0.02},
-               {0.03, 0.02},
-               {0.03, 0.06},
-               {0, 0.06}}),
+                     {0.09, 0},
+                     {0.09, 0.06},
+                     {0.06, 0.06},
+                     {0.06, 0.02},
+                     {0.03, 0.02},
+                     {0.03, 0.06},
+                     {0, 0.06}}),
       Overhanging(MakeGrasper(0.02, 0.005, 0.12)),
       {{GraspType::kTrapezoid, M_PI / 2, {0.015, 0.05}, 0.03, {0.015, 0.03}, {0.015, 0.07}},
        {GraspType::kTrapezoid, M_PI / 2, {0.075, 0.05}, 0.03, {0.075, 0.03}, {0.075, 0.07}},
@@ -282,9 +281,9 @@ TEST(GraspHandcheckedTest, Ring) {
 }
 
 TEST(GraspHandcheckedTest, RingOverhanging) {
-  // Overhanging, the same ring. Across the ring (w = 0.08): while the strip meets it, |delta| <= 0.04 + L/2, twice.
-  // Each of the four walls (w = 0.02) with one finger in the hole: its jaw between the
-  // hole's side walls, |delta| <= 0.02 - L/2 = 0.005.
+  // Overhanging, the same ring. Across the ring (w = 0.08): while the strip meets it, |delta| <=
+  // 0.04 + L/2, twice. Each of the four walls (w = 0.02) with one finger in the hole: its jaw
+  // between the hole's side walls, |delta| <= 0.02 - L/2 = 0.005.
   Silhouette ring = ClosedPolygon({{-0.04, -0.04}, {0.04, -0.04}, {0.04, 0.04}, {-0.04, 0.04}});
   ring.contours.push_back({{{-0.02, -0.02}, {-0.02, 0.02}, {0.02, 0.02}, {0.02, -0.02}}, true});
   CheckGrasps(ring, Overhanging(MakeGrasper(0.03, 0.01, 0.12)),

@@ -110,10 +110,10 @@ TEST(GraspTest, AMinimumJawOverlapWidensTheRectanglesRanges) {
 }
 
 TEST(GraspTest, RectangleOverhanging) {
-  // The overhanging model (M = 0). 0.06 x 0.04, L = 0.03: bottom/top at theta = 0, aperture 0.04; w is flat while both
-  // jaws overlap both edges: delta in (0 - L/2, 0.06 + L/2) = (-0.015, 0.075). Right/left
-  // at theta = pi/2, aperture 0.06, delta = y in (-0.015, 0.055). No vertex lies strictly between
-  // the directions of its edges opposite an edge, so no triangle.
+  // The overhanging model (M = 0). 0.06 x 0.04, L = 0.03: bottom/top at theta = 0, aperture 0.04; w
+  // is flat while both jaws overlap both edges: delta in (0 - L/2, 0.06 + L/2) = (-0.015, 0.075).
+  // Right/left at theta = pi/2, aperture 0.06, delta = y in (-0.015, 0.055). No vertex lies
+  // strictly between the directions of its edges opposite an edge, so no triangle.
   const auto s = NormalizedPolygon({{0, 0}, {0.06, 0}, {0.06, 0.04}, {0, 0.04}});
   const auto grasps = FindGrasps(s, Overhanging(Default()));
   ASSERT_EQ(grasps.size(), 2u) << Describe(grasps);
@@ -196,7 +196,8 @@ TEST(GraspTest, LBracket) {
   // [0.005, 0.015]) and the jaw on the long edge (delta >= 0.015): a single delta, no
   // tolerance, no grasp. The inner corner is a C, but no edge is in its open orientation
   // window: no tunnel.
-  const auto s = NormalizedPolygon({{0, 0}, {0.08, 0}, {0.08, 0.02}, {0.02, 0.02}, {0.02, 0.08}, {0, 0.08}});
+  const auto s =
+      NormalizedPolygon({{0, 0}, {0.08, 0}, {0.08, 0.02}, {0.02, 0.02}, {0.02, 0.08}, {0, 0.08}});
   const auto grasps = FindGrasps(s, Default());
   ASSERT_EQ(grasps.size(), 2u) << Describe(grasps);
   for (const auto& g : grasps) {
@@ -208,8 +209,9 @@ TEST(GraspTest, LBracket) {
 }
 
 TEST(GraspTest, LBracketOverhanging) {
-  // The overhanging model (M = 0). Arms 0.02 thick, 0.08 long. Trapezoids (w flat while both jaws overlap the common
-  // part of the two edges' projections, trimmed where a finger body would enter the part):
+  // The overhanging model (M = 0). Arms 0.02 thick, 0.08 long. Trapezoids (w flat while both jaws
+  // overlap the common part of the two edges' projections, trimmed where a finger body would enter
+  // the part):
   //  bottom / inner horizontal: w 0.02, common part x in [0.02, 0.08], so delta in
   //    (0.005, 0.095), trimmed to [0.035, 0.095) by the vertical arm (finger 2's body lies
   //    above the inner edge and must stay right of x = 0.02);
@@ -217,7 +219,8 @@ TEST(GraspTest, LBracketOverhanging) {
   //  bottom / top of the vertical arm (x in [0, 0.02]): w 0.08, delta in (-0.015, 0.035);
   //  right end (y in [0, 0.02]) / left: w 0.08, delta in (-0.015, 0.035).
   // The inner corner is a C, but no edge is in its open orientation window: no tunnel.
-  const auto s = NormalizedPolygon({{0, 0}, {0.08, 0}, {0.08, 0.02}, {0.02, 0.02}, {0.02, 0.08}, {0, 0.08}});
+  const auto s =
+      NormalizedPolygon({{0, 0}, {0.08, 0}, {0.08, 0.02}, {0.02, 0.02}, {0.02, 0.08}, {0, 0.08}});
   const auto grasps = FindGrasps(s, Overhanging(Default()));
   ASSERT_EQ(grasps.size(), 4u) << Describe(grasps);
   EXPECT_EQ(Count(grasps, GraspType::kTrapezoid), 4);
@@ -240,13 +243,13 @@ TEST(GraspTest, LBracketOverhanging) {
 // The U of examples/silhouettes/u_channel.json.
 Silhouette UChannel() {
   return NormalizedPolygon({{0, 0},
-                  {0.1, 0},
-                  {0.1, 0.06},
-                  {0.07, 0.06},
-                  {0.07, 0.02},
-                  {0.03, 0.02},
-                  {0.03, 0.06},
-                  {0, 0.06}});
+                            {0.1, 0},
+                            {0.1, 0.06},
+                            {0.07, 0.06},
+                            {0.07, 0.02},
+                            {0.03, 0.02},
+                            {0.03, 0.06},
+                            {0, 0.06}});
 }
 
 TEST(GraspTest, UChannelBridgesItsSlotWhenTheFingerIsLonger) {
