@@ -17,7 +17,7 @@ done
 rm -rf "$OUT"
 mkdir -p "$OUT"
 SC="$SRC/tests/data/trials_tiny.json"
-"$BIN" trials --scenario "$SC" --trials 6 --seed 3 --threads 2 --criteria paper,centroid \
+"$BIN" trials --scenario "$SC" --trials 6 --seed 1 --threads 2 --criteria paper,centroid \
   --snapshots 1 --replay --out "$OUT/run" > "$OUT/trials.log" 2>&1 || fail "trials: $(tail -3 "$OUT/trials.log")"
 "$BIN" report "$OUT/run" > /dev/null || fail "report"
 REPLAY="$OUT/run/snapshots/trial_000000/replay.html"
