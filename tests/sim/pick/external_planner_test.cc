@@ -168,14 +168,16 @@ TEST(ExternalPlannerTest, ProtocolTwoErrors) {
 }
 
 TEST(ExternalPlannerTest, MeasuresTheProcessCpuTime) {
-  // A busy shell loop: its CPU time is counted; a sleeping one's stays far below its wall.
+  // A busy shell loop's CPU time is counted; a process sleeping 1 s uses almost none (the
+  // measure is the process's CPU, not the clock; the bounds hold at any machine load).
   const PlannerProcessResult busy =
       RunPlannerProcess("i=0; while [ $i -lt 200000 ]; do i=$((i+1)); done", "", 60.0);
   EXPECT_EQ(busy.error, "");
   EXPECT_GT(busy.cpu_time_s, 0.0);
   const PlannerProcessResult idle = RunPlannerProcess("sleep 1", "", 60.0);
   EXPECT_GE(idle.cpu_time_s, 0.0);
-  EXPECT_LT(idle.cpu_time_s, 0.5 * idle.wall_time_s);
+  EXPECT_LT(idle.cpu_time_s, 0.5);
+  EXPECT_GT(busy.cpu_time_s, idle.cpu_time_s);
 }
 
 TEST(ExternalPlannerTest, KeepsALongerStderrTailForTheLog) {
