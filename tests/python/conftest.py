@@ -2,28 +2,25 @@
 import os
 import pathlib
 import subprocess
+import sys
 import json
 
 import pytest
 
 SOURCE = pathlib.Path(os.environ.get("BINPICK_SOURCE_DIR",
                                      pathlib.Path(__file__).resolve().parents[2]))
+sys.path.insert(0, str(SOURCE / "tests" / "support"))
+import canonical  # noqa: E402  (the CLI tests' wall-clock keys)
 CLI = os.environ.get("BINPICK_CLI", str(SOURCE / "build" / "eval" / "binpick"))
 TINY = str(SOURCE / "tests" / "data" / "trials_tiny.json")
 
-# Keys that hold wall-clock times: they differ between any two runs (those of
-# tests/eval/golden_cli_test.sh's canonical form, and the summary's per-hour rate).
-WALL_CLOCK = {"wall_time_s", "planning_time_s", "wall_time", "trials_per_hour_wall",
-              "wall_time_per_trial_s", "planning_time_per_trial_s", "timing",
-              "planning_cpu_time_s"}
+# Keys that hold wall-clock times: they differ between any two runs (those of the CLI
+# tests' canonical form, and the summary's per-hour rate).
+WALL_CLOCK = canonical.WALL | {"wall_time", "trials_per_hour_wall"}
 
 
 def strip_wall_clock(value):
-    if isinstance(value, dict):
-        return {k: strip_wall_clock(v) for k, v in value.items() if k not in WALL_CLOCK}
-    if isinstance(value, list):
-        return [strip_wall_clock(v) for v in value]
-    return value
+    return canonical.strip(value, WALL_CLOCK)
 
 
 def canonical_file(path, folder):

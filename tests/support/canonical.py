@@ -12,12 +12,12 @@ WALL = {"wall_time_s", "planning_time_s", "wall_time_per_trial_s", "planning_tim
         "timing", "planning_cpu_time_s"}
 
 
-def strip(value):
-    """value without the WALL keys at any depth; key order kept."""
+def strip(value, keys=WALL):
+    """value without the `keys` at any depth; key order kept."""
     if isinstance(value, dict):
-        return {k: strip(v) for k, v in value.items() if k not in WALL}
+        return {k: strip(v, keys) for k, v in value.items() if k not in keys}
     if isinstance(value, list):
-        return [strip(v) for v in value]
+        return [strip(v, keys) for v in value]
     return value
 
 
