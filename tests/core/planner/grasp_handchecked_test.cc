@@ -209,6 +209,18 @@ TEST(GraspHandcheckedTest, LShapeOverhanging) {
        {GraspType::kTrapezoid, M_PI / 2, {0.04, 0.015}, 0.08, {0.04, -0.01}, {0.04, 0.04}}});
 }
 
+// 0.09 x 0.06 with a slot 0.03 wide and 0.04 deep from the top.
+Silhouette UShape() {
+  return ClosedPolygon({{0, 0},
+                        {0.09, 0},
+                        {0.09, 0.06},
+                        {0.06, 0.06},
+                        {0.06, 0.02},
+                        {0.03, 0.02},
+                        {0.03, 0.06},
+                        {0, 0.06}});
+}
+
 TEST(GraspHandcheckedTest, UShape) {
   // 0.09 x 0.06 with a slot 0.03 wide and 0.04 deep from the top: prongs 0 <= x <= 0.03 and
   // 0.06 <= x <= 0.09, slot bottom at y = 0.02. L = 0.02, fingers 0.005 thick (one fits in
@@ -219,15 +231,7 @@ TEST(GraspHandcheckedTest, UShape) {
   // against the slot bottom (w = 0.02, a finger down the slot, its jaw on the slot bottom
   // and between the walls): x in 0.04..0.05. The slot walls face each other across free
   // space: no grasp.
-  CheckGrasps(ClosedPolygon({{0, 0},
-                             {0.09, 0},
-                             {0.09, 0.06},
-                             {0.06, 0.06},
-                             {0.06, 0.02},
-                             {0.03, 0.02},
-                             {0.03, 0.06},
-                             {0, 0.06}}),
-              MakeGrasper(0.02, 0.005, 0.12),
+  CheckGrasps(UShape(), MakeGrasper(0.02, 0.005, 0.12),
               {{GraspType::kTrapezoid, M_PI / 2, {0.015, 0.04}, 0.03, {0.015, 0.03}, {0.015, 0.05}},
                {GraspType::kTrapezoid, M_PI / 2, {0.075, 0.04}, 0.03, {0.075, 0.03}, {0.075, 0.05}},
                {GraspType::kTrapezoid, M_PI / 2, {0.045, 0.03}, 0.09, {0.045, 0.01}, {0.045, 0.05}},
@@ -247,15 +251,7 @@ TEST(GraspHandcheckedTest, UShapeOverhanging) {
   // bottom (w = 0.02, a finger down the slot, its jaw between the walls): x in 0.04..0.05.
   // The slot walls face each other across free space: no grasp.
   CheckGrasps(
-      ClosedPolygon({{0, 0},
-                     {0.09, 0},
-                     {0.09, 0.06},
-                     {0.06, 0.06},
-                     {0.06, 0.02},
-                     {0.03, 0.02},
-                     {0.03, 0.06},
-                     {0, 0.06}}),
-      Overhanging(MakeGrasper(0.02, 0.005, 0.12)),
+      UShape(), Overhanging(MakeGrasper(0.02, 0.005, 0.12)),
       {{GraspType::kTrapezoid, M_PI / 2, {0.015, 0.05}, 0.03, {0.015, 0.03}, {0.015, 0.07}},
        {GraspType::kTrapezoid, M_PI / 2, {0.075, 0.05}, 0.03, {0.075, 0.03}, {0.075, 0.07}},
        {GraspType::kTrapezoid, M_PI / 2, {0.045, 0.03}, 0.09, {0.045, -0.01}, {0.045, 0.07}},
