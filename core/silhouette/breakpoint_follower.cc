@@ -82,6 +82,11 @@ const char* BreakpointStatusName(BreakpointStatus status) {
   return "unknown";
 }
 
+std::int64_t CountMeasurements(const std::vector<MeasurementRecord>& trace, MeasurementKind kind) {
+  return std::count_if(trace.begin(), trace.end(),
+                       [kind](const MeasurementRecord& m) { return m.kind == kind; });
+}
+
 SearchRegion::Disc DiscAround(const BreakpointResult& result, double margin) {
   SearchRegion::Disc disc;
   std::vector<Vec2> points{result.origin_W.head<2>()};

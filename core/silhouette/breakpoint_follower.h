@@ -124,6 +124,9 @@ struct MeasurementRecord {
   MeasurementKind kind = MeasurementKind::kRandom;
 };
 
+/// The measurements of a trace of one kind.
+std::int64_t CountMeasurements(const std::vector<MeasurementRecord>& trace, MeasurementKind kind);
+
 /// A chain of located break points, part on the left.
 struct BreakChain {
   std::vector<Vec2> points;

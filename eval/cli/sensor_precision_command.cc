@@ -1,16 +1,21 @@
-// `binpick sensor-precision [--scenario F]`: the laser sensor measured on flat targets
-// across the bin; prints JSON with sigma_z_mm, sigma_xy_mm and the points used, next to
-// the analytic expectation from the geometry and the diode model, and the paper's figures.
+// `binpick sensor-precision [--scenario F] [--set PATH=V]...`: the laser sensor measured on
+// flat targets across the bin; prints JSON with sigma_z_mm, sigma_xy_mm and the points used,
+// next to the analytic expectation from the geometry and the diode model, and the paper's
+// figures. --set changes the scenario as `trials --set` does (one value each), so a sweep's
+// points can be measured one by one.
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "core/errors.h"
 #include "eval/cli/command_registry.h"
 #include "eval/cli/options.h"
+#include "eval/io/output_file.h"
 #include "eval/io/ply_writer.h"
+#include "eval/run/trial_runner.h"
 #include "sim/scene/scenario.h"
 #include "sim/sensor/flat_targets.h"
 #include "sim/sensor/sensor_def.h"
@@ -23,7 +28,23 @@ struct Options {
   int grid = 15;
   std::string ply;
   std::string ply_format = "binary";
+  std::vector<std::string> sets;
 };
+
+// The scenario file with the --set values applied, loaded and validated as every command
+// loads a scenario.
+sim::Scenario ScenarioWithSets(const std::string& file, const std::vector<std::string>& sets) {
+  if (sets.empty()) return sim::LoadScenario(file);
+  nlohmann::json j = nlohmann::json::parse(ReadFileOrThrow(file), nullptr, false);
+  core::ThrowUnless(!j.is_discarded() && j.is_object(), file + ": not a JSON object");
+  for (const std::string& text : sets) {
+    const SetOption set = ParseSetOption(text);
+    core::ThrowUnless(set.values.size() == 1,
+                      "--set " + text + ": sensor-precision takes one value per path");
+    ApplySetValue(j, set.path, set.values[0]);
+  }
+  return sim::ParseScenario(j, file);
+}
 
 // The plates of a scenario's bin: its inner size, walls, and heights floor, half and rim.
 // The scenario is loaded and validated as every command loads it (sim::LoadScenario).
@@ -59,8 +80,9 @@ void Run(const Options& o) {
   sim::SensorDef sensor;
   sim::FlatTargetOptions targets;
   const std::string& file = o.scene.scenario;
+  core::ThrowUnless(o.sets.empty() || !file.empty(), "--set needs --scenario");
   if (!file.empty()) {
-    const sim::Scenario scenario = sim::LoadScenario(file);
+    const sim::Scenario scenario = ScenarioWithSets(file, o.sets);
     sensor = scenario.sensor;
     TargetsFromScenario(scenario, targets);
   }
@@ -74,6 +96,7 @@ void Run(const Options& o) {
   out["scenario"] = file.empty() ? "(paper defaults)" : file;
   out["seed"] = o.scene.seed;
   out["grid"] = o.grid;
+  if (!o.sets.empty()) out["set"] = o.sets;
   out["paper"] = {{"sigma_z_mm", 0.7}, {"sigma_xy_mm", 0.3}};
   out["by_height"] = nlohmann::json::array();
   for (const sim::FlatTargetLevel& l : result.levels)
@@ -114,6 +137,8 @@ void Setup(CLI::App& app) {
                "Aims per plate: grid x grid (default 15)");
   app.add_option("--ply", o->ply, "Also write every measured point to this PLY file");
   app.add_option("--ply-format", o->ply_format, "binary (default) or ascii");
+  app.add_option("--set", o->sets, "PATH=VALUE: set a scenario value (needs --scenario; repeatable)")
+      ->allow_extra_args(false);
   app.callback([o] { Run(*o); });
 }
 

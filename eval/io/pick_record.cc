@@ -49,6 +49,9 @@ TrialRecord PickJsonToRecord(const OrderedJson& pick) {
   // Deterministic extras only (no wall-clock value: see trial_record.h).
   nlohmann::json d = nlohmann::json::object();
   for (const char* key : kDetailKeys) d[key] = nlohmann::json(pick.at(key));
+  for (const char* key : {"points_by_phase", "verification"}) {
+    if (pick.contains(key)) d[key] = nlohmann::json(pick.at(key));
+  }
   // A protocol-2 planner's own diagnostics (bounded, see sim/pick/external_planner.h).
   if (pick.contains("planner_info")) d["planner_info"] = nlohmann::json(pick.at("planner_info"));
   if (pick.contains("planner_request_protocol")) {

@@ -118,6 +118,7 @@ TrialRecord CriterionChoice(const sim::CandidateEvaluation& e, size_t c,
   const sim::CandidateOutcome* first = nullptr;
   std::int64_t passed_points = 0;
   double passed_sensing = 0.0;
+  sim::GraspVerification passed_checks;  // what the passed-over candidates' checks found
   int walked = 0;
   for (size_t g : RankOrder(e.scores[c])) {
     if (!e.feasible[g]) continue;
@@ -132,6 +133,13 @@ TrialRecord CriterionChoice(const sim::CandidateEvaluation& e, size_t c,
       break;
     }
     passed_points += candidate.result.points - e.common.points;
+    if (const auto& v = candidate.result.verification; v && e.common.verification) {
+      const sim::GraspVerification& common = *e.common.verification;
+      passed_checks.checked += v->checked - common.checked;
+      passed_checks.landing += v->landing - common.landing;
+      passed_checks.palm += v->palm - common.palm;
+      passed_checks.contacts += v->contacts - common.contacts;
+    }
     passed_sensing += candidate.result.sensing_time_s - e.common.sensing_time_s;
     (*choice)["passed_over"] = (*choice)["passed_over"].get<int>() + 1;
   }
@@ -144,6 +152,14 @@ TrialRecord CriterionChoice(const sim::CandidateEvaluation& e, size_t c,
     result.detail = "no admissible grasp among its " + std::to_string(k) + " best";
   }
   result.points += passed_points;
+  // The grasps passed over were checked and rejected for their landing zones.
+  if (result.points_by_phase) result.points_by_phase->verification += passed_points;
+  if (result.verification) {
+    result.verification->checked += passed_checks.checked;
+    result.verification->landing += passed_checks.landing;
+    result.verification->palm += passed_checks.palm;
+    result.verification->contacts += passed_checks.contacts;
+  }
   result.sensing_time_s += passed_sensing;
   result.simulated_time_s += passed_sensing;
   return PickTrialResultToRecord(result);

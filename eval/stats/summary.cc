@@ -42,6 +42,22 @@ std::optional<double> Mean(const std::vector<double>& values) {
   return sum / static_cast<double>(values.size());
 }
 
+// {phase: {n, median, p95}} of details.points_by_phase, when every record has it (the
+// silhouette pipeline's picks); null otherwise (grasp sources, or no records).
+OrderedJson PhasesSummary(const std::vector<const TrialRecord*>& records) {
+  static constexpr const char* kPhases[] = {"origin", "march", "following", "verification"};
+  if (records.empty()) return nullptr;
+  std::map<std::string, std::vector<double>> values;
+  for (const TrialRecord* r : records) {
+    const auto phases = r->details.find("points_by_phase");
+    if (phases == r->details.end() || !phases->is_object()) return nullptr;
+    for (const char* phase : kPhases) values[phase].push_back(phases->value(phase, 0.0));
+  }
+  OrderedJson j;
+  for (const char* phase : kPhases) j[phase] = QuantileSummary(values[phase], false);
+  return j;
+}
+
 OrderedJson CriterionSummary(const std::vector<const TrialRecord*>& records) {
   const auto n = static_cast<std::int64_t>(records.size());
   std::int64_t successes = 0;
@@ -87,6 +103,9 @@ OrderedJson CriterionSummary(const std::vector<const TrialRecord*>& records) {
   j["slip_mm"] = QuantileSummary(slip_mm, true);
   j["slip_deg"] = QuantileSummary(slip_deg, true);
   j["measurements_per_pick"] = QuantileSummary(points, false);
+  if (OrderedJson phases = PhasesSummary(records); !phases.is_null()) {
+    j["measurements_by_phase"] = std::move(phases);
+  }
   j["sensing_time_s"] = OrNull(Mean(sensing));
   j["simulated_time_per_trial_s"] =
       n > 0 ? OrderedJson(simulated_total / static_cast<double>(n)) : OrderedJson(nullptr);

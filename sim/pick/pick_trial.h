@@ -58,6 +58,25 @@ struct PartAttempt {
   std::optional<double> aperture;
 };
 
+/// A pick's range measurements by what they were for (they sum to PickTrialResult::points).
+struct PointsByPhase {
+  std::int64_t origin = 0;        ///< step i): the random points, the highest the origin.
+  std::int64_t march = 0;         ///< step iii): the marches from the origin to a break.
+  std::int64_t following = 0;     ///< step iv): following breaks, bisections included.
+  std::int64_t verification = 0;  ///< the landing and contact checks of the grasps tried.
+};
+
+/// What the checks before a grasp is executed did, over every part tried: the grasps
+/// measured, and the grasps rejected by reason (known geometry first, for free).
+struct GraspVerification {
+  int checked = 0;  ///< grasps whose landing zones and contacts were measured.
+  int wall = 0;     ///< the palm would hit the bin wall.
+  int wide = 0;     ///< too close to the maximum opening to come down beside the part.
+  int landing = 0;  ///< something high in a landing zone: too little of the part to grip.
+  int palm = 0;     ///< something under the palm's footprint higher than its bottom.
+  int contacts = 0;  ///< a gap between the search's origin and a contact: not the traced part.
+};
+
 /// How one criterion's pick ended.
 struct PickTrialResult {
   std::string criterion;
@@ -91,6 +110,10 @@ struct PickTrialResult {
   std::optional<PlannedGrasp> planned_grasp;
   std::optional<PickResult> execution;  ///< the physical pick, if one ran.
   std::int64_t points = 0;              ///< range measurements: silhouette + checks.
+  /// The same by phase, and the checks before the executed grasp: for the silhouette
+  /// pipeline's picks (a grasp source's points are its own, counted in `points` only).
+  std::optional<PointsByPhase> points_by_phase;
+  std::optional<GraspVerification> verification;
   double sensing_time_s = 0.0;          ///< simulated sensor time of those points.
   double planning_time_s = 0.0;         ///< wall-clock planning + ranking time.
   double simulated_time_s = 0.0;        ///< sensor time + simulated pick time.
@@ -230,10 +253,13 @@ class PickTrial {
   };
   /// Why a grasp is not tried: "" if it may be; else the free geometric reason.
   std::string RuledOutByGeometry(const core::Grasp& grasp) const;
-  /// Measures the part's heights at the grasp and its landing zones with `checks`;
-  /// nullopt if the pads would not get far enough down the part's side.
+  /// Measures the part's heights at the grasp and its landing zones with `checks` (and,
+  /// under planner.verify "full", the palm's footprint and the walks to the contacts);
+  /// nullopt if the pads would not get far enough down the part's side ("landing" in
+  /// `rejected`), the palm would meet something ("palm") or a contact is not on the traced
+  /// part ("contacts").
   std::optional<Admission> CheckLanding(const SensedPart& sensed, const core::Grasp& grasp,
-                                        LaserSensor* checks) const;
+                                        LaserSensor* checks, std::string* rejected) const;
   /// Executes `grasp` on `data` and records it in `result`.
   /// With `grip_check`, the pick releases a grasp whose fingers close far inside the
   /// planned aperture (PickRequest::grip_check_tolerance).

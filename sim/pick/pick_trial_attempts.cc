@@ -9,6 +9,7 @@
 #include "core/geometry/polyline_approximation.h"
 #include "core/geometry/silhouette.h"
 #include "core/planner/ranking.h"
+#include "sim/pick/grasp_verification.h"
 #include "sim/pick/pick_trial.h"
 #include "sim/pick/pick_trial_common.h"
 #include "sim/sensor/laser_sensor.h"
@@ -52,8 +53,16 @@ bool InsideOutline(const core::Silhouette& silhouette, const core::Vec2& p) {
   return inside;
 }
 
-// Inside the silhouette or within `tolerance` of any of its edges.
-bool OnOutline(const core::Silhouette& silhouette, const core::Vec2& p, double tolerance) {
+// Whether the silhouette has an inside (a closed contour): open chains bound no area.
+bool HasInside(const core::Silhouette& silhouette) {
+  for (const core::Contour& contour : silhouette.contours) {
+    if (contour.closed) return true;
+  }
+  return false;
+}
+
+// Within `tolerance` of any of the silhouette's edges.
+bool NearOutline(const core::Silhouette& silhouette, const core::Vec2& p, double tolerance) {
   for (const core::Contour& contour : silhouette.contours) {
     const size_t n = contour.points.size();
     const size_t edges = contour.closed ? n : n - 1;
@@ -63,7 +72,7 @@ bool OnOutline(const core::Silhouette& silhouette, const core::Vec2& p, double t
       }
     }
   }
-  return InsideOutline(silhouette, p);
+  return false;
 }
 
 // Whether the palm (the hand's widest part, far below the rim at any grasp depth) stays
@@ -187,11 +196,14 @@ std::string PickTrial::RuledOutByGeometry(const core::Grasp& grasp) const {
 
 std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& sensed,
                                                             const core::Grasp& grasp,
-                                                            LaserSensor* checks) const {
-  const GripperDef& gripper = scene_.scenario().gripper;
+                                                            LaserSensor* checks,
+                                                            std::string* rejected) const {
+  const Scenario& scenario = scene_.scenario();
+  const GripperDef& gripper = scenario.gripper;
   const auto height = [checks](const core::Vec2& xy, double* max_z) {
     if (const auto p = checks->Measure(xy)) *max_z = std::max(*max_z, p->z());
   };
+  const bool has_inside = HasInside(sensed.normalized);
   // The part's heights: at the centre and just inside each contact (along it, where
   // that is on the part). A tilted part is lower at one contact: the fingertips must
   // get below the lower one, so the descent is set from the lower contact's median
@@ -208,7 +220,7 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
       const core::Vec2 inset =
           length > kTopInset ? core::Vec2(at + to_center * (kTopInset / length)) : at;
       // A finger bridging a notch touches at its ends: its middle is over the notch.
-      if (!InsideOutline(sensed.normalized, inset)) continue;
+      if (has_inside && !InsideOutline(sensed.normalized, inset)) continue;
       double z = -std::numeric_limits<double>::infinity();
       height(inset, &z);
       if (std::isfinite(z)) readings.push_back(z);
@@ -220,19 +232,37 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
   }
   if (!std::isfinite(top)) top = sensed.silhouette.origin_W.z();
   if (!std::isfinite(grip)) grip = top;
-  // The landing zones, where they are off the part itself (its own top is not in the
-  // fingers' way: the planner put them outside its outline).
+  // The landing zones, but for readings next to the outline, which would see the part's
+  // edge. Zone points inside the outline are measured: where a finger would come down on
+  // the part's own higher face (a notch, a tilted part), that face is in its way.
   double landing = -std::numeric_limits<double>::infinity();
   for (const LandingZone& zone :
        FingerLandingZones(gripper, grasp.center, grasp.theta, grasp.aperture)) {
     for (const Eigen::Vector2d& xy : zone.SamplePoints()) {
-      if (!OnOutline(sensed.normalized, xy, kOutlineTolerance)) height(xy, &landing);
+      if (!NearOutline(sensed.normalized, xy, kOutlineTolerance)) height(xy, &landing);
     }
   }
   if (!std::isfinite(landing)) landing = 0.0;  // no return at all: assume the floor.
   const double tip = DescentTipHeight(gripper, grip, landing);
   if (grip - tip < std::min(kMinInsertionFraction * gripper.insertion_depth, kMinGripHeight)) {
+    *rejected = "landing";
     return std::nullopt;
+  }
+  if (scenario.planner.verify == "full") {
+    const HeightReading reading = [checks](const Eigen::Vector2d& xy) -> std::optional<double> {
+      if (const auto p = checks->Measure(xy)) return p->z();
+      return std::nullopt;
+    };
+    if (!PalmObstruction(gripper, grasp, tip, reading).empty()) {
+      *rejected = "palm";
+      return std::nullopt;
+    }
+    if (!GapToContacts(sensed.normalized, sensed.silhouette.origin_W, grasp,
+                       scenario.planner.silhouette.dz, kTopInset, reading)
+             .empty()) {
+      *rejected = "contacts";
+      return std::nullopt;
+    }
   }
   return Admission{top, grip, landing};
 }
@@ -284,7 +314,8 @@ void PickTrial::RankCheckExecute(const SensedPart& sensed, int k, const core::Cr
   LaserSensor checks(scene_.model(), *data, scenario.sensor, check_seed, GripperBodies(ids_));
   const core::Grasp* chosen = nullptr;
   std::optional<Admission> admission;
-  int skipped_wall = 0, skipped_wide = 0, skipped_landing = 0;
+  int skipped_wall = 0, skipped_wide = 0;
+  GraspVerification measured;  // the measured checks' rejections
   // Known geometry rules grasps out for free; only the measured checks count as tries.
   int tries = 0;
   for (size_t g = 0; g < order.size() && tries < kMaxGraspsTried && chosen == nullptr; ++g) {
@@ -294,21 +325,33 @@ void PickTrial::RankCheckExecute(const SensedPart& sensed, int k, const core::Cr
       continue;
     }
     ++tries;
-    admission = CheckLanding(sensed, order[g], &checks);
+    std::string rejected;
+    admission = CheckLanding(sensed, order[g], &checks, &rejected);
     if (admission) {
       chosen = &order[g];
     } else {
-      ++skipped_landing;
+      ++(rejected == "palm" ? measured.palm : rejected == "contacts" ? measured.contacts
+                                                                      : measured.landing);
     }
   }
+  const int skipped_measured = measured.landing + measured.palm + measured.contacts;
   r->points += checks.stats().points;
+  r->points_by_phase->verification += checks.stats().points;
   r->sensing_time_s += checks.stats().sensor_time;
   r->simulated_time_s += checks.stats().sensor_time;
-  r->grasps_skipped += skipped_wall + skipped_wide + skipped_landing;
+  r->grasps_skipped += skipped_wall + skipped_wide + skipped_measured;
+  r->verification->checked += tries;
+  r->verification->wall += skipped_wall;
+  r->verification->wide += skipped_wide;
+  r->verification->landing += measured.landing;
+  r->verification->palm += measured.palm;
+  r->verification->contacts += measured.contacts;
   if (chosen == nullptr) {
     r->outcome = PickOutcome::kNoGrasp;
     r->detail = "no admissible grasp among the " + std::to_string(order.size()) + ": " +
-                std::to_string(skipped_landing) + " with occupied landing zones, " +
+                std::to_string(measured.landing) + " with occupied landing zones, " +
+                std::to_string(measured.palm) + " with the palm's footprint occupied, " +
+                std::to_string(measured.contacts) + " with a contact off the traced part, " +
                 std::to_string(skipped_wall) + " too near the bin wall, " +
                 std::to_string(skipped_wide) + " too wide to open around";
     return;

@@ -87,6 +87,14 @@ const SensedPart& PickTrial::SensePart(const mjData& state,
 
 void PickTrial::Record(const SensedPart& sensed, PickTrialResult* r) const {
   r->points += sensed.points;
+  const std::vector<core::MeasurementRecord>& trace = sensed.silhouette.trace;
+  PointsByPhase& phases = r->points_by_phase ? *r->points_by_phase : r->points_by_phase.emplace();
+  if (!r->verification) r->verification.emplace();
+  phases.origin += core::CountMeasurements(trace, core::MeasurementKind::kRandom);
+  phases.march += core::CountMeasurements(trace, core::MeasurementKind::kMarch);
+  phases.following +=
+      core::CountMeasurements(trace, core::MeasurementKind::kFollow) +
+      core::CountMeasurements(trace, core::MeasurementKind::kBisect);
   r->sensing_time_s += sensed.sensor_time;
   r->simulated_time_s += sensed.sensor_time;
   r->planning_time_s += sensed.plan_time;

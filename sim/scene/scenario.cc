@@ -281,9 +281,13 @@ core::BreakpointParams ParseSilhouette(const json& j, const std::string& file) {
 
 PlannerDef ParsePlanner(const json& j, const std::string& file) {
   PlannerDef p;
-  Section s(j, file, "planner", {"criterion", "min_jaw_overlap", "silhouette"});
+  Section s(j, file, "planner", {"criterion", "min_jaw_overlap", "verify", "silhouette"});
   s.String("criterion", &p.criterion);
   if (p.criterion.empty()) s.Fail("criterion", "expected a criterion name");
+  s.String("verify", &p.verify);
+  if (p.verify != "full" && p.verify != "landing") {
+    s.Fail("verify", "expected \"full\" or \"landing\", got \"" + p.verify + "\"");
+  }
   // null = absent (the paper's rule), so that a sweep can compare it with overlaps.
   if (s.Has("min_jaw_overlap") && !s.At("min_jaw_overlap").is_null()) {
     s.Number("min_jaw_overlap", &p.min_jaw_overlap, 0.0, 1.0);
@@ -571,6 +575,7 @@ json PlannerToJson(const PlannerDef& planner) {
   if (planner.min_jaw_overlap != core::kPaperJawRule) {
     out["min_jaw_overlap"] = planner.min_jaw_overlap;
   }
+  if (planner.verify != "full") out["verify"] = planner.verify;
   return out;
 }
 

@@ -114,6 +114,10 @@ struct PlannerDef {
   /// core::kPaperJawRule, the paper's rule (the whole jaw on the edge, or the whole edge
   /// under the jaw).
   double min_jaw_overlap = core::kPaperJawRule;
+  /// `planner.verify`: the laser checks before a grasp is executed. "full" (default): the
+  /// landing zones, the palm's footprint and the walks from the search's origin to the
+  /// contacts (sim/pick/grasp_verification.h); "landing": the landing zones only.
+  std::string verify = "full";
   /// `planner.silhouette`: same field names.
   core::BreakpointParams silhouette = DefaultSilhouetteParams();
 };

@@ -7,7 +7,8 @@
 source "$(dirname "$0")/../support/cli_test_lib.sh" "$@"
 SC="$2/tests/data/trials_tiny.json"
 
-"$binpick" trials --scenario "$SC" --trials 6 --seed 11 --threads 1 --evaluate-all 2 \
+# Seed 1: its 6 piles have candidates of both outcomes in every fold's training set.
+"$binpick" trials --scenario "$SC" --trials 6 --seed 1 --threads 1 --evaluate-all 2 \
   --criteria paper,epsilon,com_distance --out "$tmp/ea" >/dev/null 2>"$tmp/err" ||
   fail "evaluate-all run: $(cat "$tmp/err")"
 "$binpick" fit-criterion "$tmp/ea" --out "$tmp/model.json" --folds 3 >"$tmp/cv.json" \
@@ -34,8 +35,7 @@ for line in open(f"{tmp}/ea/trials.jsonl"):
             positives += c["outcome"] == "success"
             piles.add(r["index"])
 assert model["training"]["samples"] == samples, (model["training"], samples)
-# Piles with a candidate executed (5 of the 6 under the paper's finger rule: one pile
-# has no admissible grasp).
+# Piles with a candidate executed (at least 5 of the 6: a pile may have no admissible grasp).
 assert cv["samples"] == samples and cv["piles"] == len(piles) >= 5, (cv, samples, piles)
 assert cv["folds"] == 3 and cv["first_choice"]["piles"] == len(piles), cv
 assert abs(cv["base_rate"] - positives / samples) < 1e-12, (cv["base_rate"], positives)

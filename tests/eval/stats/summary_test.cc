@@ -72,6 +72,7 @@ TEST(SummaryTest, CriterionFigures) {
   EXPECT_DOUBLE_EQ(a["slip_deg"]["max"].get<double>(), 0.7);
   // Points 10..19 over all trials.
   EXPECT_DOUBLE_EQ(a["measurements_per_pick"]["median"].get<double>(), 14.5);
+  EXPECT_FALSE(a.contains("measurements_by_phase"));  // no record has points_by_phase
   EXPECT_NEAR(a["sensing_time_s"].get<double>(), 0.0145, 1e-12);
   // 8 successes in 50 simulated seconds.
   EXPECT_DOUBLE_EQ(a["picks_per_hour"].get<double>(), 3600.0 * 8 / 50);
@@ -170,6 +171,25 @@ TEST(SummaryTest, RunInfoRoundTripsAndMismatchesAreNamed) {
   EXPECT_EQ(DescribeRunMismatch(info, other), "");  // shards of one run
   EXPECT_THROW(ParseRunInfo("{}", "run.json"), core::InputError);
   EXPECT_THROW(ParseRunInfo("{", "run.json"), core::InputError);
+}
+
+// measurements_by_phase: the median of each phase over the records, when all have one.
+TEST(SummaryTest, MeasurementsByPhase) {
+  std::vector<TrialRecord> records;
+  for (std::int64_t i = 0; i < 4; ++i) {
+    TrialRecord r = Record(i, "A", "success", 1.0);
+    r.details["points_by_phase"] = {
+        {"origin", 20}, {"march", 10 * i}, {"following", 100 + i}, {"verification", 0}};
+    records.push_back(r);
+  }
+  const auto phases = Summarize(Info(), records, nullptr)["criteria"]["A"]["measurements_by_phase"];
+  EXPECT_DOUBLE_EQ(phases["origin"]["median"].get<double>(), 20.0);
+  EXPECT_DOUBLE_EQ(phases["march"]["median"].get<double>(), 15.0);
+  EXPECT_DOUBLE_EQ(phases["following"]["median"].get<double>(), 101.5);
+  EXPECT_EQ(phases["verification"]["n"], 4);
+  records.push_back(Record(4, "A", "success", 1.0));  // a record without phases
+  EXPECT_FALSE(
+      Summarize(Info(), records, nullptr)["criteria"]["A"].contains("measurements_by_phase"));
 }
 
 }  // namespace

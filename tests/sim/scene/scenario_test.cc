@@ -129,6 +129,19 @@ TEST(ScenarioTest, MinJawOverlapSelectsTheFingerRule) {
               {"planner.min_jaw_overlap", "\"paper\""});
 }
 
+// planner.verify: "full" by default (not written back), "landing" recorded; others rejected.
+TEST(ScenarioTest, VerifySelectsTheGraspChecks) {
+  const Scenario full = ParseScenario(json::object(), "x.json");
+  EXPECT_EQ(full.planner.verify, "full");
+  EXPECT_FALSE(ScenarioToJson(full)["planner"].contains("verify"));
+  const Scenario landing = ParseScenario({{"planner", {{"verify", "landing"}}}}, "x.json");
+  EXPECT_EQ(landing.planner.verify, "landing");
+  const json j = ScenarioToJson(landing);
+  EXPECT_EQ(j["planner"]["verify"], "landing");
+  EXPECT_EQ(ScenarioToJson(ParseScenario(j, "again.json")), j);
+  ExpectError({{"planner", {{"verify", "palm"}}}}, {"test.json", "planner.verify", "\"palm\""});
+}
+
 TEST(ScenarioTest, NanAndInfinityAreErrors) {
   // JSON text cannot hold NaN; documents built in code (e.g. by --set sweeps) can.
   ExpectError({{"bin", {{"height", std::nan("")}}}}, {"bin.height", "finite"});

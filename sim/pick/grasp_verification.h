@@ -1,0 +1,57 @@
+// Checks of a grasp made with the random-access laser before it is executed, on what the
+// cell can measure: is the palm's path clear, and are both contacts on the traced part's
+// own surface? Each returns "" when the grasp passes, or the reason it is rejected; the
+// caller moves on to the next grasp of the ranking.
+//
+// They answer the two failures the landing-zone check cannot see:
+// - a neighbour higher than the fingertips but under the palm (the palm spans the full
+//   opening, far wider than the landing zones), which stops the descent;
+// - a silhouette that crossed onto a neighbour of about the same height where the two
+//   touch (a break is only seen where the height jumps by more than dz), so that the
+//   grasp lands on the neighbour: between the search's origin and a contact on the
+//   neighbour the laser finds the gap between the two parts.
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "core/geometry/silhouette.h"
+#include "core/planner/grasp.h"
+#include "sim/pick/gripper_def.h"
+
+namespace binpick::sim {
+
+/// One laser reading at (x, y): the measured height, or nullopt for no return.
+using HeightReading = std::function<std::optional<double>(const Eigen::Vector2d&)>;
+
+/// Grid spacing of the palm check, the margin the footprint is grown by on every side,
+/// and how far above its bottom a reading must stay below.
+inline constexpr double kPalmCheckSpacing = 0.01;
+inline constexpr double kPalmCheckMargin = 0.005;
+inline constexpr double kPalmCheckClearance = 0.002;
+
+/// Rejects the grasp when a reading over the palm's footprint at the grasp (grown by
+/// kPalmCheckMargin) is higher than the palm's bottom, finger_depth above `tip_z`, less
+/// kPalmCheckClearance.
+std::string PalmObstruction(const GripperDef& gripper, const core::Grasp& grasp, double tip_z,
+                            const HeightReading& height);
+
+/// Step of the walks from the origin to the contacts; how far across a gap the walk looks
+/// for the part's surface on both sides (a bore of the part, not a gap between parts);
+/// how far around a traced hole readings are ignored.
+inline constexpr double kWalkStep = 0.005;
+inline constexpr double kBoreReach = 0.03;
+inline constexpr double kHoleMargin = 0.003;
+
+/// Walks from the search's origin to a point `inset` inside the middle of each contact,
+/// one reading every kWalkStep, and rejects the grasp when a reading lies more than `dz`
+/// below the highest readings on both sides of it (a gap between two surfaces), unless
+/// the part's surface closes the gap on both sides across the walk within kBoreReach
+/// (a bore). Readings inside the silhouette's holes are not taken.
+std::string GapToContacts(const core::Silhouette& silhouette, const Eigen::Vector3d& origin,
+                          const core::Grasp& grasp, double dz, double inset,
+                          const HeightReading& height);
+
+}  // namespace binpick::sim
