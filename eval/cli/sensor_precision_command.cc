@@ -137,7 +137,8 @@ void Setup(CLI::App& app) {
                "Aims per plate: grid x grid (default 15)");
   app.add_option("--ply", o->ply, "Also write every measured point to this PLY file");
   app.add_option("--ply-format", o->ply_format, "binary (default) or ascii");
-  app.add_option("--set", o->sets, "PATH=VALUE: set a scenario value (needs --scenario; repeatable)")
+  app.add_option("--set", o->sets,
+                 "PATH=VALUE: set a scenario value (needs --scenario; repeatable)")
       ->allow_extra_args(false);
   app.callback([o] { Run(*o); });
 }

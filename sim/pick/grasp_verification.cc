@@ -4,8 +4,8 @@
 #include <cmath>
 #include <vector>
 
-#include "core/geometry/polyline_approximation.h"
 #include "core/checks.h"
+#include "core/geometry/polyline_approximation.h"
 #include "sim/pick/execution.h"
 #include "sim/pick/gripper_model.h"
 
@@ -108,9 +108,9 @@ std::string GapToContacts(const core::Silhouette& silhouette, const Eigen::Vecto
     const Eigen::Vector2d mid = 0.5 * (contact.a + contact.b);
     const Eigen::Vector2d to_center = grasp.center - mid;
     const double length = to_center.norm();
-    const Eigen::Vector2d target = length > inset ? Eigen::Vector2d(mid + to_center * (inset / length)) : mid;
-    const std::string gap =
-        GapOnWalk(silhouette, origin.head<2>(), origin.z(), target, dz, height);
+    const Eigen::Vector2d target =
+        length > inset ? Eigen::Vector2d(mid + to_center * (inset / length)) : mid;
+    const std::string gap = GapOnWalk(silhouette, origin.head<2>(), origin.z(), target, dz, height);
     if (!gap.empty()) return "contact " + std::to_string(k + 1) + ": " + gap;
   }
   return "";

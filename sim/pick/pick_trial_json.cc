@@ -24,6 +24,30 @@ nlohmann::ordered_json PartAttemptsToJson(const std::vector<PartAttempt>& attemp
   return list;
 }
 
+namespace {
+
+// The silhouette pipeline's points by phase and what its checks rejected (absent for a
+// grasp source's pick).
+void AddSensingCounts(const PickTrialResult& r, nlohmann::ordered_json* j) {
+  if (const PointsByPhase* p = r.points_by_phase ? &*r.points_by_phase : nullptr) {
+    (*j)["points_by_phase"] = {{"origin", p->origin},
+                               {"march", p->march},
+                               {"following", p->following},
+                               {"verification", p->verification}};
+  }
+  if (const GraspVerification* v = r.verification ? &*r.verification : nullptr) {
+    (*j)["verification"] = {{"checked", v->checked},
+                            {"rejected",
+                             {{"wall", v->wall},
+                              {"wide", v->wide},
+                              {"landing", v->landing},
+                              {"palm", v->palm},
+                              {"contacts", v->contacts}}}};
+  }
+}
+
+}  // namespace
+
 nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
   using nlohmann::ordered_json;
   const auto slip = [](const std::optional<PartInHand>& pose) {
@@ -45,22 +69,7 @@ nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
                {"after_lift", e ? slip(e->after_lift) : nullptr},
                {"after_transport", e ? slip(e->after_transport) : nullptr}};
   j["points"] = r.points;
-  if (const PointsByPhase* p = r.points_by_phase ? &*r.points_by_phase : nullptr) {
-    j["points_by_phase"] = {{"origin", p->origin},
-                            {"march", p->march},
-                            {"following", p->following},
-                            {"verification", p->verification}};
-  }
-  if (const GraspVerification* v = r.verification ? &*r.verification : nullptr) {
-    j["verification"] = {
-        {"checked", v->checked},
-        {"rejected",
-         {{"wall", v->wall},
-          {"wide", v->wide},
-          {"landing", v->landing},
-          {"palm", v->palm},
-          {"contacts", v->contacts}}}};
-  }
+  AddSensingCounts(r, &j);
   j["sensor_time_s"] = r.sensing_time_s;
   j["planning_time_s"] = r.planning_time_s;
   j["simulated_time_s"] = r.simulated_time_s;
