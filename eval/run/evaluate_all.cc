@@ -133,13 +133,7 @@ TrialRecord CriterionChoice(const sim::CandidateEvaluation& e, size_t c,
       break;
     }
     passed_points += candidate.result.points - e.common.points;
-    if (const auto& v = candidate.result.verification; v && e.common.verification) {
-      const sim::GraspVerification& common = *e.common.verification;
-      passed_checks.checked += v->checked - common.checked;
-      passed_checks.landing += v->landing - common.landing;
-      passed_checks.palm += v->palm - common.palm;
-      passed_checks.contacts += v->contacts - common.contacts;
-    }
+    passed_checks.CountRejection(candidate.rejected_by);
     passed_sensing += candidate.result.sensing_time_s - e.common.sensing_time_s;
     (*choice)["passed_over"] = (*choice)["passed_over"].get<int>() + 1;
   }
@@ -152,14 +146,9 @@ TrialRecord CriterionChoice(const sim::CandidateEvaluation& e, size_t c,
     result.detail = "no admissible grasp among its " + std::to_string(k) + " best";
   }
   result.points += passed_points;
-  // The grasps passed over were checked and rejected for their landing zones.
+  // The grasps passed over were measured and rejected by a check.
   if (result.points_by_phase) result.points_by_phase->verification += passed_points;
-  if (result.verification) {
-    result.verification->checked += passed_checks.checked;
-    result.verification->landing += passed_checks.landing;
-    result.verification->palm += passed_checks.palm;
-    result.verification->contacts += passed_checks.contacts;
-  }
+  if (result.verification) *result.verification += passed_checks;
   result.sensing_time_s += passed_sensing;
   result.simulated_time_s += passed_sensing;
   return PickTrialResultToRecord(result);

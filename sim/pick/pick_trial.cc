@@ -306,16 +306,15 @@ void PickTrial::ExecuteCandidates(const SensedPart& chosen, const mjData& pile,
     LaserSensor checks(scene_.model(), *work_, scene_.scenario().sensor,
                        TrialStreamSeed(seed, index, kCandidateCheckStream + g),
                        GripperBodies(ids_));
-    std::string rejected;
+    MeasuredCheck& rejected = candidate.rejected_by;
     const std::optional<Admission> admission =
         CheckLanding(chosen, out->grasps[g], &checks, &rejected);
     r.points += checks.stats().points;
     r.points_by_phase->verification += checks.stats().points;
-    ++r.verification->checked;
-    if (!admission) {
-      ++(rejected == "palm" ? r.verification->palm
-         : rejected == "contacts" ? r.verification->contacts
-                                  : r.verification->landing);
+    if (admission) {
+      ++r.verification->checked;
+    } else {
+      r.verification->CountRejection(rejected);
     }
     r.sensing_time_s += checks.stats().sensor_time;
     r.simulated_time_s += checks.stats().sensor_time;
@@ -325,9 +324,9 @@ void PickTrial::ExecuteCandidates(const SensedPart& chosen, const mjData& pile,
       Execute(chosen, out->grasps[g], *admission, work_.get(), &r);
     } else {
       r.outcome = PickOutcome::kNoGrasp;
-      r.detail = rejected == "palm"       ? "the palm's footprint is occupied"
-                 : rejected == "contacts" ? "a contact is off the traced part"
-                                          : "the landing zones are occupied";
+      r.detail = rejected == MeasuredCheck::kPalm       ? "the palm's footprint is occupied"
+                 : rejected == MeasuredCheck::kContacts ? "a contact is off the traced part"
+                                                        : "the landing zones are occupied";
     }
     r.wall_time_s = Seconds(start);
     out->candidates.push_back(std::move(candidate));

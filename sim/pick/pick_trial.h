@@ -66,15 +66,35 @@ struct PointsByPhase {
   std::int64_t verification = 0;  ///< the landing and contact checks of the grasps tried.
 };
 
+/// The measured check that rejected a grasp (sim::PickTrial::CheckLanding).
+enum class MeasuredCheck { kLanding, kPalm, kContacts };
+
 /// What the checks before a grasp is executed did, over every part tried: the grasps
 /// measured, and the grasps rejected by reason (known geometry first, for free).
 struct GraspVerification {
-  int checked = 0;  ///< grasps whose landing zones and contacts were measured.
-  int wall = 0;     ///< the palm would hit the bin wall.
-  int wide = 0;     ///< too close to the maximum opening to come down beside the part.
-  int landing = 0;  ///< something high in a landing zone: too little of the part to grip.
-  int palm = 0;     ///< something under the palm's footprint higher than its bottom.
+  int checked = 0;   ///< grasps whose landing zones and contacts were measured.
+  int wall = 0;      ///< the palm would hit the bin wall.
+  int wide = 0;      ///< too close to the maximum opening to come down beside the part.
+  int landing = 0;   ///< something high in a landing zone: too little of the part to grip.
+  int palm = 0;      ///< something under the palm's footprint higher than its bottom.
   int contacts = 0;  ///< a gap between the search's origin and a contact: not the traced part.
+
+  /// One grasp measured and rejected by `check`.
+  void CountRejection(MeasuredCheck check) {
+    ++checked;
+    ++(check == MeasuredCheck::kPalm       ? palm
+       : check == MeasuredCheck::kContacts ? contacts
+                                           : landing);
+  }
+  GraspVerification& operator+=(const GraspVerification& o) {
+    checked += o.checked;
+    wall += o.wall;
+    wide += o.wide;
+    landing += o.landing;
+    palm += o.palm;
+    contacts += o.contacts;
+    return *this;
+  }
 };
 
 /// How one criterion's pick ended.
@@ -114,17 +134,17 @@ struct PickTrialResult {
   /// pipeline's picks (a grasp source's points are its own, counted in `points` only).
   std::optional<PointsByPhase> points_by_phase;
   std::optional<GraspVerification> verification;
-  double sensing_time_s = 0.0;          ///< simulated sensor time of those points.
-  double planning_time_s = 0.0;         ///< wall-clock planning + ranking time.
-  double simulated_time_s = 0.0;        ///< sensor time + simulated pick time.
-  double wall_time_s = 0.0;             ///< wall-clock time of the whole trial / criteria.
+  double sensing_time_s = 0.0;    ///< simulated sensor time of those points.
+  double planning_time_s = 0.0;   ///< wall-clock planning + ranking time.
+  double simulated_time_s = 0.0;  ///< sensor time + simulated pick time.
+  double wall_time_s = 0.0;       ///< wall-clock time of the whole trial / criteria.
   /// An external planner's CPU time (user + system, wait4), s; nullopt for the others.
   std::optional<double> planning_cpu_time_s;
   nlohmann::json planner_info;  ///< a protocol-2 reply's "info" object, or null.
   /// "binpick-planner/1" when the planner refused the protocol-2 request and was asked
   /// again in protocol 1 (SourcePlan::request_protocol); "" otherwise.
   std::string planner_request_protocol;
-  std::string planner_stderr;   ///< the tail of an external planner's standard error.
+  std::string planner_stderr;  ///< the tail of an external planner's standard error.
 };
 
 /// What the sensor and the planner found on one part: shared by every criterion of a
@@ -169,7 +189,9 @@ class PickTrialObserver {
 struct CandidateOutcome {
   int grasp = -1;           ///< index into CandidateEvaluation::grasps.
   bool admissible = false;  ///< passed the bin-wall and landing-zone checks.
-  PickTrialResult result;   ///< its pick (criterion empty); no_grasp when inadmissible.
+  /// The check that rejected it, when it is not admissible.
+  MeasuredCheck rejected_by = MeasuredCheck::kLanding;
+  PickTrialResult result;  ///< its pick (criterion empty); no_grasp when inadmissible.
 };
 
 struct CandidateEvaluation {
@@ -255,11 +277,11 @@ class PickTrial {
   std::string RuledOutByGeometry(const core::Grasp& grasp) const;
   /// Measures the part's heights at the grasp and its landing zones with `checks` (and,
   /// under planner.verify "full", the palm's footprint and the walks to the contacts);
-  /// nullopt if the pads would not get far enough down the part's side ("landing" in
-  /// `rejected`), the palm would meet something ("palm") or a contact is not on the traced
-  /// part ("contacts").
+  /// nullopt if the pads would not get far enough down the part's side (kLanding in
+  /// `rejected`), the palm would meet something (kPalm) or a contact is not on the traced
+  /// part (kContacts).
   std::optional<Admission> CheckLanding(const SensedPart& sensed, const core::Grasp& grasp,
-                                        LaserSensor* checks, std::string* rejected) const;
+                                        LaserSensor* checks, MeasuredCheck* rejected) const;
   /// Executes `grasp` on `data` and records it in `result`.
   /// With `grip_check`, the pick releases a grasp whose fingers close far inside the
   /// planned aperture (PickRequest::grip_check_tolerance).

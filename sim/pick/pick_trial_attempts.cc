@@ -197,7 +197,7 @@ std::string PickTrial::RuledOutByGeometry(const core::Grasp& grasp) const {
 std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& sensed,
                                                             const core::Grasp& grasp,
                                                             LaserSensor* checks,
-                                                            std::string* rejected) const {
+                                                            MeasuredCheck* rejected) const {
   const Scenario& scenario = scene_.scenario();
   const GripperDef& gripper = scenario.gripper;
   const auto height = [checks](const core::Vec2& xy, double* max_z) {
@@ -245,7 +245,7 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
   if (!std::isfinite(landing)) landing = 0.0;  // no return at all: assume the floor.
   const double tip = DescentTipHeight(gripper, grip, landing);
   if (grip - tip < std::min(kMinInsertionFraction * gripper.insertion_depth, kMinGripHeight)) {
-    *rejected = "landing";
+    *rejected = MeasuredCheck::kLanding;
     return std::nullopt;
   }
   if (scenario.planner.verify == "full") {
@@ -254,13 +254,13 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
       return std::nullopt;
     };
     if (!PalmObstruction(gripper, grasp, tip, reading).empty()) {
-      *rejected = "palm";
+      *rejected = MeasuredCheck::kPalm;
       return std::nullopt;
     }
     if (!GapToContacts(sensed.normalized, sensed.silhouette.origin_W, grasp,
                        scenario.planner.silhouette.dz, kTopInset, reading)
              .empty()) {
-      *rejected = "contacts";
+      *rejected = MeasuredCheck::kContacts;
       return std::nullopt;
     }
   }
@@ -314,46 +314,38 @@ void PickTrial::RankCheckExecute(const SensedPart& sensed, int k, const core::Cr
   LaserSensor checks(scene_.model(), *data, scenario.sensor, check_seed, GripperBodies(ids_));
   const core::Grasp* chosen = nullptr;
   std::optional<Admission> admission;
-  int skipped_wall = 0, skipped_wide = 0;
-  GraspVerification measured;  // the measured checks' rejections
   // Known geometry rules grasps out for free; only the measured checks count as tries.
-  int tries = 0;
-  for (size_t g = 0; g < order.size() && tries < kMaxGraspsTried && chosen == nullptr; ++g) {
+  GraspVerification part_checks;
+  GraspVerification& c = part_checks;
+  for (size_t g = 0; g < order.size() && c.checked < kMaxGraspsTried && chosen == nullptr; ++g) {
     const std::string ruled_out = RuledOutByGeometry(order[g]);
     if (!ruled_out.empty()) {
-      ++(ruled_out == "wall" ? skipped_wall : skipped_wide);
+      ++(ruled_out == "wall" ? c.wall : c.wide);
       continue;
     }
-    ++tries;
-    std::string rejected;
+    MeasuredCheck rejected = MeasuredCheck::kLanding;
     admission = CheckLanding(sensed, order[g], &checks, &rejected);
     if (admission) {
       chosen = &order[g];
+      ++c.checked;
     } else {
-      ++(rejected == "palm" ? measured.palm : rejected == "contacts" ? measured.contacts
-                                                                      : measured.landing);
+      c.CountRejection(rejected);
     }
   }
-  const int skipped_measured = measured.landing + measured.palm + measured.contacts;
   r->points += checks.stats().points;
   r->points_by_phase->verification += checks.stats().points;
   r->sensing_time_s += checks.stats().sensor_time;
   r->simulated_time_s += checks.stats().sensor_time;
-  r->grasps_skipped += skipped_wall + skipped_wide + skipped_measured;
-  r->verification->checked += tries;
-  r->verification->wall += skipped_wall;
-  r->verification->wide += skipped_wide;
-  r->verification->landing += measured.landing;
-  r->verification->palm += measured.palm;
-  r->verification->contacts += measured.contacts;
+  r->grasps_skipped += c.wall + c.wide + c.landing + c.palm + c.contacts;
+  *r->verification += c;
   if (chosen == nullptr) {
     r->outcome = PickOutcome::kNoGrasp;
     r->detail = "no admissible grasp among the " + std::to_string(order.size()) + ": " +
-                std::to_string(measured.landing) + " with occupied landing zones, " +
-                std::to_string(measured.palm) + " with the palm's footprint occupied, " +
-                std::to_string(measured.contacts) + " with a contact off the traced part, " +
-                std::to_string(skipped_wall) + " too near the bin wall, " +
-                std::to_string(skipped_wide) + " too wide to open around";
+                std::to_string(c.landing) + " with occupied landing zones, " +
+                std::to_string(c.palm) + " with the palm's footprint occupied, " +
+                std::to_string(c.contacts) + " with a contact off the traced part, " +
+                std::to_string(c.wall) + " too near the bin wall, " +
+                std::to_string(c.wide) + " too wide to open around";
     return;
   }
   Execute(sensed, *chosen, *admission, data, r, grip_check);
