@@ -15,9 +15,9 @@
 #include <cstdio>
 #include <vector>
 
+#include "core/geometry/silhouette.h"
 #include "core/silhouette/breakpoint_follower.h"
 #include "core/silhouette/heightmap.h"
-#include "core/geometry/silhouette.h"
 #include "eval/stats/silhouette_score.h"
 
 namespace binpick {
@@ -113,6 +113,42 @@ double Quantile(std::vector<double> v, double q) {
   return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v[i];
 }
 
+// The paper's fixed follow step against the adaptive one and the predicted bracket, on
+// the same parts and noise (dz 2 cm): readings and IoU, and the readings' ratio.
+void PrintStepRules() {
+  struct Rule {
+    const char* name;
+    double ratio;
+    double bracket;
+  };
+  const Rule rules[] = {{"fixed step", 1.0, 0.0},
+                        {"predicted bracket", 1.0, 0.004},
+                        {"adaptive (defaults)", 4.0, 0.004}};
+  std::printf("\nFollow-step rules, dz 0.02, %d trials per row\n", kTrials);
+  std::printf("%11s %-20s | %8s %8s | %8s %8s | %s\n", "follow_step", "rule", "meas_med",
+              "meas_p90", "iou_med", "iou_p10", "meas_med / fixed");
+  for (double step : {0.01, 0.02}) {
+    double fixed_median = 0.0;
+    for (const Rule& rule : rules) {
+      core::BreakpointParams params;
+      params.follow_step = step;
+      params.max_follow_step_ratio = rule.ratio;
+      params.bracket_probe = rule.bracket;
+      std::vector<double> meas, iou;
+      for (std::uint64_t t = 0; t < kTrials; ++t) {
+        const TrialResult r = RunTrial(1000 + t, params, 0.003);
+        meas.push_back(r.measurements);
+        iou.push_back(r.iou);
+      }
+      const double median = Quantile(meas, 0.5);
+      if (rule.ratio == 1.0 && rule.bracket == 0.0) fixed_median = median;
+      std::printf("%11.3f %-20s | %8.0f %8.0f | %8.3f %8.3f | %.2f\n", step, rule.name, median,
+                  Quantile(meas, 0.9), Quantile(iou, 0.5), Quantile(iou, 0.1),
+                  median / fixed_median);
+    }
+  }
+}
+
 void PrintTable() {
   std::printf("Break-point following, 20 cm parts, %d trials per row, sigma 3 mm, 1%% drop-outs\n",
               kTrials);
@@ -136,6 +172,7 @@ void PrintTable() {
                   Quantile(iou, 0.1), 100.0 * good / kTrials);
     }
   }
+  PrintStepRules();
   // The defaults without noise, for reference.
   std::vector<double> meas, iou;
   for (std::uint64_t t = 0; t < kTrials; ++t) {

@@ -124,6 +124,14 @@ void ValidateBreakpointParams(const BreakpointParams& p) {
   ThrowUnless(p.bisection_accuracy < p.follow_step,
               "breakpoint params: bisection_accuracy (" + FormatNumber(p.bisection_accuracy) +
                   ") must be smaller than follow_step (" + FormatNumber(p.follow_step) + ")");
+  ThrowUnless(std::isfinite(p.max_follow_step_ratio) && p.max_follow_step_ratio >= 1.0 &&
+                  p.max_follow_step_ratio <= 100.0,
+              "breakpoint params: max_follow_step_ratio must be in [1, 100], got " +
+                  FormatNumber(p.max_follow_step_ratio));
+  RequireNonNegative(p.bracket_probe, "bracket_probe", {kPrefix, " must be a finite number >= 0"});
+  ThrowUnless(p.bracket_probe < p.follow_step,
+              "breakpoint params: bracket_probe (" + FormatNumber(p.bracket_probe) +
+                  ") must be smaller than follow_step (" + FormatNumber(p.follow_step) + ")");
   ThrowUnless(p.max_turn < kPi,
               "breakpoint params: max_turn must be < pi, got " + FormatNumber(p.max_turn));
   ThrowUnless(p.turn_step <= p.max_turn, "breakpoint params: turn_step (" +

@@ -25,8 +25,8 @@
 #include <vector>
 
 #include "core/geometry/geometry.h"
-#include "core/silhouette/range_sensor.h"
 #include "core/geometry/silhouette.h"
+#include "core/silhouette/range_sensor.h"
 
 namespace binpick::core {
 
@@ -45,8 +45,17 @@ struct BreakpointParams {
   double dz = 0.02;
   /// Spacing of the measurements of step iii), the march from the origin.
   double march_step = 0.01;
-  /// Distance between successive break points along a break (step iv).
+  /// Distance between successive break points along a break (step iv), and the step
+  /// the follower starts with and falls back to at corners.
   double follow_step = 0.02;
+  /// Along a straight break the step doubles, up to this many times follow_step; it
+  /// halves on a bend and falls back to follow_step at a corner, and a long step that
+  /// turned a corner is taken again at follow_step. 1 keeps the step fixed.
+  double max_follow_step_ratio = 4.0;
+  /// Chord of the first probe beside the predicted break point: after the probe straight
+  /// ahead, one this far to the side where the break should be, so a straight break is
+  /// bracketed this tightly and bisected in a few readings. 0 turns by turn_step at once.
+  double bracket_probe = 0.004;
   /// d: breaks farther than this from the origin are ignored (step iii) and end a
   /// chain (step iv). Should exceed the largest part size seen from inside the part.
   double max_distance = 0.25;

@@ -46,6 +46,12 @@ enum class Side { kTop, kBottom, kHigher };
 std::vector<Vec2> RefineCorners(const std::vector<Vec2>& p, bool closed, double min_turn,
                                 double step);
 
+// The follow step after a step of length r whose chord turned by `turn` (radians) from
+// the one before: doubled (up to max_follow_step_ratio x follow_step) while the break is
+// straight (turn <= corner_min_turn / 2, the straightness RefineCorners assumes), halved
+// on a bend, follow_step after a corner (turn > corner_min_turn).
+double NextFollowStep(double r, double turn, const BreakpointParams& params);
+
 // One located break point: the final bracket's top and bottom samples.
 struct Located {
   Vec2 point = Vec2::Zero();
@@ -115,6 +121,10 @@ class Follower {
   Located Bisect(Vec2 top, double top_z, Vec2 bottom, double top_ref);
   // Follows from `start` with the part on the left (side = +1) or right (side = -1);
   // returns the points after `start`. Sets higher_ on meeting a higher surface.
+  // The next break point around p at distance r (see follower_chains.cc); updates the
+  // local top height.
+  std::optional<Located> NextBreak(const Vec2& p, double heading, int side, double r,
+                                   double* top_ref);
   std::vector<Vec2> FollowOneWay(const Located& start, double heading, int side,
                                  const std::vector<Vec2>& forward, bool* closed);
   bool NearKnownChain(const Vec2& p, double tolerance) const;

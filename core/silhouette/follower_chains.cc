@@ -18,85 +18,124 @@ double AngleOf(const Vec2& v) { return std::atan2(v.y(), v.x()); }
 
 }  // namespace
 
-// Step iv) in one direction. Around the last break point P, on the circle of radius
-// follow_step, the probe straight ahead tells on which side the break continues: if it
-// is top, turn away from the part (towards the bottom side) until a bottom probe; if
-// bottom, turn towards the part until a top probe. The bracket [top, bottom] is then
-// bisected. Ends when no bracket is found within max_turn, when the chain closes, meets
-// a known chain, leaves the disc of radius d or the budget is spent.
+// One step of iv). Around the last break point p, on the circle of radius r, the probe
+// straight ahead tells on which side the break continues: if it is top, turn away from
+// the part (towards the bottom side) until a bottom probe; if bottom, turn towards the
+// part until a top probe. A first probe bracket_probe to that side catches a break that
+// goes straight on; else the turn goes by turn_step (at follow_step only). The bracket
+// [top, bottom] is then bisected. nullopt when no bracket is found within max_turn, when
+// a longer step's prediction fails, or when a higher part was met.
+std::optional<Located> Follower::NextBreak(const Vec2& p, double heading, int side, double r,
+                                           double* top_ref) {
+  struct Probe {
+    Vec2 q;
+    Side side;
+  };
+  // A probe is top, bottom (including a higher surface) or unknown (no return twice).
+  auto probe = [&](double turn) -> std::optional<Probe> {
+    const double a = heading + side * turn;
+    const Vec2 q = p + r * Direction(a);
+    const Vec2 aside = p + r * Direction(a + side * 0.25 * params_.turn_step);
+    const auto z = MeasureRetry(q, aside, MeasurementKind::kFollow);
+    if (!z) return std::nullopt;
+    const Side s = Classify(*z, *top_ref);
+    if (s == Side::kTop) *top_ref += 0.5 * (*z - *top_ref);
+    if (s == Side::kHigher && !higher_ && result_.restarts < params_.max_restarts && !Bounding(q)) {
+      // Confirm with a second reading a little farther on before moving the origin.
+      const Vec2 q2 = p + 1.25 * r * Direction(a);
+      const auto z2 = MeasureZ(q2, MeasurementKind::kFollow);
+      if (z2 && Classify(*z2, *top_ref) == Side::kHigher) higher_ = Vec3(q2.x(), q2.y(), *z2);
+    }
+    return Probe{q, s == Side::kTop ? Side::kTop : Side::kBottom};
+  };
+  // Straight ahead; when that gives nothing, one step towards the part.
+  int k0 = 0;
+  std::optional<Probe> ahead = probe(0.0);
+  if (!ahead && !higher_) ahead = probe(params_.turn_step * (k0 = 1));
+  if (higher_ || !ahead) return std::nullopt;
+  std::optional<Probe> top, bottom;
+  const int dir = ahead->side == Side::kTop ? -1 : 1;
+  (ahead->side == Side::kTop ? top : bottom) = ahead;
+  if (params_.bracket_probe > 0.0 && !Exhausted()) {
+    const double near_turn = 2.0 * std::asin(std::min(1.0, 0.5 * params_.bracket_probe / r));
+    const std::optional<Probe> near = probe(k0 * params_.turn_step + dir * near_turn);
+    if (higher_) return std::nullopt;
+    if (near) (near->side == Side::kTop ? top : bottom) = near;
+    // A longer step than follow_step is only worth it while the break goes straight on:
+    // otherwise give up here and let the caller look again at follow_step.
+    if (r > params_.follow_step && !(top && bottom)) return std::nullopt;
+  }
+  // The turn by turn_step; unknown probes are skipped.
+  const int max_k = static_cast<int>(std::floor(params_.max_turn / params_.turn_step + 1e-9));
+  for (int k = k0 + dir; std::abs(k) <= max_k && !(top && bottom) && !Exhausted(); k += dir) {
+    const std::optional<Probe> next = probe(k * params_.turn_step);
+    if (higher_) return std::nullopt;
+    if (next) (next->side == Side::kTop ? top : bottom) = next;
+  }
+  if (!top || !bottom) return std::nullopt;
+  return Bisect(top->q, *top_ref, bottom->q, *top_ref);
+}
+
+// Step iv) in one direction: break point after break point, the step adapted to the
+// break's turns (NextFollowStep). Ends when no break point is found (at follow_step),
+// when the chain closes, meets a known chain, leaves the disc of radius d or the budget
+// is spent.
 std::vector<Vec2> Follower::FollowOneWay(const Located& start, double heading, int side,
                                          const std::vector<Vec2>& forward, bool* closed) {
   std::vector<Vec2> points;
-  const double r = params_.follow_step;
+  const double base = params_.follow_step;
   const Vec2 o = origin_.head<2>();
   Vec2 p = start.point;
   double top_ref = start.top_z;
   double travelled = 0.0;
-  const int max_k = static_cast<int>(std::floor(params_.max_turn / params_.turn_step + 1e-9));
+  double r = base;
+  bool measured_heading = false;  // the first heading is a guess from the march
   while (!Exhausted()) {
-    // Probe ahead, then turn: towards the bottom (away from the part) if ahead is top.
-    struct Probe {
-      Vec2 q;
-      Side side;
-    };
-    // A probe is top, bottom (including a higher surface) or unknown (no return twice).
-    auto probe = [&](int k) -> std::optional<Probe> {
-      const double a = heading + side * k * params_.turn_step;
-      const Vec2 q = p + r * Direction(a);
-      const Vec2 aside = p + r * Direction(a + side * 0.25 * params_.turn_step);
-      const auto z = MeasureRetry(q, aside, MeasurementKind::kFollow);
-      if (!z) return std::nullopt;
-      const Side s = Classify(*z, top_ref);
-      if (s == Side::kTop) top_ref += 0.5 * (*z - top_ref);
-      if (s == Side::kHigher && !higher_ && result_.restarts < params_.max_restarts &&
-          !Bounding(q)) {
-        // Confirm with a second reading a little farther on before moving the origin.
-        const Vec2 q2 = p + 1.25 * r * Direction(a);
-        const auto z2 = MeasureZ(q2, MeasurementKind::kFollow);
-        if (z2 && Classify(*z2, top_ref) == Side::kHigher) higher_ = Vec3(q2.x(), q2.y(), *z2);
-      }
-      return Probe{q, s == Side::kTop ? Side::kTop : Side::kBottom};
-    };
-    // Straight ahead; when that gives nothing, one step towards the part.
-    int k0 = 0;
-    std::optional<Probe> ahead = probe(0);
-    if (!ahead && !higher_) ahead = probe(k0 = 1);
+    double ref = top_ref;
+    const std::optional<Located> next = NextBreak(p, heading, side, r, &ref);
     if (higher_) return points;
-    if (!ahead) return points;
-    std::optional<Probe> top, bottom;
-    // Turn away from the part after a top probe, towards it after a bottom one; unknown
-    // probes are skipped.
-    const int dir = ahead->side == Side::kTop ? -1 : 1;
-    (ahead->side == Side::kTop ? top : bottom) = ahead;
-    for (int k = k0 + dir; std::abs(k) <= max_k && !(top && bottom) && !Exhausted(); k += dir) {
-      const std::optional<Probe> next = probe(k);
-      if (higher_) return points;
-      if (!next) continue;
-      (next->side == Side::kTop ? top : bottom) = next;
+    const double step = next ? (next->point - p).norm() : 0.0;
+    if (!next || step < 0.25 * r) {  // none found, or stuck (noise)
+      if (r > base) {
+        r = base;  // a long step may have missed a turn: look again close by
+        continue;
+      }
+      return points;
     }
-    if (!top || !bottom) return points;  // no break point found: the chain ends here
-    const Located next = Bisect(top->q, top_ref, bottom->q, top_ref);
-    const double step = (next.point - p).norm();
-    if (step < 0.25 * r) return points;  // stuck (noise): end rather than loop
+    const double new_heading = AngleOf(next->point - p);
+    const double turn = std::abs(std::remainder(new_heading - heading, kTwoPi));
+    // A sloping top changes height along the break: keep the step short enough that the
+    // change over it stays within a quarter of dz, so top and bottom stay told apart.
+    const double slope = std::abs(next->top_z - top_ref) / step;
+    const double level_r = std::max(base, 0.25 * params_.dz / std::max(slope, 1e-9));
+    const double next_r =
+        measured_heading ? std::min(NextFollowStep(r, turn, params_), level_r) : r;
+    if (r > base && next_r == base) {  // a long step turned a corner: take it short
+      r = base;
+      continue;
+    }
+    top_ref = ref;
     // Closure: back at the start after going round.
-    const Vec2 first = start.point;
-    if (side > 0 && travelled > 3.0 * r && DistanceToSegment(first, p, next.point) < 0.5 * r) {
+    if (side > 0 && travelled > 3.0 * base &&
+        DistanceToSegment(start.point, p, next->point) < 0.5 * base) {
       *closed = true;
       return points;
     }
-    if ((next.point - o).norm() > params_.max_distance) return points;
+    if ((next->point - o).norm() > params_.max_distance) return points;
     // Met a known chain, the other half of this one, or itself.
-    if (NearKnownChain(next.point, 0.5 * r)) return points;
+    if (NearKnownChain(next->point, 0.5 * base)) return points;
     for (size_t i = 0; i + 1 < forward.size(); ++i) {
-      if (DistanceToSegment(next.point, forward[i], forward[i + 1]) < 0.5 * r) return points;
+      if (DistanceToSegment(next->point, forward[i], forward[i + 1]) < 0.5 * base) return points;
     }
     for (size_t i = 0; i + 3 < points.size(); ++i) {
-      if (DistanceToSegment(next.point, points[i], points[i + 1]) < 0.5 * r) return points;
+      if (DistanceToSegment(next->point, points[i], points[i + 1]) < 0.5 * base) return points;
     }
-    heading = AngleOf(next.point - p);
+    heading = new_heading;
+    measured_heading = true;
+    r = next_r;
     travelled += step;
-    p = next.point;
-    top_ref += 0.5 * (next.top_z - top_ref);
+    p = next->point;
+    top_ref += 0.5 * (next->top_z - top_ref);
     points.push_back(p);
   }
   return points;

@@ -142,4 +142,12 @@ std::vector<Vec2> RefineCorners(const std::vector<Vec2>& p, bool closed, double 
   return out;
 }
 
+double NextFollowStep(double r, double turn, const BreakpointParams& params) {
+  const double base = params.follow_step;
+  const double longest = params.max_follow_step_ratio * base;
+  if (turn > params.corner_min_turn) return base;
+  if (turn > 0.5 * params.corner_min_turn) return std::max(base, 0.5 * r);
+  return std::min(longest, 2.0 * r);
+}
+
 }  // namespace binpick::core::breakpoint_internal

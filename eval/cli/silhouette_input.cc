@@ -48,6 +48,8 @@ void ApplySetting(const std::string& setting, core::BreakpointParams* p) {
   const Real reals[] = {{"dz", &p->dz},
                         {"march_step", &p->march_step},
                         {"follow_step", &p->follow_step},
+                        {"max_follow_step_ratio", &p->max_follow_step_ratio},
+                        {"bracket_probe", &p->bracket_probe},
                         {"max_distance", &p->max_distance},
                         {"bisection_accuracy", &p->bisection_accuracy},
                         {"max_unobserved_sector", &p->max_unobserved_sector},

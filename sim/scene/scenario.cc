@@ -94,13 +94,13 @@ class Section {
     if (!v.is_number_integer()) io::ThrowJsonError(file_, path, "expected an integer", v);
     if (v.is_number_unsigned() &&
         v.get<unsigned long long>() > static_cast<unsigned long long>(hi)) {
-      io::ThrowJsonError(file_, path, "expected an integer in [" + Format(lo) + ", " + Format(hi) + "]",
-                     v);
+      io::ThrowJsonError(file_, path,
+                         "expected an integer in [" + Format(lo) + ", " + Format(hi) + "]", v);
     }
     const long long x = v.get<long long>();
     if (x < lo || x > hi) {
-      io::ThrowJsonError(file_, path, "expected an integer in [" + Format(lo) + ", " + Format(hi) + "]",
-                     v);
+      io::ThrowJsonError(file_, path,
+                         "expected an integer in [" + Format(lo) + ", " + Format(hi) + "]", v);
     }
     return x;
   }
@@ -161,7 +161,7 @@ std::vector<WorkpieceDef> ParseWorkpieces(const json& j, const std::string& file
     s.String("mesh", &d.mesh);
     if (s.Has("model") == s.Has("mesh")) {
       io::ThrowJsonError(file, io::JsonPath("workpieces", i),
-                     "expected exactly one of \"model\" or \"mesh\"", j[i]);
+                         "expected exactly one of \"model\" or \"mesh\"", j[i]);
     }
     if (s.Has("model")) {
       try {
@@ -251,16 +251,18 @@ PhysicsDef ParsePhysics(const json& j, const std::string& file) {
 
 core::BreakpointParams ParseSilhouette(const json& j, const std::string& file) {
   core::BreakpointParams b = DefaultSilhouetteParams();
-  Section s(
-      j, file, "planner.silhouette",
-      {"num_random_points", "max_random_points", "dz", "march_step", "follow_step", "max_distance",
-       "bisection_accuracy", "max_unobserved_sector", "min_directions", "max_directions",
-       "max_turn", "turn_step", "polyline_tolerance", "max_restarts", "max_measurements"});
+  Section s(j, file, "planner.silhouette",
+            {"num_random_points", "max_random_points", "dz", "march_step", "follow_step",
+             "max_distance", "bisection_accuracy", "max_unobserved_sector", "min_directions",
+             "max_directions", "max_turn", "turn_step", "polyline_tolerance", "max_restarts",
+             "max_measurements", "max_follow_step_ratio", "bracket_probe"});
   s.Integer("num_random_points", &b.num_random_points, 1, 1000000);
   s.Integer("max_random_points", &b.max_random_points, 1, 1000000);
   s.Number("dz", &b.dz, 0.0, 10.0, true);
   s.Number("march_step", &b.march_step, 0.0, 10.0, true);
   s.Number("follow_step", &b.follow_step, 0.0, 10.0, true);
+  s.Number("max_follow_step_ratio", &b.max_follow_step_ratio, 1.0, 100.0);
+  s.Number("bracket_probe", &b.bracket_probe, 0.0, 10.0);
   s.Number("max_distance", &b.max_distance, 0.0, 100.0, true);
   s.Number("bisection_accuracy", &b.bisection_accuracy, 0.0, 10.0, true);
   s.Number("max_unobserved_sector", &b.max_unobserved_sector, 0.0, 2 * core::kPi, true);
@@ -326,9 +328,9 @@ DepthCameraDef ParseDepthCamera(const json& j, const std::string& file, const Bi
   if (right.norm() < 1e-9 || right.normalized().cross(axis.normalized()).norm() < 1e-3) {
     if (s.Has("right")) s.Fail("right", "expected a direction not parallel to the optical axis");
     io::ThrowJsonError(file, "depth_camera",
-                   "the default image direction \"right\" [1, 0, 0] is parallel to the "
-                   "optical axis: give \"right\"",
-                   j);
+                       "the default image direction \"right\" [1, 0, 0] is parallel to the "
+                       "optical axis: give \"right\"",
+                       j);
   }
   s.Number("min_range", &c.min_range, 0.0, 6.5, true);
   s.Number("max_range", &c.max_range, 0.0, 6.5, true);
@@ -471,9 +473,9 @@ Scenario ParseScenario(const json& j, const std::string& file) {
       s.Has("workpieces") ? ParseWorkpieces(s.At("workpieces"), file) : DefaultWorkpieces();
   if (sc.PartCount() < 1 || sc.PartCount() > 1000) {
     io::ThrowJsonError(file, "workpieces",
-                   "expected 1 to 1000 parts in total (sum of counts), got " +
-                       std::to_string(sc.PartCount()) + " in",
-                   s.Has("workpieces") ? s.At("workpieces") : json::array());
+                       "expected 1 to 1000 parts in total (sum of counts), got " +
+                           std::to_string(sc.PartCount()) + " in",
+                       s.Has("workpieces") ? s.At("workpieces") : json::array());
   }
   sc.drop = ParseDrop(s.Has("drop") ? s.At("drop") : json::object(), file, sc.bin);
   CheckPartsFitBin(sc, file);
@@ -556,22 +558,24 @@ json PhysicsToJson(const PhysicsDef& p) {
 json PlannerToJson(const PlannerDef& planner) {
   const core::BreakpointParams& b = planner.silhouette;
   json out = {{"criterion", planner.criterion},
-          {"silhouette",
-           {{"num_random_points", b.num_random_points},
-            {"max_random_points", b.max_random_points},
-            {"dz", b.dz},
-            {"march_step", b.march_step},
-            {"follow_step", b.follow_step},
-            {"max_distance", b.max_distance},
-            {"bisection_accuracy", b.bisection_accuracy},
-            {"max_unobserved_sector", b.max_unobserved_sector},
-            {"min_directions", b.min_directions},
-            {"max_directions", b.max_directions},
-            {"max_turn", b.max_turn},
-            {"turn_step", b.turn_step},
-            {"polyline_tolerance", b.polyline_tolerance},
-            {"max_restarts", b.max_restarts},
-            {"max_measurements", b.max_measurements}}}};
+              {"silhouette",
+               {{"num_random_points", b.num_random_points},
+                {"max_random_points", b.max_random_points},
+                {"dz", b.dz},
+                {"march_step", b.march_step},
+                {"follow_step", b.follow_step},
+                {"max_follow_step_ratio", b.max_follow_step_ratio},
+                {"bracket_probe", b.bracket_probe},
+                {"max_distance", b.max_distance},
+                {"bisection_accuracy", b.bisection_accuracy},
+                {"max_unobserved_sector", b.max_unobserved_sector},
+                {"min_directions", b.min_directions},
+                {"max_directions", b.max_directions},
+                {"max_turn", b.max_turn},
+                {"turn_step", b.turn_step},
+                {"polyline_tolerance", b.polyline_tolerance},
+                {"max_restarts", b.max_restarts},
+                {"max_measurements", b.max_measurements}}}};
   if (planner.min_jaw_overlap != core::kPaperJawRule) {
     out["min_jaw_overlap"] = planner.min_jaw_overlap;
   }

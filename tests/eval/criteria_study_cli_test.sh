@@ -5,8 +5,8 @@
 # $1 = binpick executable, $2 = source dir.
 source "$(dirname "$0")/../support/cli_test_lib.sh" "$@"
 mkdir -p "$tmp/scenarios"
-cp "$2/tests/data/trials_tiny.json" "$tmp/scenarios/a.json"
-sed 's/"seed": 11/"seed": 12/' "$2/tests/data/trials_tiny.json" >"$tmp/scenarios/b.json"
+cp "$2/tests/data/trials_tiny_slippery.json" "$tmp/scenarios/a.json"
+sed 's/"seed": 11/"seed": 12/' "$2/tests/data/trials_tiny_slippery.json" >"$tmp/scenarios/b.json"
 SCENARIO_DIR="$tmp/scenarios" SCENARIOS="a b" bash "$2/scripts/criteria-study.sh" "$binpick" 6 \
   "$tmp/out" 1 2 >"$tmp/table.md" 2>"$tmp/err" || fail "study: $(tail -5 "$tmp/err")"
 for f in a_rank.json b_rank.json a_fit.json b_model.json a_model_on_b_rank.json \

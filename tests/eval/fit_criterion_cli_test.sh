@@ -5,9 +5,9 @@
 # evaluation, a broken model file) refused with one error line, exit 2 and no model.
 # $1 = binpick executable, $2 = source dir.
 source "$(dirname "$0")/../support/cli_test_lib.sh" "$@"
-SC="$2/tests/data/trials_tiny.json"
+SC="$2/tests/data/trials_tiny_slippery.json"
 
-# Seed 1: its 6 piles have candidates of both outcomes in every fold's training set.
+# The slippery pads make some candidates fail: both outcomes in every fold's training set.
 "$binpick" trials --scenario "$SC" --trials 6 --seed 1 --threads 1 --evaluate-all 2 \
   --criteria paper,epsilon,com_distance --out "$tmp/ea" >/dev/null 2>"$tmp/err" ||
   fail "evaluate-all run: $(cat "$tmp/err")"

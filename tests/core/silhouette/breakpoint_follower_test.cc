@@ -11,6 +11,7 @@
 
 #include "core/errors.h"
 #include "core/geometry/polyline_approximation.h"
+#include "core/silhouette/follower.h"
 #include "core/silhouette/heightmap.h"
 
 namespace binpick::core {
@@ -544,6 +545,56 @@ TEST(BreakpointFollowerTest, InvalidParamsThrowNamingTheField) {
   p = {};
   p.max_turn = 4.0;
   EXPECT_NE(message(p).find("max_turn"), std::string::npos);
+  p = {};
+  p.max_follow_step_ratio = 0.5;
+  EXPECT_NE(message(p).find("max_follow_step_ratio"), std::string::npos);
+  p = {};
+  p.bracket_probe = p.follow_step;
+  EXPECT_NE(message(p).find("bracket_probe"), std::string::npos);
+}
+
+// The step grows along straight breaks and the first probe beside the predicted break
+// brackets it tightly: fewer readings for an outline as close to the truth.
+TEST(BreakpointFollowerTest, AdaptiveStepSpendsFewerReadingsOnStraightBreaks) {
+  HeightMap map = Floor();
+  const Rings truth{Rectangle({0.0, 0.01}, 0.2, 0.07, 0.3)};
+  PaintRegion(map, truth, 0.03);
+  BreakpointParams fixed;
+  fixed.max_follow_step_ratio = 1.0;
+  fixed.bracket_probe = 0.0;
+  const BreakpointParams adaptive;  // the defaults
+  std::int64_t fixed_total = 0, adaptive_total = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const std::string what = "seed " + std::to_string(seed);
+    const BreakpointResult a = Extract(map, seed, {}, fixed);
+    const BreakpointResult b = Extract(map, seed, {}, adaptive);
+    ExpectGoodSilhouette(a, truth, 0.95, 0.002, 400, what + " fixed");
+    ExpectGoodSilhouette(b, truth, 0.95, 0.002, 400, what + " adaptive");
+    const auto following = [](const BreakpointResult& r) {
+      return CountMeasurements(r.trace, MeasurementKind::kFollow) +
+             CountMeasurements(r.trace, MeasurementKind::kBisect);
+    };
+    EXPECT_LT(following(b), 0.9 * static_cast<double>(following(a))) << what;
+    fixed_total += following(a);
+    adaptive_total += following(b);
+  }
+  EXPECT_LT(adaptive_total, 0.8 * static_cast<double>(fixed_total));
+}
+
+// Doubling on straight chords, halving on bends, back to follow_step at corners.
+TEST(BreakpointFollowerTest, NextFollowStep) {
+  using breakpoint_internal::NextFollowStep;
+  BreakpointParams p;
+  p.follow_step = 0.01;
+  p.max_follow_step_ratio = 4.0;
+  p.corner_min_turn = 0.4;
+  EXPECT_DOUBLE_EQ(NextFollowStep(0.01, 0.05, p), 0.02);
+  EXPECT_DOUBLE_EQ(NextFollowStep(0.03, 0.05, p), 0.04);  // capped
+  EXPECT_DOUBLE_EQ(NextFollowStep(0.04, 0.3, p), 0.02);   // a bend
+  EXPECT_DOUBLE_EQ(NextFollowStep(0.01, 0.3, p), 0.01);   // never below follow_step
+  EXPECT_DOUBLE_EQ(NextFollowStep(0.04, 0.5, p), 0.01);   // a corner
+  p.max_follow_step_ratio = 1.0;
+  EXPECT_DOUBLE_EQ(NextFollowStep(0.01, 0.0, p), 0.01);  // the fixed step
 }
 
 }  // namespace
