@@ -146,10 +146,68 @@ def clevis_pin():
     return [cylinder(0.01, 0, 0.1, 16), cylinder(0.016, 0.1, 0.106, 16)]
 
 
+def cross_bracket():
+    # 150 x 150 mm plus-shaped plate, 40 mm wide arms, 10 mm thick: a bar along x and
+    # the two arms along y butting against its sides.
+    t = 0.010
+    return [box(-0.075, 0.075, -0.02, 0.02, 0, t),
+            box(-0.02, 0.02, 0.02, 0.075, 0, t),
+            box(-0.02, 0.02, -0.075, -0.02, 0, t)]
+
+
+def washer():
+    # Ø70 mm spacer ring, 10 mm thick, Ø30 mm bore.
+    return ring_sectors(0, 0, 0.015, 0.035, 0, 0.010, 12)
+
+
+def bent_sheet(centreline, t, y0, y1):
+    """A sheet of thickness t along a polyline [(x, z)] in the x-z plane, extruded over
+    y0..y1: one convex quadrilateral per segment, the segments mitred on the bisector of
+    each bend so that neighbours share their joint face (no gap, no overlap)."""
+    n = len(centreline)
+    dirs, normals = [], []
+    for i in range(n - 1):
+        dx = centreline[i + 1][0] - centreline[i][0]
+        dz = centreline[i + 1][1] - centreline[i][1]
+        length = math.hypot(dx, dz)
+        dirs.append((dx / length, dz / length))
+        normals.append((-dz / length, dx / length))  # left of the direction of travel
+
+    def offset_point(i, side):
+        # The sheet's face at vertex i on `side` (+1 left, -1 right): the end of a segment
+        # at the ends, the intersection of the two faces' lines (the mitre) at a bend.
+        x, z = centreline[i]
+        if i == 0 or i == n - 1:
+            nx, nz = normals[0 if i == 0 else n - 2]
+            return (x + side * 0.5 * t * nx, z + side * 0.5 * t * nz)
+        mx, mz = normals[i - 1][0] + normals[i][0], normals[i - 1][1] + normals[i][1]
+        scale = 0.5 * t / (mx * normals[i][0] + mz * normals[i][1])  # (scale m).n = t/2
+        return (x + side * scale * mx, z + side * scale * mz)
+
+    pieces = []
+    for i in range(n - 1):
+        quad = [offset_point(i, -1), offset_point(i + 1, -1),
+                offset_point(i + 1, 1), offset_point(i, 1)]  # CCW in (x, z)
+        # The "y" axis maps (u, v) to (z, x): swap, and reverse to stay counter-clockwise.
+        pieces.append(prism([(z, x) for x, z in reversed(quad)], y0, y1, "y"))
+    return pieces
+
+
+def bent_bracket():
+    # 6 mm steel sheet, 60 mm wide: a 100 mm base and an 80 mm leg bent up by 45 degrees
+    # (a 135 degree bend), mitred at the bend.
+    a = math.radians(45)
+    t = 0.006
+    centreline = [(0.1, 0.5 * t), (0.0, 0.5 * t),
+                  (-0.08 * math.cos(a), 0.5 * t + 0.08 * math.sin(a))]
+    return bent_sheet(centreline, t, -0.03, 0.03)
+
+
 MODELS = {
     "l_bracket": l_bracket, "t_bar": t_bar, "u_channel": u_channel, "flange": flange,
     "hex_nut": hex_nut, "connecting_rod": connecting_rod, "gear_blank": gear_blank,
     "angle_plate": angle_plate, "dowel_pin": dowel_pin, "clevis_pin": clevis_pin,
+    "cross_bracket": cross_bracket, "washer": washer, "bent_bracket": bent_bracket,
 }
 
 

@@ -33,11 +33,12 @@ double ContourArea(const core::Contour& c) {
   return 0.5 * a;
 }
 
-TEST(WorkpieceTest, LibraryHasAtLeastEightPartsOfFiveToTwentyCentimetres) {
+TEST(WorkpieceTest, LibraryHasThirteenPartsOfFiveToTwentyCentimetres) {
   const std::vector<std::string> names = BuiltinModelNames();
-  EXPECT_GE(names.size(), 8u);
-  for (const char* required : {"l_bracket", "t_bar", "u_channel", "flange", "hex_nut",
-                               "connecting_rod", "gear_blank", "angle_plate", "dowel_pin"}) {
+  EXPECT_GE(names.size(), 13u);
+  for (const char* required :
+       {"l_bracket", "t_bar", "u_channel", "flange", "hex_nut", "connecting_rod", "gear_blank",
+        "angle_plate", "dowel_pin", "clevis_pin", "cross_bracket", "washer", "bent_bracket"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), required), names.end()) << required;
   }
   for (const std::string& name : names) {
@@ -64,6 +65,27 @@ TEST(WorkpieceTest, VolumeOfKnownShapes) {
   const double inner = 0.5 * 12 * 0.02 * 0.02 * std::sin(2 * M_PI / 12);
   EXPECT_NEAR(f.volume, (outer - inner) * 0.012, 1e-8);
   EXPECT_FALSE(f.pieces[0].is_box);
+}
+
+TEST(WorkpieceTest, VolumeOfTheCrossWasherAndBentBracket) {
+  // Cross bracket: a 150 x 40 mm bar and two 55 x 40 mm arms, 10 mm plate, all boxes.
+  const Workpiece cross = LoadWorkpiece(BuiltinModelPath("cross_bracket"));
+  EXPECT_NEAR(cross.volume, (0.15 * 0.04 + 2 * 0.055 * 0.04) * 0.01, 1e-9);
+  ASSERT_EQ(cross.pieces.size(), 3u);
+  for (const ConvexPiece& p : cross.pieces) EXPECT_TRUE(p.is_box);
+  // Washer: a 24-gon of radius 35 mm minus a 12-gon of radius 15 mm, 10 mm thick.
+  const Workpiece w = LoadWorkpiece(BuiltinModelPath("washer"));
+  const double outer = 0.5 * 24 * 0.035 * 0.035 * std::sin(2 * M_PI / 24);
+  const double inner = 0.5 * 12 * 0.015 * 0.015 * std::sin(2 * M_PI / 12);
+  EXPECT_NEAR(w.volume, (outer - inner) * 0.01, 1e-8);
+  // Bent bracket: mitred at the bend, so the sheet is exactly thickness x centreline
+  // length (100 + 80 mm) x width. The OBJ's 1 um rounding moves it by 2.4e-9 m^3; two
+  // plain rectangles butted at the bend would leave a wedge of about 4e-7 m^3 open or doubled.
+  const Workpiece b = LoadWorkpiece(BuiltinModelPath("bent_bracket"));
+  ASSERT_EQ(b.pieces.size(), 2u);
+  EXPECT_NEAR(b.volume, 0.006 * 0.18 * 0.06, 1e-8);
+  // The leg rises 80 mm x sin 45 degrees above the 6 mm base sheet's mid-plane.
+  EXPECT_NEAR(b.aabb_max.z(), 0.003 + 0.08 * std::sin(M_PI / 4) + 0.003 * std::cos(M_PI / 4), 2e-6);
 }
 
 TEST(WorkpieceTest, MujocoMassFollowsDensity) {
