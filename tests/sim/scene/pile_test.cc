@@ -4,6 +4,7 @@
 
 #include <cstring>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <thread>
 
 #include "sim/scene/scenario.h"
@@ -85,6 +86,30 @@ TEST(PileTest, FortyPartsSettleWithoutBufferOverflow) {
   EXPECT_EQ(pile.status, PileStatus::kSettled) << pile.detail;
   EXPECT_LT(pile.max_contacts, scene.model().nconmax);
   EXPECT_LT(pile.max_constraints, scene.model().njmax);
+}
+
+TEST(PileTest, SmallAndWideBinPilesSettleInTheirBins) {
+  for (const char* name : {"small_bin", "wide_bin"}) {
+    SCOPED_TRACE(name);
+    const Scene scene = Scene::Build(LoadScenario(kSource + "/scenarios/" + name + ".json"));
+    const Scenario& sc = scene.scenario();
+    const PileResult pile = GeneratePile(scene, 1, 0);
+    ASSERT_EQ(pile.status, PileStatus::kSettled) << pile.detail;
+    std::set<std::string> models;
+    for (const PartTruth& t : pile.truth.parts) {
+      SCOPED_TRACE(t.model + " " + std::to_string(t.part));
+      EXPECT_TRUE(t.in_bin);
+      EXPECT_LT(std::abs(t.p_WP.x()), 0.5 * sc.bin.inner_size[0]);
+      EXPECT_LT(std::abs(t.p_WP.y()), 0.5 * sc.bin.inner_size[1]);
+      EXPECT_GT(t.top_z, 0.0);
+      EXPECT_LT(t.top_z, sc.bin.height);  // nothing is left leaning over the rim
+      models.insert(t.model);
+    }
+    for (const char* model : {"cross_bracket", "washer", "bent_bracket"}) {
+      EXPECT_EQ(models.count(model), 1u) << model;
+    }
+    EXPECT_GE(pile.truth.topmost, 0);
+  }
 }
 
 TEST(PileTest, TooSmallContactBufferIsReportedNotHidden) {
