@@ -15,6 +15,7 @@ constexpr const char* kDetailKeys[] = {"detail",         "pile_status",    "pile
                                        "attempts"};
 // The executed pick's keys ("execution") copied likewise.
 constexpr const char* kExecutionKeys[] = {"target_gripped", "steps", "asleep_fraction"};
+constexpr const char* kHoldKeys[] = {"hold_check_failed", "hold_torque", "hold_limit"};
 
 std::optional<double> OptionalNumber(const OrderedJson& value) {
   return value.is_null() ? std::nullopt : std::optional<double>(value.get<double>());
@@ -63,6 +64,10 @@ TrialRecord PickJsonToRecord(const OrderedJson& pick) {
     d["slip_after_lift_deg"] = Slip(pick, "after_lift", "deg");
     const OrderedJson& e = pick.at("execution");
     for (const char* key : kExecutionKeys) d[key] = nlohmann::json(e.at(key));
+    // The hold check's reading, where the pick recorded one (older records lack it).
+    for (const char* key : kHoldKeys) {
+      if (e.contains(key)) d[key] = nlohmann::json(e.at(key));
+    }
   }
   r.details = std::move(d);
   return r;

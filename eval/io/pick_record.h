@@ -18,7 +18,8 @@ namespace binpick::eval {
 /// was executed), and `details` (deterministic extras, never wall-clock): detail,
 /// pile_status, pile_draws, pile_discarded, grasps_found, grasps_skipped, target_part,
 /// target_model, parts_tried, attempts and, when a pick was executed, slip per
-/// checkpoint (`slip_after_lift_mm`, ...), target_gripped, steps and asleep_fraction.
+/// checkpoint (`slip_after_lift_mm`, ...), target_gripped, steps, asleep_fraction and
+/// (where the pick document has them) hold_check_failed, hold_torque and hold_limit.
 /// The runner fills seed, index, trial_seed, the versions and the scenario hash.
 TrialRecord PickTrialResultToRecord(const sim::PickTrialResult& result);
 

@@ -14,7 +14,9 @@
 //     the force rises to the grip force (actuator limit) and the grip settles; with a
 //     grip check (PickRequest::grip_check_tolerance), fingers that closed far inside the
 //     planned aperture release and the hand backs off (outcome missed);
-//  4. lift to lift_height above the rim, hold, optional shake;
+//  4. lift: slowly over guarded_height, where a hold check (PickRequest::hold_check) watches
+//     the wrist's torque and puts back a part the pads cannot hold (outcome missed);
+//     then to lift_height above the rim, hold, optional shake;
 //  5. transport over the table, place: lowered until a carried part touches the table
 //     (guarded), the fingers open, the hand retreats; settle.
 // The simulation is checked at every step: NaN, huge velocities or accelerations and any
@@ -92,6 +94,12 @@ struct PickRequest {
   /// then releases, backs off above the part and ends as missed with
   /// PickResult::grip_check_failed set (see GripCheckTolerance).
   double grip_check_tolerance = -1.0;
+  /// Hold check over the slow first guarded_height of the lift, at every step: once the
+  /// wrist's torque about the fingers' edges exceeds what the pads can hold
+  /// (sim/pick/hold_check.h), the lift stops, the part is lowered back, the fingers open,
+  /// the hand backs off above it and the pick ends as missed with
+  /// PickResult::hold_check_failed set.
+  bool hold_check = false;
   /// Called, if set, at each checkpoint the pick reaches (snapshots, debugging); it must
   /// not change the state.
   std::function<void(PickCheckpoint, const mjData&)> on_checkpoint;
@@ -170,6 +178,11 @@ struct PickResult {
   double tip_z_reached = 0.0;       ///< fingertip height at the end of the descent.
   bool target_gripped = false;      ///< both fingers touched the target after closing.
   bool grip_check_failed = false;   ///< the grip check released the part (outcome missed).
+  bool hold_check_failed = false;   ///< the hold check put the part back (outcome missed).
+  /// The hold check's reading nearest to (or past) its limit: tilt torque and limit, N m
+  /// (NaN: no hold check was made).
+  double hold_torque = std::numeric_limits<double>::quiet_NaN();
+  double hold_limit = std::numeric_limits<double>::quiet_NaN();
   double grip_opening = 0.0;        ///< finger opening after closing, m.
   std::vector<int> lifted_bodies;   ///< parts carried after lift + hold + shake.
   std::vector<int> carried_bodies;  ///< parts carried at the end of the transport.

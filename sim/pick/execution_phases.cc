@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "sim/pick/hold_check.h"
+
 namespace binpick::sim::pick_internal {
 namespace {
 
@@ -283,6 +285,40 @@ bool CheckGrip(PickState& s) {
                     " m; released");
 }
 
+// Hold check (when asked for), watched at every step of the slow first part of the lift:
+// a wrist torque about the fingers' edges beyond what the pads can hold (JudgeHold) turns
+// the part out of the fingers as it comes up. The reading nearest to (or past) the limit
+// is recorded; the lift stops on the first one past it.
+MoveEnd GuardedLift(PickState& s, const Eigen::Vector3d& target) {
+  PickRunner& run = s.run;
+  if (!s.request.hold_check) return run.MoveHand(target, s.yaw, s.def.lift_speed);
+  const HoldGrip grip = HoldGripOf(s.def);
+  PickResult& r = s.result;
+  const auto too_much = [&]() {
+    const HoldReading reading = ReadHold(run.SenseHand(), s.request.theta, grip);
+    if (std::isnan(r.hold_torque) || reading.torque - reading.limit > r.hold_torque - r.hold_limit) {
+      r.hold_torque = reading.torque;
+      r.hold_limit = reading.limit;
+    }
+    return JudgeHold(reading) == HoldVerdict::kPutBack;
+  };
+  return run.MoveHand(target, s.yaw, s.def.lift_speed, too_much);
+}
+
+// The hold check stopped the lift: lower the part back the way it came, open, back off
+// above it, and report it, so that the caller can try another grasp.
+bool PutBack(PickState& s, const Eigen::Vector3d& lift_start) {
+  PickRunner& run = s.run;
+  s.result.hold_check_failed = true;
+  if (run.MoveHand(lift_start, s.yaw, s.def.lift_speed) == MoveEnd::kFailed) return Failed(s);
+  run.SetClosing(s.open_closing, s.def.closing_speed);
+  if (!StepUntilClosingReached(run)) return Failed(s);
+  const Eigen::Vector3d clear(s.above.x(), s.above.y(), std::max(run.cmd_pos().z(), s.z_guard));
+  if (run.MoveHand(clear, s.yaw, s.def.lift_speed) == MoveEnd::kFailed) return Failed(s);
+  return Finish(s, PickOutcome::kMissed,
+                HoldCheckReason({s.result.hold_torque, s.result.hold_limit}));
+}
+
 // Reference poses after closing, for slip and for "moved with the hand".
 void RecordGrip(PickState& s) {
   const PickRunner& run = s.run;
@@ -305,10 +341,11 @@ bool Lift(PickState& s) {
   const GripperDef& def = s.def;
   const int target = s.request.target_body;
   const Eigen::Vector3d lift_start = run.cmd_pos();
-  if (lift_start.z() + def.guarded_height < s.above.z() &&
-      run.MoveHand(lift_start + Eigen::Vector3d(0.0, 0.0, def.guarded_height), s.yaw,
-                   def.lift_speed) == MoveEnd::kFailed) {
-    return Failed(s);
+  if (lift_start.z() + def.guarded_height < s.above.z()) {
+    const MoveEnd end =
+        GuardedLift(s, lift_start + Eigen::Vector3d(0.0, 0.0, def.guarded_height));
+    if (end == MoveEnd::kFailed) return Failed(s);
+    if (end == MoveEnd::kStopped) return PutBack(s, lift_start);
   }
   if (run.MoveHand(s.above, s.yaw, def.transport_speed) == MoveEnd::kFailed) return Failed(s);
   if (run.Idle(def.hold_time) == MoveEnd::kFailed) return Failed(s);

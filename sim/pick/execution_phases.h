@@ -65,6 +65,8 @@ bool Descend(PickState& s);
 bool Close(PickState& s);
 bool CheckGrip(PickState& s);
 void RecordGrip(PickState& s);
+MoveEnd GuardedLift(PickState& s, const Eigen::Vector3d& target);
+bool PutBack(PickState& s, const Eigen::Vector3d& lift_start);
 bool Lift(PickState& s);
 bool Transport(PickState& s);
 bool Place(PickState& s);

@@ -64,6 +64,16 @@ class SectionReader {
     *out = v;
   }
 
+  // true or false into `out` if `key` is present.
+  void Bool(const char* key, bool* out) {
+    const auto it = j_.find(key);
+    if (it == j_.end()) return;
+    if (!it->is_boolean()) {
+      io::ThrowJsonError(file_, io::JsonPath(path_, key), "expected true or false", *it);
+    }
+    *out = it->get<bool>();
+  }
+
   const json* Child(const char* key) const {
     const auto it = j_.find(key);
     return it == j_.end() ? nullptr : &*it;
@@ -155,6 +165,7 @@ void ReadMotion(SectionReader& r, const std::string& file, GripperDef* out) {
   r.Number("hand_acceleration", &def.hand_acceleration, 0.0, 100.0, true);
   r.Number("insertion_depth", &def.insertion_depth, 0.0, 1.0);
   r.Number("guarded_height", &def.guarded_height, 0.0, 1.0);
+  r.Bool("hold_check", &def.hold_check);
   r.Number("landing_clearance", &def.landing_clearance, 0.0, 0.1);
   r.Number("approach_margin", &def.approach_margin, 0.0, 0.1);
   r.Number("lift_height", &def.lift_height, 0.0, 5.0, true);
@@ -202,6 +213,7 @@ GripperDef ParseGripperDef(const nlohmann::json& j, const std::string& file,
                          "hand_acceleration",
                          "insertion_depth",
                          "guarded_height",
+                         "hold_check",
                          "landing_clearance",
                          "approach_margin",
                          "lift_height",
@@ -264,6 +276,7 @@ nlohmann::json GripperDefToJson(const GripperDef& def) {
       {"hand_acceleration", def.hand_acceleration},
       {"insertion_depth", def.insertion_depth},
       {"guarded_height", def.guarded_height},
+      {"hold_check", def.hold_check},
       {"landing_clearance", def.landing_clearance},
       {"approach_margin", def.approach_margin},
       {"lift_height", def.lift_height},

@@ -100,6 +100,10 @@ struct GripperDef {
   /// made at descent_speed, and the first part of the lift at lift_speed; beyond it the
   /// hand moves at transport_speed.
   double guarded_height = 0.05;
+  /// After the slow first guarded_height of the lift, compare the wrist's torque about the
+  /// fingers' edges with what the pads can hold (sim/pick/hold_check.h) and put back a
+  /// part they cannot (when another part can still be tried).
+  bool hold_check = true;
   /// Fingertips stay this much above the heights measured in the landing zones.
   double landing_clearance = 0.003;
   /// Extra opening on each side beyond the planned aperture before descending.

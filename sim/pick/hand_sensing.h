@@ -26,13 +26,15 @@ struct ContactSensing {
 
 /// One reading of the hand. Fingertip positions are world xyz; `opening` is the distance
 /// between the pads, m; `wrist_force` the magnitude of the contact forces' sum on the
-/// hand, N.
+/// hand, N; `wrist_torque` the moment of those forces (fingers and palm) about the point
+/// midway between the fingertips (the pads' lower ends), world frame, N m.
 struct HandSensing {
   std::array<std::array<double, 3>, 2> fingertip_W{};
   double opening = 0.0;
   std::array<ContactSensing, 2> fingers{};
   ContactSensing palm{};
   double wrist_force = 0.0;
+  std::array<double, 3> wrist_torque{};
 };
 
 /// Whether the hand touches anything: a contact on a finger or on the palm.

@@ -208,7 +208,8 @@ class PickRunner {
   }
 
   // What the hand senses now: fingertips, opening, per-finger and palm contact forces and
-  // heights, the wrist's force; never which body a contact is with.
+  // heights, the wrist's force and torque (about the TCP, midway between the fingertips);
+  // never which body a contact is with.
   HandSensing SenseHand() const {
     HandSensing hand;
     const Eigen::Quaterniond q = HandOrientation();
@@ -219,7 +220,7 @@ class PickRunner {
       hand.fingertip_W[static_cast<size_t>(f)] = {tip.x(), tip.y(), tip.z()};
     }
     hand.opening = Opening();
-    Eigen::Vector3d wrist = Eigen::Vector3d::Zero();
+    Eigen::Vector3d wrist = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
     ForEachGripperContactForce([&](const mjContact& c, bool g1, const mjtNum* force) {
       const int body = m_.geom_bodyid[g1 ? c.geom1 : c.geom2];
       ContactSensing& sensed = body == ids_.finger_body[0]   ? hand.fingers[0]
@@ -231,9 +232,12 @@ class PickRunner {
       for (int k = 0; k < 3; ++k) {
         f_W += force[k] * Eigen::Vector3d(c.frame[3 * k], c.frame[3 * k + 1], c.frame[3 * k + 2]);
       }
-      wrist += g1 ? Eigen::Vector3d(-f_W) : f_W;
+      const Eigen::Vector3d on_hand = g1 ? Eigen::Vector3d(-f_W) : f_W;
+      wrist += on_hand;
+      torque += (Eigen::Vector3d(c.pos[0], c.pos[1], c.pos[2]) - tcp).cross(on_hand);
     });
     hand.wrist_force = wrist.norm();
+    hand.wrist_torque = {torque.x(), torque.y(), torque.z()};
     return hand;
   }
 

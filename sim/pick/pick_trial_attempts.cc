@@ -166,16 +166,17 @@ bool PickTrial::PickOnParts(const std::function<const SensedPart&(int)>& sensed_
     if (!released) prepare();
     std::optional<PickResult> previous = std::move(r->execution);
     r->execution.reset();
-    // Every part but the last one tried gets the grip check: a grasp released by it
-    // leaves parts to try.
+    // Every part but the last one tried gets the grip and hold checks: a grasp released
+    // by them leaves parts to try.
     RankCheckExecute(sensed, k, criterion, check_seed(k), data, r, k + 1 < kMaxPartsTried);
     if (!r->execution) {
       attempt(nullptr);
       r->execution = std::move(previous);
       continue;
     }
-    attempt(r->execution->grip_check_failed ? "released" : nullptr, true);
-    if (!r->execution->grip_check_failed) return true;
+    const PickResult& e = *r->execution;
+    attempt(e.grip_check_failed ? "released" : e.hold_check_failed ? "put_back" : nullptr, true);
+    if (!e.grip_check_failed && !e.hold_check_failed) return true;
     released = true;
     CopyOutcomeAndTarget(*r, &released_record);
   }
@@ -286,6 +287,7 @@ void PickTrial::Execute(const SensedPart& sensed, const core::Grasp& grasp,
   request.target_body =
       sensed.target >= 0 ? scene_.parts()[static_cast<size_t>(sensed.target)].body_id : -1;
   request.grip_check_tolerance = grip_check ? GripCheckTolerance(grasp.aperture) : -1.0;
+  request.hold_check = grip_check && gripper.hold_check;
   FillCellRequest(r->criterion, &request);
   r->execution = ExecutePick(*pick_model_, data, ids_, gripper, request);
   r->outcome = r->execution->outcome;

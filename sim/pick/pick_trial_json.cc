@@ -56,6 +56,7 @@ nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
                         {"deg", pose->slip_deg},
                         {"p_HP", {pose->p_HP.x(), pose->p_HP.y(), pose->p_HP.z()}}};
   };
+  const auto or_null = [](double v) { return std::isnan(v) ? ordered_json(nullptr) : ordered_json(v); };
   ordered_json j;
   j["criterion"] = r.criterion;
   j["outcome"] = PickOutcomeName(r.outcome);
@@ -122,6 +123,10 @@ nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
                       {"tip_z_reached", e->tip_z_reached},
                       {"target_gripped", e->target_gripped},
                       {"grip_opening", e->grip_opening},
+                      {"grip_check_failed", e->grip_check_failed},
+                      {"hold_check_failed", e->hold_check_failed},
+                      {"hold_torque", or_null(e->hold_torque)},
+                      {"hold_limit", or_null(e->hold_limit)},
                       {"closing_push_mm", e->closing_push_mm},
                       {"closing_push_deg", e->closing_push_deg},
                       {"lifted_bodies", e->lifted_bodies},

@@ -54,9 +54,11 @@ TEST(GripperDefTest, RoundTripsThroughJson) {
   def.pad.torsional_friction = 0.02;
   def.shake.frequency = 3.5;
   def.table_size = Eigen::Vector2d(0.5, 0.25);
+  def.hold_check = false;
   const json j = GripperDefToJson(def);
   const GripperDef back = ParseGripperDef(j, "cell.json", "gripper");
   EXPECT_EQ(GripperDefToJson(back), j);
+  EXPECT_FALSE(back.hold_check);
   EXPECT_DOUBLE_EQ(back.max_opening, 0.09);
   EXPECT_DOUBLE_EQ(back.table_size.y(), 0.25);
 }
@@ -85,6 +87,8 @@ TEST(GripperDefTest, ErrorsNameFilePathAndValue) {
             0u);
   EXPECT_NE(ErrorOf(json::parse(R"({"park_position": [0, 0, 0.1]})")).find("park_position"),
             std::string::npos);
+  EXPECT_EQ(ErrorOf(json::parse(R"({"hold_check": 1})")),
+            "cell.json: gripper.hold_check: expected true or false, got 1");
   EXPECT_EQ(ErrorOf(json::parse(R"([1, 2])")), "cell.json: gripper: expected an object, got [1,2]");
 }
 

@@ -1,5 +1,7 @@
 #include "sim/pick/hand_sensing.h"
 
+#include "sim/pick/hold_check.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -57,6 +59,8 @@ TEST(HandSensingTest, DecisionInputsCarryNoIds) {
   static_assert(OnlyDoubles<HandSensing>());
   static_assert(OnlyDoubles<LandingPlan>());
   static_assert(OnlyDoubles<OriginReading>());
+  static_assert(OnlyDoubles<HoldGrip>());
+  static_assert(OnlyDoubles<HoldReading>());
   // The decisions see those and nothing else.
   static_assert(std::is_same_v<decltype(&Touches), bool (*)(const HandSensing&)>);
   static_assert(std::is_same_v<decltype(&HighestContactZ), double (*)(const HandSensing&)>);
