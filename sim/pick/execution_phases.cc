@@ -296,7 +296,8 @@ MoveEnd GuardedLift(PickState& s, const Eigen::Vector3d& target) {
   PickResult& r = s.result;
   const auto too_much = [&]() {
     const HoldReading reading = ReadHold(run.SenseHand(), s.request.theta, grip);
-    if (std::isnan(r.hold_torque) || reading.torque - reading.limit > r.hold_torque - r.hold_limit) {
+    const bool nearer = reading.torque - reading.limit > r.hold_torque - r.hold_limit;
+    if (std::isnan(r.hold_torque) || nearer) {
       r.hold_torque = reading.torque;
       r.hold_limit = reading.limit;
     }

@@ -56,7 +56,9 @@ nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
                         {"deg", pose->slip_deg},
                         {"p_HP", {pose->p_HP.x(), pose->p_HP.y(), pose->p_HP.z()}}};
   };
-  const auto or_null = [](double v) { return std::isnan(v) ? ordered_json(nullptr) : ordered_json(v); };
+  const auto or_null = [](double v) {
+    return std::isnan(v) ? ordered_json(nullptr) : ordered_json(v);
+  };
   ordered_json j;
   j["criterion"] = r.criterion;
   j["outcome"] = PickOutcomeName(r.outcome);

@@ -45,10 +45,10 @@ TEST(HoldCheckTest, TheGrippersPadsAreItsParameters) {
 TEST(HoldCheckTest, OnlyTheTorqueAboutTheFingersEdgesCounts) {
   HandSensing hand;
   hand.wrist_torque = {0.3, -2.0, 5.0};
-  EXPECT_DOUBLE_EQ(TiltTorque(hand, 0.0), 0.3);  // u = x
+  EXPECT_DOUBLE_EQ(TiltTorque(hand, 0.0), 0.3);           // u = x
   EXPECT_NEAR(TiltTorque(hand, 0.5 * M_PI), 2.0, 1e-12);  // u = y
-  EXPECT_NEAR(TiltTorque(hand, M_PI), 0.3, 1e-12);  // the same grasp turned over
-  hand.wrist_torque = {0.0, 0.0, 7.0};  // about the vertical: no tilt.
+  EXPECT_NEAR(TiltTorque(hand, M_PI), 0.3, 1e-12);        // the same grasp turned over
+  hand.wrist_torque = {0.0, 0.0, 7.0};                    // about the vertical: no tilt.
   EXPECT_NEAR(TiltTorque(hand, 1.0), 0.0, 1e-12);
 }
 
