@@ -19,11 +19,10 @@ namespace {
 // Finite numbers as they are; +inf (no silhouette) as null.
 nlohmann::json FiniteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
 
-// The scores of `found` against `truth`, or null when there is no true outline.
+// The scores of `found` against `truth`, or null when there is no true outline with an
+// area (no part under the origin, or a projected outline that is no valid ring).
 nlohmann::json ScoreJson(const core::Silhouette& found, const core::Silhouette& truth) {
-  bool has_area = false;
-  for (const core::Contour& c : truth.contours) has_area |= c.closed && c.points.size() >= 3;
-  if (!has_area) return nullptr;
+  if (!HasScorableArea(truth)) return nullptr;
   const SilhouetteScore score = ScoreSilhouette(found, truth);
   return {{"iou", score.iou},
           {"hausdorff_mm", FiniteOrNull(1e3 * score.hausdorff)},

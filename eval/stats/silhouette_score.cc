@@ -70,19 +70,28 @@ double DistanceToPolylines(const core::Vec2& p, const core::Silhouette& s) {
   return best;
 }
 
+std::vector<std::vector<core::Vec2>> ClosedRings(const core::Silhouette& s) {
+  std::vector<std::vector<core::Vec2>> rings;
+  for (const core::Contour& c : s.contours) {
+    if (c.closed) rings.push_back(c.points);
+  }
+  return rings;
+}
+
 }  // namespace
+
+bool HasScorableArea(const core::Silhouette& truth) {
+  return bg::area(RegionOf(ClosedRings(truth))) > 0.0;
+}
 
 SilhouetteScore ScoreSilhouette(const core::Silhouette& found, const core::Silhouette& truth,
                                 const SilhouetteScoreOptions& options) {
   core::ThrowUnless(options.sample_step > 0.0 && std::isfinite(options.sample_step) &&
                         options.coverage_tolerance >= 0.0,
                     "silhouette score: sample_step must be > 0 and coverage_tolerance >= 0");
-  std::vector<std::vector<core::Vec2>> true_rings, found_rings;
-  for (const core::Contour& c : truth.contours) {
-    if (c.closed) true_rings.push_back(c.points);
-  }
+  std::vector<std::vector<core::Vec2>> found_rings;
   for (const core::Contour& c : found.contours) found_rings.push_back(c.points);  // chords
-  const BgRegion t = RegionOf(true_rings);
+  const BgRegion t = RegionOf(ClosedRings(truth));
   SilhouetteScore score;
   score.true_area = bg::area(t);
   core::ThrowUnless(score.true_area > 0.0,

@@ -32,6 +32,10 @@ struct SilhouetteScore {
   double true_area = 0.0;
 };
 
+/// Whether `truth` bounds a region with area: its closed contours that are valid rings
+/// (no self-crossing or spike), even-odd. ScoreSilhouette needs it.
+bool HasScorableArea(const core::Silhouette& truth);
+
 /// Scores `found` against `truth` (closed contours; outer ones and holes, any
 /// orientation). Throws InputError when `truth` has no closed contour with area.
 SilhouetteScore ScoreSilhouette(const core::Silhouette& found, const core::Silhouette& truth,

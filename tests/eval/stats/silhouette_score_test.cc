@@ -90,5 +90,20 @@ TEST(SilhouetteScoreTest, SelfCrossingFoundContourIsIgnoredNotFatal) {
   EXPECT_GT(s.coverage, 0.0);  // its edges still cover parts of the outline
 }
 
+// A true outline that is no valid ring (a bow tie) has no area to score against: the
+// check says so before ScoreSilhouette would throw.
+TEST(SilhouetteScoreTest, HasScorableArea) {
+  EXPECT_TRUE(HasScorableArea(Silhouette{{Square(0, 0, 0.1)}}));
+  EXPECT_TRUE(HasScorableArea(Silhouette{{Square(0, 0, 0.1, false)}}));  // any orientation
+  Contour bow;
+  bow.points = {{0, 0}, {0.1, 0.1}, {0.1, 0}, {0, 0.1}};
+  EXPECT_FALSE(HasScorableArea(Silhouette{{bow}}));
+  EXPECT_THROW(ScoreSilhouette(Silhouette{{bow}}, Silhouette{{bow}}), core::InputError);
+  Contour open = Square(0, 0, 0.1);
+  open.closed = false;
+  EXPECT_FALSE(HasScorableArea(Silhouette{{open}}));
+  EXPECT_FALSE(HasScorableArea(Silhouette{}));
+}
+
 }  // namespace
 }  // namespace binpick::eval
