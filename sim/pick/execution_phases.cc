@@ -263,6 +263,17 @@ bool Close(PickState& s) {
   return true;
 }
 
+// A check turned the grasp down with the part in the fingers: open, back off above the
+// part and end as missed with `detail`, so that the caller can try another grasp.
+bool ReleaseAndBackOff(PickState& s, const std::string& detail) {
+  PickRunner& run = s.run;
+  run.SetClosing(s.open_closing, s.def.closing_speed);
+  if (!StepUntilClosingReached(run)) return Failed(s);
+  const Eigen::Vector3d clear(s.above.x(), s.above.y(), std::max(run.cmd_pos().z(), s.z_guard));
+  if (run.MoveHand(clear, s.yaw, s.def.lift_speed) == MoveEnd::kFailed) return Failed(s);
+  return Finish(s, PickOutcome::kMissed, detail);
+}
+
 // Grip check (when asked for): fingers that closed far inside the planned aperture are
 // not on the planned contacts (the part is narrower at the fingertips than its outline:
 // they slid over a sloping face, or past a thin edge). Release, back off above the part,
@@ -273,16 +284,10 @@ bool CheckGrip(PickState& s) {
         s.result.grip_opening < request.aperture - request.grip_check_tolerance)) {
     return true;
   }
-  PickRunner& run = s.run;
   s.result.grip_check_failed = true;
-  run.SetClosing(s.open_closing, s.def.closing_speed);
-  if (!StepUntilClosingReached(run)) return Failed(s);
-  const Eigen::Vector3d clear(s.above.x(), s.above.y(), std::max(run.cmd_pos().z(), s.z_guard));
-  if (run.MoveHand(clear, s.yaw, s.def.lift_speed) == MoveEnd::kFailed) return Failed(s);
-  return Finish(s, PickOutcome::kMissed,
-                "grip check: the fingers closed to " + std::to_string(s.result.grip_opening) +
-                    " m on a grasp planned at " + std::to_string(request.aperture) +
-                    " m; released");
+  return ReleaseAndBackOff(
+      s, "grip check: the fingers closed to " + std::to_string(s.result.grip_opening) +
+             " m on a grasp planned at " + std::to_string(request.aperture) + " m; released");
 }
 
 // Hold check (when asked for), watched at every step of the slow first part of the lift:
@@ -309,15 +314,9 @@ MoveEnd GuardedLift(PickState& s, const Eigen::Vector3d& target) {
 // The hold check stopped the lift: lower the part back the way it came, open, back off
 // above it, and report it, so that the caller can try another grasp.
 bool PutBack(PickState& s, const Eigen::Vector3d& lift_start) {
-  PickRunner& run = s.run;
   s.result.hold_check_failed = true;
-  if (run.MoveHand(lift_start, s.yaw, s.def.lift_speed) == MoveEnd::kFailed) return Failed(s);
-  run.SetClosing(s.open_closing, s.def.closing_speed);
-  if (!StepUntilClosingReached(run)) return Failed(s);
-  const Eigen::Vector3d clear(s.above.x(), s.above.y(), std::max(run.cmd_pos().z(), s.z_guard));
-  if (run.MoveHand(clear, s.yaw, s.def.lift_speed) == MoveEnd::kFailed) return Failed(s);
-  return Finish(s, PickOutcome::kMissed,
-                HoldCheckReason({s.result.hold_torque, s.result.hold_limit}));
+  if (s.run.MoveHand(lift_start, s.yaw, s.def.lift_speed) == MoveEnd::kFailed) return Failed(s);
+  return ReleaseAndBackOff(s, HoldCheckReason({s.result.hold_torque, s.result.hold_limit}));
 }
 
 // Reference poses after closing, for slip and for "moved with the hand".
@@ -343,8 +342,7 @@ bool Lift(PickState& s) {
   const int target = s.request.target_body;
   const Eigen::Vector3d lift_start = run.cmd_pos();
   if (lift_start.z() + def.guarded_height < s.above.z()) {
-    const MoveEnd end =
-        GuardedLift(s, lift_start + Eigen::Vector3d(0.0, 0.0, def.guarded_height));
+    const MoveEnd end = GuardedLift(s, lift_start + Eigen::Vector3d(0.0, 0.0, def.guarded_height));
     if (end == MoveEnd::kFailed) return Failed(s);
     if (end == MoveEnd::kStopped) return PutBack(s, lift_start);
   }
