@@ -110,7 +110,8 @@ std::vector<Vec2> Follower::FollowOneWay(const Located& start, double heading, i
     const double level_r = std::max(base, 0.25 * params_.dz / std::max(slope, 1e-9));
     const double next_r =
         measured_heading ? std::min(NextFollowStep(r, turn, params_), level_r) : r;
-    if (r > base && next_r == base) {  // a long step turned a corner: take it short
+    // A long step that turned a corner, or met a slope too steep for it: take it short.
+    if (r > base && next_r == base) {
       r = base;
       continue;
     }

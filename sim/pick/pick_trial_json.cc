@@ -119,9 +119,7 @@ nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
   }
   if (e) {
     j["execution"] = {{"descent_stopped", e->descent_stopped},
-                      {"descent_contact_z", std::isnan(e->descent_contact_z)
-                                                ? nlohmann::ordered_json(nullptr)
-                                                : nlohmann::ordered_json(e->descent_contact_z)},
+                      {"descent_contact_z", or_null(e->descent_contact_z)},
                       {"tip_z_reached", e->tip_z_reached},
                       {"target_gripped", e->target_gripped},
                       {"grip_opening", e->grip_opening},
