@@ -84,13 +84,36 @@ std::string GapOnWalk(const core::Silhouette& silhouette, const Eigen::Vector2d&
 
 }  // namespace
 
+std::optional<double> ReadingCache::At(const Eigen::Vector2d& xy) {
+  const std::optional<double> z = measure_(xy);
+  readings_.push_back({xy, z});
+  return z;
+}
+
+std::optional<double> ReadingCache::Near(const Eigen::Vector2d& xy, double radius) {
+  const Reading* nearest = nullptr;
+  double best = radius * radius;
+  for (const Reading& r : readings_) {
+    const double d2 = (r.xy - xy).squaredNorm();
+    if (d2 <= best) {
+      best = d2;
+      nearest = &r;
+    }
+  }
+  return nearest != nullptr ? nearest->z : At(xy);
+}
+
+HeightReading ReadingCache::Within(double radius) {
+  return [this, radius](const Eigen::Vector2d& xy) { return Near(xy, radius); };
+}
+
 std::string PalmObstruction(const GripperDef& gripper, const core::Grasp& grasp, double tip_z,
-                            const HeightReading& height) {
+                            const HeightReading& height, double spacing) {
   LandingZone footprint;
   footprint.center_W = grasp.center;
   footprint.theta = grasp.theta;
   footprint.half_size = PalmHalfExtents(gripper) + Eigen::Vector2d::Constant(kPalmCheckMargin);
-  footprint.spacing = kPalmCheckSpacing;
+  footprint.spacing = spacing;
   const double limit = tip_z + gripper.finger_depth - kPalmCheckClearance;
   for (const Eigen::Vector2d& p : footprint.SamplePoints()) {
     if (const std::optional<double> z = height(p); z && *z > limit) {

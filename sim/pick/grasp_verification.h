@@ -16,6 +16,8 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/geometry/silhouette.h"
 #include "core/planner/grasp.h"
@@ -26,17 +28,44 @@ namespace binpick::sim {
 /// One laser reading at (x, y): the measured height, or nullopt for no return.
 using HeightReading = std::function<std::optional<double>(const Eigen::Vector2d&)>;
 
-/// Grid spacing of the palm check, the margin the footprint is grown by on every side,
-/// and how far above its bottom a reading must stay below.
+/// The laser readings taken while one part's grasps are checked, in the state they were
+/// taken in (nothing moves between the checks). A grid point with a reading already within
+/// `radius` of it takes that reading instead of a new one: the grasps of one part overlap,
+/// the palm's footprint covers the landing zones and the walks, and the silhouette's own
+/// trace lies along the contacts.
+class ReadingCache {
+ public:
+  explicit ReadingCache(HeightReading measure) : measure_(std::move(measure)) {}
+  /// Remembers a reading taken before, in the same state (the silhouette's trace).
+  void Remember(const Eigen::Vector2d& xy, std::optional<double> z) { readings_.push_back({xy, z}); }
+  /// A new reading at `xy`, remembered.
+  std::optional<double> At(const Eigen::Vector2d& xy);
+  /// The nearest remembered reading within `radius` of `xy`, or a new one at `xy`.
+  std::optional<double> Near(const Eigen::Vector2d& xy, double radius);
+  /// `Near` with a fixed radius, as a HeightReading.
+  HeightReading Within(double radius);
+
+ private:
+  struct Reading {
+    Eigen::Vector2d xy;
+    std::optional<double> z;
+  };
+  HeightReading measure_;
+  std::vector<Reading> readings_;
+};
+
+/// Default grid spacing of the palm check (`planner.palm_check_spacing`), the margin the
+/// footprint is grown by on every side, and how far above its bottom a reading must stay
+/// below.
 inline constexpr double kPalmCheckSpacing = 0.01;
 inline constexpr double kPalmCheckMargin = 0.005;
 inline constexpr double kPalmCheckClearance = 0.002;
 
 /// Rejects the grasp when a reading over the palm's footprint at the grasp (grown by
 /// kPalmCheckMargin) is higher than the palm's bottom, finger_depth above `tip_z`, less
-/// kPalmCheckClearance.
+/// kPalmCheckClearance. The readings form a grid at most `spacing` apart.
 std::string PalmObstruction(const GripperDef& gripper, const core::Grasp& grasp, double tip_z,
-                            const HeightReading& height);
+                            const HeightReading& height, double spacing = kPalmCheckSpacing);
 
 /// Step of the walks from the origin to the contacts; how far across a gap the walk looks
 /// for the part's surface on both sides (a bore of the part, not a gap between parts);

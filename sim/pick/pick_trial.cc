@@ -307,8 +307,9 @@ void PickTrial::ExecuteCandidates(const SensedPart& chosen, const mjData& pile,
                        TrialStreamSeed(seed, index, kCandidateCheckStream + g),
                        GripperBodies(ids_));
     MeasuredCheck& rejected = candidate.rejected_by;
+    ReadingCache readings = pick_trial_internal::LaserReadings(&checks, chosen.silhouette.trace);
     const std::optional<Admission> admission =
-        CheckLanding(chosen, out->grasps[g], &checks, &rejected);
+        CheckLanding(chosen, out->grasps[g], &readings, &rejected);
     r.points += checks.stats().points;
     r.points_by_phase->verification += checks.stats().points;
     if (admission) {

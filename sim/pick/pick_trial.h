@@ -24,6 +24,7 @@
 #include "core/silhouette/breakpoint_follower.h"
 #include "sim/pick/execution.h"
 #include "sim/pick/grasp_source.h"
+#include "sim/pick/grasp_verification.h"
 #include "sim/pick/gripper_model.h"
 #include "sim/pick/hand_sensing.h"
 #include "sim/pick/outcome.h"
@@ -39,10 +40,6 @@ namespace binpick::sim {
 /// are free, or the grip check released its grasp, the search runs again with it
 /// excluded, as a real cell would.
 inline constexpr int kMaxPartsTried = 5;
-
-/// Grasps whose landing zones are measured per part, best first, before moving on to the
-/// next part (grasps ruled out by known geometry, e.g. the bin wall, do not count).
-inline constexpr int kMaxGraspsTried = 5;
 
 /// One part tried during a pick, in order: what happened to it.
 struct PartAttempt {
@@ -281,7 +278,7 @@ class PickTrial {
   /// `rejected`), the palm would meet something (kPalm) or a contact is not on the traced
   /// part (kContacts).
   std::optional<Admission> CheckLanding(const SensedPart& sensed, const core::Grasp& grasp,
-                                        LaserSensor* checks, MeasuredCheck* rejected) const;
+                                        ReadingCache* cache, MeasuredCheck* rejected) const;
   /// Executes `grasp` on `data` and records it in `result`.
   /// With `grip_check`, the pick releases a grasp whose fingers close far inside the
   /// planned aperture (PickRequest::grip_check_tolerance).

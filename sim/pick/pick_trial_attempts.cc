@@ -19,6 +19,7 @@ namespace binpick::sim {
 using pick_trial_internal::Clock;
 using pick_trial_internal::GripperBodies;
 using pick_trial_internal::kExclusionMargin;
+using pick_trial_internal::LaserReadings;
 using pick_trial_internal::Mix;
 using pick_trial_internal::Seconds;
 
@@ -197,12 +198,12 @@ std::string PickTrial::RuledOutByGeometry(const core::Grasp& grasp) const {
 
 std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& sensed,
                                                             const core::Grasp& grasp,
-                                                            LaserSensor* checks,
+                                                            ReadingCache* cache,
                                                             MeasuredCheck* rejected) const {
   const Scenario& scenario = scene_.scenario();
   const GripperDef& gripper = scenario.gripper;
-  const auto height = [checks](const core::Vec2& xy, double* max_z) {
-    if (const auto p = checks->Measure(xy)) *max_z = std::max(*max_z, p->z());
+  const auto height = [cache](const core::Vec2& xy, double* max_z) {
+    if (const auto z = cache->At(xy)) *max_z = std::max(*max_z, *z);
   };
   const bool has_inside = HasInside(sensed.normalized);
   // The part's heights: at the centre and just inside each contact (along it, where
@@ -236,30 +237,40 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
   // The landing zones, but for readings next to the outline, which would see the part's
   // edge. Zone points inside the outline are measured: where a finger would come down on
   // the part's own higher face (a notch, a tilted part), that face is in its way.
+  // The fingertips stop landing_clearance above the zones' highest reading: one reading
+  // above `blocking` leaves less than min_grip of the part's side to the pads, whatever
+  // the zone's other readings, so the zones are not measured further.
+  const double min_grip =
+      std::min(kMinInsertionFraction * gripper.insertion_depth, kMinGripHeight);
+  const double blocking = grip - gripper.landing_clearance - min_grip;
   double landing = -std::numeric_limits<double>::infinity();
   for (const LandingZone& zone :
        FingerLandingZones(gripper, grasp.center, grasp.theta, grasp.aperture)) {
     for (const Eigen::Vector2d& xy : zone.SamplePoints()) {
-      if (!NearOutline(sensed.normalized, xy, kOutlineTolerance)) height(xy, &landing);
+      if (NearOutline(sensed.normalized, xy, kOutlineTolerance)) continue;
+      if (const auto z = cache->Near(xy, 0.5 * zone.spacing)) landing = std::max(landing, *z);
+      if (landing > blocking) {
+        *rejected = MeasuredCheck::kLanding;
+        return std::nullopt;
+      }
     }
   }
   if (!std::isfinite(landing)) landing = 0.0;  // no return at all: assume the floor.
   const double tip = DescentTipHeight(gripper, grip, landing);
-  if (grip - tip < std::min(kMinInsertionFraction * gripper.insertion_depth, kMinGripHeight)) {
+  if (grip - tip < min_grip) {
     *rejected = MeasuredCheck::kLanding;
     return std::nullopt;
   }
   if (scenario.planner.verify == "full") {
-    const HeightReading reading = [checks](const Eigen::Vector2d& xy) -> std::optional<double> {
-      if (const auto p = checks->Measure(xy)) return p->z();
-      return std::nullopt;
-    };
-    if (!PalmObstruction(gripper, grasp, tip, reading).empty()) {
+    const double palm_spacing = scenario.planner.palm_check_spacing;
+    if (!PalmObstruction(gripper, grasp, tip, cache->Within(0.5 * palm_spacing), palm_spacing)
+             .empty()) {
       *rejected = MeasuredCheck::kPalm;
       return std::nullopt;
     }
     if (!GapToContacts(sensed.normalized, sensed.silhouette.origin_W, grasp,
-                       scenario.planner.silhouette.dz, kTopInset, reading)
+                       scenario.planner.silhouette.dz, kTopInset,
+                       cache->Within(0.5 * kWalkStep))
              .empty()) {
       *rejected = MeasuredCheck::kContacts;
       return std::nullopt;
@@ -314,19 +325,21 @@ void PickTrial::RankCheckExecute(const SensedPart& sensed, int k, const core::Cr
   if (observer_ != nullptr) observer_->OnRanked(r->criterion, k, order);
 
   LaserSensor checks(scene_.model(), *data, scenario.sensor, check_seed, GripperBodies(ids_));
+  ReadingCache readings = LaserReadings(&checks, sensed.silhouette.trace);
   const core::Grasp* chosen = nullptr;
   std::optional<Admission> admission;
   // Known geometry rules grasps out for free; only the measured checks count as tries.
   GraspVerification part_checks;
   GraspVerification& c = part_checks;
-  for (size_t g = 0; g < order.size() && c.checked < kMaxGraspsTried && chosen == nullptr; ++g) {
+  const int max_tried = scenario.planner.max_grasps_tried;
+  for (size_t g = 0; g < order.size() && c.checked < max_tried && chosen == nullptr; ++g) {
     const std::string ruled_out = RuledOutByGeometry(order[g]);
     if (!ruled_out.empty()) {
       ++(ruled_out == "wall" ? c.wall : c.wide);
       continue;
     }
     MeasuredCheck rejected = MeasuredCheck::kLanding;
-    admission = CheckLanding(sensed, order[g], &checks, &rejected);
+    admission = CheckLanding(sensed, order[g], &readings, &rejected);
     if (admission) {
       chosen = &order[g];
       ++c.checked;

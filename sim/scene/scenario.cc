@@ -283,13 +283,17 @@ core::BreakpointParams ParseSilhouette(const json& j, const std::string& file) {
 
 PlannerDef ParsePlanner(const json& j, const std::string& file) {
   PlannerDef p;
-  Section s(j, file, "planner", {"criterion", "min_jaw_overlap", "verify", "silhouette"});
+  Section s(j, file, "planner",
+            {"criterion", "min_jaw_overlap", "verify", "palm_check_spacing", "max_grasps_tried",
+             "silhouette"});
   s.String("criterion", &p.criterion);
   if (p.criterion.empty()) s.Fail("criterion", "expected a criterion name");
   s.String("verify", &p.verify);
   if (p.verify != "full" && p.verify != "landing") {
     s.Fail("verify", "expected \"full\" or \"landing\", got \"" + p.verify + "\"");
   }
+  s.Number("palm_check_spacing", &p.palm_check_spacing, 0.002, 0.1);
+  s.Integer("max_grasps_tried", &p.max_grasps_tried, 1, 1000);
   // null = absent (the paper's rule), so that a sweep can compare it with overlaps.
   if (s.Has("min_jaw_overlap") && !s.At("min_jaw_overlap").is_null()) {
     s.Number("min_jaw_overlap", &p.min_jaw_overlap, 0.0, 1.0);
@@ -580,6 +584,13 @@ json PlannerToJson(const PlannerDef& planner) {
     out["min_jaw_overlap"] = planner.min_jaw_overlap;
   }
   if (planner.verify != "full") out["verify"] = planner.verify;
+  const PlannerDef defaults;
+  if (planner.palm_check_spacing != defaults.palm_check_spacing) {
+    out["palm_check_spacing"] = planner.palm_check_spacing;
+  }
+  if (planner.max_grasps_tried != defaults.max_grasps_tried) {
+    out["max_grasps_tried"] = planner.max_grasps_tried;
+  }
   return out;
 }
 

@@ -118,6 +118,12 @@ struct PlannerDef {
   /// landing zones, the palm's footprint and the walks from the search's origin to the
   /// contacts (sim/pick/grasp_verification.h); "landing": the landing zones only.
   std::string verify = "full";
+  /// `planner.palm_check_spacing` (m): the grid of the palm check (sim/pick/
+  /// grasp_verification.h), at most this far between readings.
+  double palm_check_spacing = 0.01;
+  /// `planner.max_grasps_tried`: grasps measured per part, best first, before the next part
+  /// is traced (grasps ruled out by known geometry, e.g. the bin wall, do not count).
+  int max_grasps_tried = 5;
   /// `planner.silhouette`: same field names.
   core::BreakpointParams silhouette = DefaultSilhouetteParams();
 };

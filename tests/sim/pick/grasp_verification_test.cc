@@ -111,5 +111,43 @@ TEST(PalmObstructionTest, NeighbourUnderThePalmRejects) {
   EXPECT_EQ(PalmObstruction(gripper, AcrossX(), 0.035, beyond), "");
 }
 
+TEST(PalmObstructionTest, ReadingsFollowTheSpacing) {
+  const GripperDef gripper;
+  int readings = 0;
+  const HeightReading count = [&readings](const Eigen::Vector2d&) -> std::optional<double> {
+    ++readings;
+    return 0.0;
+  };
+  ASSERT_EQ(PalmObstruction(gripper, AcrossX(), 0.035, count, 0.01), "");
+  const int fine = readings;
+  readings = 0;
+  ASSERT_EQ(PalmObstruction(gripper, AcrossX(), 0.035, count, 0.02), "");
+  // A 5 x 15 cm footprint: 6 x 16 points at 1 cm, 4 x 9 at 2 cm.
+  EXPECT_EQ(fine, 6 * 16);
+  EXPECT_EQ(readings, 4 * 9);
+}
+
+TEST(ReadingCacheTest, NearReusesAReadingWithinItsRadiusOnly) {
+  int measured = 0;
+  ReadingCache cache([&measured](const Eigen::Vector2d& p) -> std::optional<double> {
+    ++measured;
+    if (p.x() > 0.5) return std::nullopt;  // no return there
+    return p.x();
+  });
+  EXPECT_DOUBLE_EQ(*cache.At({0.1, 0.0}), 0.1);
+  EXPECT_DOUBLE_EQ(*cache.Near({0.103, 0.0}, 0.005), 0.1);  // the reading 3 mm away
+  EXPECT_EQ(measured, 1);
+  EXPECT_DOUBLE_EQ(*cache.Near({0.11, 0.0}, 0.005), 0.11);  // 1 cm away: a new reading
+  EXPECT_EQ(measured, 2);
+  // The nearest of two remembered readings, and a remembered "no return".
+  EXPECT_DOUBLE_EQ(*cache.Near({0.108, 0.0}, 0.01), 0.11);
+  EXPECT_FALSE(cache.At({0.6, 0.0}).has_value());
+  EXPECT_FALSE(cache.Within(0.01)({0.605, 0.0}).has_value());
+  EXPECT_EQ(measured, 3);
+  // At always measures, even where a reading exists.
+  EXPECT_DOUBLE_EQ(*cache.At({0.1, 0.0}), 0.1);
+  EXPECT_EQ(measured, 4);
+}
+
 }  // namespace
 }  // namespace binpick::sim

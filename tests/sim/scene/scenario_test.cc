@@ -142,6 +142,30 @@ TEST(ScenarioTest, VerifySelectsTheGraspChecks) {
   ExpectError({{"planner", {{"verify", "palm"}}}}, {"test.json", "planner.verify", "\"palm\""});
 }
 
+// planner.palm_check_spacing and planner.max_grasps_tried: defaults not written back, other
+// values recorded and read again; out-of-range values rejected with field and value.
+TEST(ScenarioTest, VerificationBudgetKeys) {
+  const PlannerDef defaults;
+  const json plain = ScenarioToJson(ParseScenario(json::object(), "x.json"));
+  EXPECT_FALSE(plain["planner"].contains("palm_check_spacing"));
+  EXPECT_FALSE(plain["planner"].contains("max_grasps_tried"));
+  const double spacing = defaults.palm_check_spacing == 0.02 ? 0.01 : 0.02;
+  const int tried = defaults.max_grasps_tried + 3;
+  const Scenario set = ParseScenario(
+      {{"planner", {{"palm_check_spacing", spacing}, {"max_grasps_tried", tried}}}}, "x.json");
+  EXPECT_EQ(set.planner.palm_check_spacing, spacing);
+  EXPECT_EQ(set.planner.max_grasps_tried, tried);
+  const json j = ScenarioToJson(set);
+  EXPECT_EQ(j["planner"]["palm_check_spacing"], spacing);
+  EXPECT_EQ(j["planner"]["max_grasps_tried"], tried);
+  EXPECT_EQ(ScenarioToJson(ParseScenario(j, "again.json")), j);
+  ExpectError({{"planner", {{"palm_check_spacing", 0.5}}}},
+              {"test.json", "planner.palm_check_spacing", "0.5"});
+  ExpectError({{"planner", {{"max_grasps_tried", 0}}}},
+              {"test.json", "planner.max_grasps_tried", "0"});
+  ExpectError({{"planner", {{"max_grasps_tried", 2.5}}}}, {"planner.max_grasps_tried", "2.5"});
+}
+
 TEST(ScenarioTest, NanAndInfinityAreErrors) {
   // JSON text cannot hold NaN; documents built in code (e.g. by --set sweeps) can.
   ExpectError({{"bin", {{"height", std::nan("")}}}}, {"bin.height", "finite"});
