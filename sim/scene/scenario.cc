@@ -420,6 +420,27 @@ double SmallestWidthLowerBound(const Workpiece& part, double limit) {
 // no_workpiece): a part wider, in its narrowest orientation, than the bin's inner width
 // or length; or parts whose volume exceeds the bin's inner volume up to its walls or the
 // drop height, whichever is higher (a random pile fills well under half of it).
+// The place table beside the bin: its top must not reach over the bin's walls, where the
+// transport would put parts down inside the bin or the table would cut into the wall.
+void CheckTableClearsBin(const Scenario& sc, const std::string& file, const json& gripper) {
+  const Eigen::Vector2d half_bin(0.5 * sc.bin.inner_size[0] + sc.bin.wall_thickness,
+                                 0.5 * sc.bin.inner_size[1] + sc.bin.wall_thickness);
+  const Eigen::Vector2d lo = sc.gripper.table_center - 0.5 * sc.gripper.table_size;
+  const Eigen::Vector2d hi = sc.gripper.table_center + 0.5 * sc.gripper.table_size;
+  const bool apart = lo.x() >= half_bin.x() || hi.x() <= -half_bin.x() ||
+                     lo.y() >= half_bin.y() || hi.y() <= -half_bin.y();
+  if (apart) return;
+  const std::string what =
+      "the table top [" + core::FormatNumber(lo.x(), 4) + ", " + core::FormatNumber(hi.x(), 4) +
+      "] x [" + core::FormatNumber(lo.y(), 4) + ", " + core::FormatNumber(hi.y(), 4) +
+      "] overlaps the bin, whose walls reach +-" + core::FormatNumber(half_bin.x(), 4) +
+      " x +-" + core::FormatNumber(half_bin.y(), 4) + "; move gripper.table_center";
+  io::ThrowJsonError(file, "gripper.table_center", what,
+                     gripper.contains("table_center") ? gripper.at("table_center")
+                                                      : json::array({sc.gripper.table_center.x(),
+                                                                     sc.gripper.table_center.y()}));
+}
+
 void CheckPartsFitBin(const Scenario& sc, const std::string& file) {
   const BinDef& bin = sc.bin;
   const double narrowest = std::min(bin.inner_size[0], bin.inner_size[1]);
@@ -487,6 +508,7 @@ Scenario ParseScenario(const json& j, const std::string& file) {
   sc.sensor = ParseSensorDef(s.Has("sensor") ? s.At("sensor") : json::object(), file, "sensor");
   sc.gripper =
       ParseGripperDef(s.Has("gripper") ? s.At("gripper") : json::object(), file, "gripper");
+  CheckTableClearsBin(sc, file, s.Has("gripper") ? s.At("gripper") : json::object());
   if (s.Has("planner")) sc.planner = ParsePlanner(s.At("planner"), file);
   sc.depth_camera =
       ParseDepthCamera(s.Has("depth_camera") ? s.At("depth_camera") : json::object(), file, sc.bin);

@@ -166,6 +166,19 @@ TEST(ScenarioTest, VerificationBudgetKeys) {
   ExpectError({{"planner", {{"max_grasps_tried", 2.5}}}}, {"planner.max_grasps_tried", "2.5"});
 }
 
+// The place table must clear the bin's walls: a bigger bin with the default table, or a
+// table moved over the bin, is an error naming the field and its value.
+TEST(ScenarioTest, TableOverTheBinIsAnError) {
+  EXPECT_NO_THROW(ParseScenario(json::object(), "x.json"));
+  ExpectError({{"bin", {{"inner_size", {1.0, 1.0}}}}},
+              {"test.json", "gripper.table_center", "overlaps the bin", "[0.7,0.0]"});
+  ExpectError({{"gripper", {{"table_center", {0.0, 0.3}}}}},
+              {"gripper.table_center", "overlaps the bin", "[0.0,0.3]"});
+  // Beside the bin on the other side, or beyond a corner, is fine.
+  EXPECT_NO_THROW(ParseScenario({{"gripper", {{"table_center", {-0.7, 0.0}}}}}, "x.json"));
+  EXPECT_NO_THROW(ParseScenario({{"gripper", {{"table_center", {0.6, 0.6}}}}}, "x.json"));
+}
+
 TEST(ScenarioTest, NanAndInfinityAreErrors) {
   // JSON text cannot hold NaN; documents built in code (e.g. by --set sweeps) can.
   ExpectError({{"bin", {{"height", std::nan("")}}}}, {"bin.height", "finite"});
