@@ -84,9 +84,13 @@ std::string GapOnWalk(const core::Silhouette& silhouette, const Eigen::Vector2d&
 
 }  // namespace
 
+void ReadingCache::Remember(const Eigen::Vector2d& xy, std::optional<double> z) {
+  if (!reusable_ || reusable_(xy)) readings_.push_back({xy, z});
+}
+
 std::optional<double> ReadingCache::At(const Eigen::Vector2d& xy) {
   const std::optional<double> z = measure_(xy);
-  readings_.push_back({xy, z});
+  Remember(xy, z);
   return z;
 }
 

@@ -33,11 +33,17 @@ using HeightReading = std::function<std::optional<double>(const Eigen::Vector2d&
 /// `radius` of it takes that reading instead of a new one: the grasps of one part overlap,
 /// the palm's footprint covers the landing zones and the walks, and the silhouette's own
 /// trace lies along the contacts.
+///
+/// A reading where `reusable` is false (next to the silhouette, where it may see either
+/// the part's top or what lies beside it) is never taken for another point: a grid point
+/// on one side of an edge must not take a reading from the other side.
 class ReadingCache {
  public:
-  explicit ReadingCache(HeightReading measure) : measure_(std::move(measure)) {}
+  using Reusable = std::function<bool(const Eigen::Vector2d&)>;
+  explicit ReadingCache(HeightReading measure, Reusable reusable = nullptr)
+      : measure_(std::move(measure)), reusable_(std::move(reusable)) {}
   /// Remembers a reading taken before, in the same state (the silhouette's trace).
-  void Remember(const Eigen::Vector2d& xy, std::optional<double> z) { readings_.push_back({xy, z}); }
+  void Remember(const Eigen::Vector2d& xy, std::optional<double> z);
   /// A new reading at `xy`, remembered.
   std::optional<double> At(const Eigen::Vector2d& xy);
   /// The nearest remembered reading within `radius` of `xy`, or a new one at `xy`.
@@ -51,6 +57,7 @@ class ReadingCache {
     std::optional<double> z;
   };
   HeightReading measure_;
+  Reusable reusable_;
   std::vector<Reading> readings_;
 };
 

@@ -307,7 +307,7 @@ void PickTrial::ExecuteCandidates(const SensedPart& chosen, const mjData& pile,
                        TrialStreamSeed(seed, index, kCandidateCheckStream + g),
                        GripperBodies(ids_));
     MeasuredCheck& rejected = candidate.rejected_by;
-    ReadingCache readings = pick_trial_internal::LaserReadings(&checks, chosen.silhouette.trace);
+    ReadingCache readings = CheckReadings(chosen, &checks);
     const std::optional<Admission> admission =
         CheckLanding(chosen, out->grasps[g], &readings, &rejected);
     r.points += checks.stats().points;

@@ -270,6 +270,9 @@ class PickTrial {
     double grip_z = 0.0;
     double landing_max_z = 0.0;
   };
+  /// The readings cache for the checks of `sensed`'s grasps, measuring with `checks`,
+  /// holding its trace; readings next to its outline are not reused.
+  ReadingCache CheckReadings(const SensedPart& sensed, LaserSensor* checks) const;
   /// Why a grasp is not tried: "" if it may be; else the free geometric reason.
   std::string RuledOutByGeometry(const core::Grasp& grasp) const;
   /// Measures the part's heights at the grasp and its landing zones with `checks` (and,

@@ -19,7 +19,6 @@ namespace binpick::sim {
 using pick_trial_internal::Clock;
 using pick_trial_internal::GripperBodies;
 using pick_trial_internal::kExclusionMargin;
-using pick_trial_internal::LaserReadings;
 using pick_trial_internal::Mix;
 using pick_trial_internal::Seconds;
 
@@ -196,6 +195,25 @@ std::string PickTrial::RuledOutByGeometry(const core::Grasp& grasp) const {
   return "";
 }
 
+ReadingCache PickTrial::CheckReadings(const SensedPart& sensed, LaserSensor* checks) const {
+  // Next to the outline a reading sees the part's top or what lies beside it: it is not
+  // taken for another point, which may lie on the other side of the edge.
+  const core::Silhouette& outline = sensed.normalized;
+  ReadingCache cache(
+      [checks](const Eigen::Vector2d& xy) -> std::optional<double> {
+        if (const auto p = checks->Measure(xy)) return p->z();
+        return std::nullopt;
+      },
+      [&outline](const Eigen::Vector2d& xy) {
+        return !NearOutline(outline, xy, kOutlineTolerance);
+      });
+  // The part's trace was taken in the state the checks are made in.
+  for (const core::MeasurementRecord& m : sensed.silhouette.trace) {
+    cache.Remember(m.target_W, m.p_WS ? std::optional<double>(m.p_WS->z()) : std::nullopt);
+  }
+  return cache;
+}
+
 std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& sensed,
                                                             const core::Grasp& grasp,
                                                             ReadingCache* cache,
@@ -325,7 +343,7 @@ void PickTrial::RankCheckExecute(const SensedPart& sensed, int k, const core::Cr
   if (observer_ != nullptr) observer_->OnRanked(r->criterion, k, order);
 
   LaserSensor checks(scene_.model(), *data, scenario.sensor, check_seed, GripperBodies(ids_));
-  ReadingCache readings = LaserReadings(&checks, sensed.silhouette.trace);
+  ReadingCache readings = CheckReadings(sensed, &checks);
   const core::Grasp* chosen = nullptr;
   std::optional<Admission> admission;
   // Known geometry rules grasps out for free; only the measured checks count as tries.

@@ -6,10 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/silhouette/breakpoint_follower.h"
-#include "sim/pick/grasp_verification.h"
 #include "sim/pick/gripper_model.h"
-#include "sim/sensor/laser_sensor.h"
 
 namespace binpick::sim::pick_trial_internal {
 
@@ -34,20 +31,6 @@ constexpr double kExclusionMargin = 0.01;
 
 inline std::vector<int> GripperBodies(const GripperIds& ids) {
   return {ids.hand_body, ids.finger_body[0], ids.finger_body[1]};
-}
-
-// The heights `sensor` measures, remembered for the checks of one part's grasps, with the
-// readings of the part's trace, taken in the same state, known from the start.
-inline ReadingCache LaserReadings(LaserSensor* sensor,
-                                  const std::vector<core::MeasurementRecord>& trace) {
-  ReadingCache cache([sensor](const Eigen::Vector2d& xy) -> std::optional<double> {
-    if (const auto p = sensor->Measure(xy)) return p->z();
-    return std::nullopt;
-  });
-  for (const core::MeasurementRecord& m : trace) {
-    cache.Remember(m.target_W, m.p_WS ? std::optional<double>(m.p_WS->z()) : std::nullopt);
-  }
-  return cache;
 }
 
 }  // namespace binpick::sim::pick_trial_internal

@@ -149,5 +149,24 @@ TEST(ReadingCacheTest, NearReusesAReadingWithinItsRadiusOnly) {
   EXPECT_EQ(measured, 4);
 }
 
+TEST(ReadingCacheTest, ReadingsWhereNotReusableAreMeasuredButNotOffered) {
+  int measured = 0;
+  // Readings at x < 0 (say, next to an edge) may not stand for other points.
+  ReadingCache cache(
+      [&measured](const Eigen::Vector2d& p) -> std::optional<double> {
+        ++measured;
+        return p.x();
+      },
+      [](const Eigen::Vector2d& p) { return p.x() >= 0.0; });
+  cache.Remember({-0.001, 0.0}, 0.5);  // a trace reading there is dropped
+  EXPECT_DOUBLE_EQ(*cache.Near({-0.002, 0.0}, 0.005), -0.002);
+  EXPECT_EQ(measured, 1);
+  EXPECT_DOUBLE_EQ(*cache.Near({-0.003, 0.0}, 0.005), -0.003);  // not the one just taken
+  EXPECT_EQ(measured, 2);
+  cache.Remember({0.001, 0.0}, 0.25);
+  EXPECT_DOUBLE_EQ(*cache.Near({0.002, 0.0}, 0.005), 0.25);
+  EXPECT_EQ(measured, 2);
+}
+
 }  // namespace
 }  // namespace binpick::sim
