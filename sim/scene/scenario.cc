@@ -416,13 +416,9 @@ double SmallestWidthLowerBound(const Workpiece& part, double limit) {
   return sampled - 2.0 * part.bounding_radius * kStep;
 }
 
-// Parts that cannot fit the bin are a scenario mistake (every trial would report
-// no_workpiece): a part wider, in its narrowest orientation, than the bin's inner width
-// or length; or parts whose volume exceeds the bin's inner volume up to its walls or the
-// drop height, whichever is higher (a random pile fills well under half of it).
 // The place table beside the bin: its top must not reach over the bin's walls, where the
 // transport would put parts down inside the bin or the table would cut into the wall.
-void CheckTableClearsBin(const Scenario& sc, const std::string& file, const json& gripper) {
+void CheckTableClearsBin(const Scenario& sc, const std::string& file) {
   const Eigen::Vector2d half_bin(0.5 * sc.bin.inner_size[0] + sc.bin.wall_thickness,
                                  0.5 * sc.bin.inner_size[1] + sc.bin.wall_thickness);
   const Eigen::Vector2d lo = sc.gripper.table_center - 0.5 * sc.gripper.table_size;
@@ -436,11 +432,13 @@ void CheckTableClearsBin(const Scenario& sc, const std::string& file, const json
       "] overlaps the bin, whose walls reach +-" + core::FormatNumber(half_bin.x(), 4) +
       " x +-" + core::FormatNumber(half_bin.y(), 4) + "; move gripper.table_center";
   io::ThrowJsonError(file, "gripper.table_center", what,
-                     gripper.contains("table_center") ? gripper.at("table_center")
-                                                      : json::array({sc.gripper.table_center.x(),
-                                                                     sc.gripper.table_center.y()}));
+                     json::array({sc.gripper.table_center.x(), sc.gripper.table_center.y()}));
 }
 
+// Parts that cannot fit the bin are a scenario mistake (every trial would report
+// no_workpiece): a part wider, in its narrowest orientation, than the bin's inner width
+// or length; or parts whose volume exceeds the bin's inner volume up to its walls or the
+// drop height, whichever is higher (a random pile fills well under half of it).
 void CheckPartsFitBin(const Scenario& sc, const std::string& file) {
   const BinDef& bin = sc.bin;
   const double narrowest = std::min(bin.inner_size[0], bin.inner_size[1]);
@@ -508,7 +506,7 @@ Scenario ParseScenario(const json& j, const std::string& file) {
   sc.sensor = ParseSensorDef(s.Has("sensor") ? s.At("sensor") : json::object(), file, "sensor");
   sc.gripper =
       ParseGripperDef(s.Has("gripper") ? s.At("gripper") : json::object(), file, "gripper");
-  CheckTableClearsBin(sc, file, s.Has("gripper") ? s.At("gripper") : json::object());
+  CheckTableClearsBin(sc, file);
   if (s.Has("planner")) sc.planner = ParsePlanner(s.At("planner"), file);
   sc.depth_camera =
       ParseDepthCamera(s.Has("depth_camera") ? s.At("depth_camera") : json::object(), file, sc.bin);
