@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "core/checks.h"
 #include "core/errors.h"
+#include "core/geometry/polyline_approximation.h"
 #include "core/geometry/segment_grid.h"
 
 namespace binpick::core {
@@ -130,6 +132,33 @@ bool ContourContains(const Contour& contour, const Vec2& q) {
     }
   }
   return inside;
+}
+
+bool SilhouetteContains(const Silhouette& silhouette, const Vec2& p) {
+  bool inside = false;
+  for (const Contour& contour : silhouette.contours) {
+    if (contour.closed && ContourContains(contour, p)) inside = !inside;
+  }
+  return inside;
+}
+
+bool HasClosedContour(const Silhouette& silhouette) {
+  return std::any_of(silhouette.contours.begin(), silhouette.contours.end(),
+                     [](const Contour& c) { return c.closed; });
+}
+
+double DistanceToOutline(const Silhouette& silhouette, const Vec2& p) {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const Contour& contour : silhouette.contours) {
+    const size_t n = contour.points.size();
+    if (n == 0) continue;
+    const size_t edges = contour.closed ? n : n - 1;
+    for (size_t i = 0; i < edges; ++i) {
+      nearest = std::min(nearest,
+                         DistanceToSegment(p, contour.points[i], contour.points[(i + 1) % n]));
+    }
+  }
+  return nearest;
 }
 
 namespace {

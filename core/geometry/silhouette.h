@@ -35,6 +35,16 @@ double SignedArea(const Contour& contour);
 /// points on the boundary give either answer).
 bool ContourContains(const Contour& contour, const Vec2& p);
 
+/// Even-odd over the silhouette's closed contours: inside the part's outline (open chains
+/// bound no area and are ignored).
+bool SilhouetteContains(const Silhouette& silhouette, const Vec2& p);
+
+/// Whether the silhouette bounds an area (has a closed contour).
+bool HasClosedContour(const Silhouette& silhouette);
+
+/// Distance from `p` to the nearest edge of any contour (infinity when there is none).
+double DistanceToOutline(const Silhouette& silhouette, const Vec2& p);
+
 /// Area moments of the region bounded by the closed contours of a normalised silhouette
 /// (holes subtract). Open chains do not bound area and are ignored.
 struct AreaMoments {

@@ -15,7 +15,9 @@
 //     grip check (PickRequest::grip_check_tolerance), fingers that closed far inside the
 //     planned aperture release and the hand backs off (outcome missed);
 //  4. lift: slowly over guarded_height, where a hold check (PickRequest::hold_check) watches
-//     the wrist's torque and puts back a part the pads cannot hold (outcome missed);
+//     the wrist's torque and puts back a part the pads cannot hold (outcome missed), and
+//     at whose end a lift check (PickRequest::lift_check) may put back a part that the
+//     sensor does not see rise;
 //     then to lift_height above the rim, hold, optional shake;
 //  5. transport over the table, place: lowered until a carried part touches the table
 //     (guarded), the fingers open, the hand retreats; settle.
@@ -100,6 +102,12 @@ struct PickRequest {
   /// the hand backs off above it and the pick ends as missed with
   /// PickResult::hold_check_failed set.
   bool hold_check = false;
+  /// Lift check, if set (sim/pick/lift_check.h): called once, with the state, when the
+  /// slow first guarded_height of the lift is done and the hold check has passed; `lift`
+  /// is how far the hand rose (m). A non-empty reason stops the lift there: the part is
+  /// lowered back and released as by the hold check, and the pick ends as missed with
+  /// PickResult::lift_check_failed set and the reason as its detail.
+  std::function<std::string(const mjData&, double lift)> lift_check;
   /// Called, if set, at each checkpoint the pick reaches (snapshots, debugging); it must
   /// not change the state.
   std::function<void(PickCheckpoint, const mjData&)> on_checkpoint;
@@ -179,6 +187,7 @@ struct PickResult {
   bool target_gripped = false;      ///< both fingers touched the target after closing.
   bool grip_check_failed = false;   ///< the grip check released the part (outcome missed).
   bool hold_check_failed = false;   ///< the hold check put the part back (outcome missed).
+  bool lift_check_failed = false;   ///< the lift check put the part back (outcome missed).
   /// The hold check's reading nearest to (or past) its limit: tilt torque and limit, N m
   /// (NaN: no hold check was made).
   double hold_torque = std::numeric_limits<double>::quiet_NaN();

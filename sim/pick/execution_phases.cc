@@ -311,12 +311,18 @@ MoveEnd GuardedLift(PickState& s, const Eigen::Vector3d& target) {
   return run.MoveHand(target, s.yaw, s.def.lift_speed, too_much);
 }
 
-// The hold check stopped the lift: lower the part back the way it came, open, back off
+// A check stopped the lift: lower the part back the way it came, open, back off
 // above it, and report it, so that the caller can try another grasp.
-bool PutBack(PickState& s, const Eigen::Vector3d& lift_start) {
-  s.result.hold_check_failed = true;
+bool PutBack(PickState& s, const Eigen::Vector3d& lift_start, const std::string& reason) {
   if (s.run.MoveHand(lift_start, s.yaw, s.def.lift_speed) == MoveEnd::kFailed) return Failed(s);
-  return ReleaseAndBackOff(s, HoldCheckReason({s.result.hold_torque, s.result.hold_limit}));
+  return ReleaseAndBackOff(s, reason);
+}
+
+// The lift check (when asked for) once the hand has risen over guarded_height: the reason
+// to put the part back, empty when it came up.
+std::string CheckLift(PickState& s, const Eigen::Vector3d& lift_start) {
+  if (!s.request.lift_check) return "";
+  return s.request.lift_check(*s.data, s.run.HandPosition().z() - lift_start.z());
 }
 
 // Reference poses after closing, for slip and for "moved with the hand".
@@ -344,7 +350,15 @@ bool Lift(PickState& s) {
   if (lift_start.z() + def.guarded_height < s.above.z()) {
     const MoveEnd end = GuardedLift(s, lift_start + Eigen::Vector3d(0.0, 0.0, def.guarded_height));
     if (end == MoveEnd::kFailed) return Failed(s);
-    if (end == MoveEnd::kStopped) return PutBack(s, lift_start);
+    if (end == MoveEnd::kStopped) {
+      s.result.hold_check_failed = true;
+      return PutBack(s, lift_start, HoldCheckReason({s.result.hold_torque, s.result.hold_limit}));
+    }
+    const std::string not_lifted = CheckLift(s, lift_start);
+    if (!not_lifted.empty()) {
+      s.result.lift_check_failed = true;
+      return PutBack(s, lift_start, not_lifted);
+    }
   }
   if (run.MoveHand(s.above, s.yaw, def.transport_speed) == MoveEnd::kFailed) return Failed(s);
   if (run.Idle(def.hold_time) == MoveEnd::kFailed) return Failed(s);

@@ -166,6 +166,7 @@ void ReadMotion(SectionReader& r, const std::string& file, GripperDef* out) {
   r.Number("insertion_depth", &def.insertion_depth, 0.0, 1.0);
   r.Number("guarded_height", &def.guarded_height, 0.0, 1.0);
   r.Bool("hold_check", &def.hold_check);
+  r.Bool("lift_check", &def.lift_check);
   r.Number("landing_clearance", &def.landing_clearance, 0.0, 0.1);
   r.Number("approach_margin", &def.approach_margin, 0.0, 0.1);
   r.Number("lift_height", &def.lift_height, 0.0, 5.0, true);
@@ -214,6 +215,7 @@ GripperDef ParseGripperDef(const nlohmann::json& j, const std::string& file,
                          "insertion_depth",
                          "guarded_height",
                          "hold_check",
+                         "lift_check",
                          "landing_clearance",
                          "approach_margin",
                          "lift_height",
@@ -277,6 +279,7 @@ nlohmann::json GripperDefToJson(const GripperDef& def) {
       {"insertion_depth", def.insertion_depth},
       {"guarded_height", def.guarded_height},
       {"hold_check", def.hold_check},
+      {"lift_check", def.lift_check},
       {"landing_clearance", def.landing_clearance},
       {"approach_margin", def.approach_margin},
       {"lift_height", def.lift_height},

@@ -104,6 +104,10 @@ struct GripperDef {
   /// fingers' edges with what the pads can hold (sim/pick/hold_check.h) and put back a
   /// part they cannot (when another part can still be tried).
   bool hold_check = true;
+  /// At the end of that slow lift, measure again the part's top next to the search's
+  /// origin with the laser and put back a part that did not rise with the hand
+  /// (sim/pick/lift_check.h; when another part can still be tried).
+  bool lift_check = true;
   /// Fingertips stay this much above the heights measured in the landing zones.
   double landing_clearance = 0.003;
   /// Extra opening on each side beyond the planned aperture before descending.

@@ -284,9 +284,17 @@ class PickTrial {
                                         ReadingCache* cache, MeasuredCheck* rejected) const;
   /// Executes `grasp` on `data` and records it in `result`.
   /// With `grip_check`, the pick releases a grasp whose fingers close far inside the
-  /// planned aperture (PickRequest::grip_check_tolerance).
+  /// planned aperture (PickRequest::grip_check_tolerance), the hold check runs, and with
+  /// `lift_sensor` (the checks' sensor, on `data`) the lift check too; its points are
+  /// the sensor's.
   void Execute(const SensedPart& sensed, const core::Grasp& grasp, const Admission& admission,
-               mjData* data, PickTrialResult* result, bool grip_check = false);
+               mjData* data, PickTrialResult* result, bool grip_check = false,
+               LaserSensor* lift_sensor = nullptr);
+
+  /// The lift check of `grasp` on `sensed` (sim/pick/lift_check.h), measuring with `sensor`.
+  std::function<std::string(const mjData&, double)> LiftCheck(const SensedPart& sensed,
+                                                              const core::Grasp& grasp,
+                                                              LaserSensor* sensor) const;
 
   /// Runs the settled pile kResettleTime under the pick physics (in place); the reason
   /// if it blew up, else "".

@@ -10,6 +10,8 @@
 #include "core/geometry/silhouette.h"
 #include "core/planner/ranking.h"
 #include "sim/pick/grasp_verification.h"
+#include "sim/pick/gripper_model.h"
+#include "sim/pick/lift_check.h"
 #include "sim/pick/pick_trial.h"
 #include "sim/pick/pick_trial_common.h"
 #include "sim/sensor/laser_sensor.h"
@@ -43,37 +45,6 @@ constexpr double kContactSamples[] = {0.0, 0.15, 0.5, 0.85, 1.0};
 // Landing-zone readings this close to the silhouette (or inside it) would see the part
 // itself; they are not taken. About the silhouette's accuracy (README, "Silhouette").
 constexpr double kOutlineTolerance = 0.003;
-
-// Inside the silhouette: even-odd over its closed contours.
-bool InsideOutline(const core::Silhouette& silhouette, const core::Vec2& p) {
-  bool inside = false;
-  for (const core::Contour& contour : silhouette.contours) {
-    if (contour.closed && core::ContourContains(contour, p)) inside = !inside;
-  }
-  return inside;
-}
-
-// Whether the silhouette has an inside (a closed contour): open chains bound no area.
-bool HasInside(const core::Silhouette& silhouette) {
-  for (const core::Contour& contour : silhouette.contours) {
-    if (contour.closed) return true;
-  }
-  return false;
-}
-
-// Within `tolerance` of any of the silhouette's edges.
-bool NearOutline(const core::Silhouette& silhouette, const core::Vec2& p, double tolerance) {
-  for (const core::Contour& contour : silhouette.contours) {
-    const size_t n = contour.points.size();
-    const size_t edges = contour.closed ? n : n - 1;
-    for (size_t i = 0; i < edges; ++i) {
-      if (core::DistanceToSegment(p, contour.points[i], contour.points[(i + 1) % n]) <= tolerance) {
-        return true;
-      }
-    }
-  }
-  return false;
-}
 
 // Whether the palm (the hand's widest part, far below the rim at any grasp depth) stays
 // inside the bin's inner walls, with a clearance, at the grasp's pose.
@@ -175,8 +146,9 @@ bool PickTrial::PickOnParts(const std::function<const SensedPart&(int)>& sensed_
       continue;
     }
     const PickResult& e = *r->execution;
-    attempt(e.grip_check_failed ? "released" : e.hold_check_failed ? "put_back" : nullptr, true);
-    if (!e.grip_check_failed && !e.hold_check_failed) return true;
+    const bool put_back = e.hold_check_failed || e.lift_check_failed;
+    attempt(e.grip_check_failed ? "released" : put_back ? "put_back" : nullptr, true);
+    if (!e.grip_check_failed && !put_back) return true;
     released = true;
     CopyOutcomeAndTarget(*r, &released_record);
   }
@@ -205,7 +177,7 @@ ReadingCache PickTrial::CheckReadings(const SensedPart& sensed, LaserSensor* che
         return std::nullopt;
       },
       [&outline](const Eigen::Vector2d& xy) {
-        return !NearOutline(outline, xy, kOutlineTolerance);
+        return core::DistanceToOutline(outline, xy) > kOutlineTolerance;
       });
   // The part's trace was taken in the state the checks are made in.
   for (const core::MeasurementRecord& m : sensed.silhouette.trace) {
@@ -223,7 +195,7 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
   const auto height = [cache](const core::Vec2& xy, double* max_z) {
     if (const auto z = cache->At(xy)) *max_z = std::max(*max_z, *z);
   };
-  const bool has_inside = HasInside(sensed.normalized);
+  const bool has_inside = core::HasClosedContour(sensed.normalized);
   // The part's heights: at the centre and just inside each contact (along it, where
   // that is on the part). A tilted part is lower at one contact: the fingertips must
   // get below the lower one, so the descent is set from the lower contact's median
@@ -240,7 +212,7 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
       const core::Vec2 inset =
           length > kTopInset ? core::Vec2(at + to_center * (kTopInset / length)) : at;
       // A finger bridging a notch touches at its ends: its middle is over the notch.
-      if (has_inside && !InsideOutline(sensed.normalized, inset)) continue;
+      if (has_inside && !core::SilhouetteContains(sensed.normalized, inset)) continue;
       double z = -std::numeric_limits<double>::infinity();
       height(inset, &z);
       if (std::isfinite(z)) readings.push_back(z);
@@ -265,7 +237,7 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
   for (const LandingZone& zone :
        FingerLandingZones(gripper, grasp.center, grasp.theta, grasp.aperture)) {
     for (const Eigen::Vector2d& xy : zone.SamplePoints()) {
-      if (NearOutline(sensed.normalized, xy, kOutlineTolerance)) continue;
+      if (core::DistanceToOutline(sensed.normalized, xy) <= kOutlineTolerance) continue;
       if (const auto z = cache->Near(xy, 0.5 * zone.spacing)) landing = std::max(landing, *z);
       if (landing > blocking) {
         *rejected = MeasuredCheck::kLanding;
@@ -299,7 +271,7 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
 
 void PickTrial::Execute(const SensedPart& sensed, const core::Grasp& grasp,
                         const Admission& admission, mjData* data, PickTrialResult* r,
-                        bool grip_check) {
+                        bool grip_check, LaserSensor* lift_sensor) {
   const Scenario& scenario = scene_.scenario();
   const GripperDef& gripper = scenario.gripper;
   r->grasp = grasp;
@@ -317,6 +289,9 @@ void PickTrial::Execute(const SensedPart& sensed, const core::Grasp& grasp,
       sensed.target >= 0 ? scene_.parts()[static_cast<size_t>(sensed.target)].body_id : -1;
   request.grip_check_tolerance = grip_check ? GripCheckTolerance(grasp.aperture) : -1.0;
   request.hold_check = grip_check && gripper.hold_check;
+  if (grip_check && gripper.lift_check && lift_sensor != nullptr) {
+    request.lift_check = LiftCheck(sensed, grasp, lift_sensor);
+  }
   FillCellRequest(r->criterion, &request);
   r->execution = ExecutePick(*pick_model_, data, ids_, gripper, request);
   r->outcome = r->execution->outcome;
@@ -365,13 +340,17 @@ void PickTrial::RankCheckExecute(const SensedPart& sensed, int k, const core::Cr
       c.CountRejection(rejected);
     }
   }
-  r->points += checks.stats().points;
-  r->points_by_phase->verification += checks.stats().points;
-  r->sensing_time_s += checks.stats().sensor_time;
-  r->simulated_time_s += checks.stats().sensor_time;
   r->grasps_skipped += c.wall + c.wide + c.landing + c.palm + c.contacts;
   *r->verification += c;
+  // The checks' points, the lift check's among them, once the pick is over.
+  const auto count_points = [&]() {
+    r->points += checks.stats().points;
+    r->points_by_phase->verification += checks.stats().points;
+    r->sensing_time_s += checks.stats().sensor_time;
+    r->simulated_time_s += checks.stats().sensor_time;
+  };
   if (chosen == nullptr) {
+    count_points();
     r->outcome = PickOutcome::kNoGrasp;
     r->detail = "no admissible grasp among the " + std::to_string(order.size()) + ": " +
                 std::to_string(c.landing) + " with occupied landing zones, " +
@@ -381,7 +360,19 @@ void PickTrial::RankCheckExecute(const SensedPart& sensed, int k, const core::Cr
                 std::to_string(c.wide) + " too wide to open around";
     return;
   }
-  Execute(sensed, *chosen, *admission, data, r, grip_check);
+  Execute(sensed, *chosen, *admission, data, r, grip_check, &checks);
+  count_points();
+}
+
+std::function<std::string(const mjData&, double)> PickTrial::LiftCheck(
+    const SensedPart& sensed, const core::Grasp& grasp, LaserSensor* sensor) const {
+  const Scenario& scenario = scene_.scenario();
+  const HandFootprint hand{grasp.center, grasp.theta, PalmHalfExtents(scenario.gripper)};
+  LiftProbeOptions options;
+  options.dz = scenario.planner.silhouette.dz;
+  options.outline_tolerance = kOutlineTolerance;
+  return MakeLiftCheck(SelectLiftProbes(sensed.silhouette, sensed.normalized, hand, options),
+                       sensor);
 }
 
 void PickTrial::FillCellRequest(const std::string& criterion, PickRequest* request) const {

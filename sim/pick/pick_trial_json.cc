@@ -125,6 +125,7 @@ nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
                       {"grip_opening", e->grip_opening},
                       {"grip_check_failed", e->grip_check_failed},
                       {"hold_check_failed", e->hold_check_failed},
+                      {"lift_check_failed", e->lift_check_failed},
                       {"hold_torque", or_null(e->hold_torque)},
                       {"hold_limit", or_null(e->hold_limit)},
                       {"closing_push_mm", e->closing_push_mm},

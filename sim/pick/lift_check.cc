@@ -1,0 +1,103 @@
+#include "sim/pick/lift_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "core/checks.h"
+
+namespace binpick::sim {
+
+bool HandFootprint::Covers(const Eigen::Vector2d& p_W, double margin) const {
+  const Eigen::Vector2d u(std::cos(theta), std::sin(theta));
+  const Eigen::Vector2d n(-u.y(), u.x());
+  const Eigen::Vector2d d = p_W - center_W;
+  return std::abs(d.dot(u)) <= half_extents.x() + margin &&
+         std::abs(d.dot(n)) <= half_extents.y() + margin;
+}
+
+std::vector<LiftProbe> SelectLiftProbes(const core::BreakpointResult& search,
+                                        const core::Silhouette& outline,
+                                        const HandFootprint& hand,
+                                        const LiftProbeOptions& options) {
+  const Eigen::Vector2d origin = search.origin_W.head<2>();
+  const double top_z = search.origin_W.z();
+  // Under the hand, the origin is hidden, and what lies round it may be another part.
+  if (hand.Covers(origin, options.hand_margin)) return {};
+  const bool has_inside = core::HasClosedContour(outline);
+  std::vector<std::pair<double, LiftProbe>> candidates;
+  for (const core::MeasurementRecord& m : search.trace) {
+    if (!m.p_WS) continue;
+    const Eigen::Vector2d xy = m.target_W;
+    const double distance = (xy - origin).norm();
+    if (std::abs(m.p_WS->z() - top_z) > options.dz || distance > options.max_distance) continue;
+    if (has_inside && !core::SilhouetteContains(outline, xy)) continue;
+    if (core::DistanceToOutline(outline, xy) <= options.outline_tolerance) continue;
+    if (hand.Covers(xy, options.hand_margin)) continue;
+    candidates.push_back({distance, LiftProbe{xy, m.p_WS->z()}});
+  }
+  // Nearest first; ties (a point measured twice) keep the trace's order.
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<LiftProbe> probes;
+  for (const auto& [distance, probe] : candidates) {
+    if (static_cast<int>(probes.size()) >= options.count) break;
+    // The readings round the origin are dense (the random point, the marches' starts):
+    // probes that close would tell one thing several times.
+    const bool near = std::any_of(probes.begin(), probes.end(), [&](const LiftProbe& p) {
+      return (p.xy_W - probe.xy_W).norm() < options.spacing;
+    });
+    if (!near) probes.push_back(probe);
+  }
+  return probes;
+}
+
+LiftReading ReadLift(const std::vector<LiftProbe>& probes, double lift,
+                     const std::function<std::optional<double>(const Eigen::Vector2d&)>& height) {
+  LiftReading reading;
+  reading.lift = lift;
+  for (const LiftProbe& probe : probes) {
+    const std::optional<double> z = height(probe.xy_W);
+    const double change = z ? *z - probe.z_before : 0.0;
+    if (!z) {
+      ++reading.unread;
+    } else if (change >= kRoseFraction * lift) {
+      ++reading.rose;
+    } else if (change <= -kRoseFraction * lift) {
+      ++reading.left;
+    } else if (std::abs(change) <= kStayedTolerance) {
+      ++reading.stayed;
+    } else {
+      ++reading.moved;
+    }
+  }
+  return reading;
+}
+
+LiftVerdict JudgeLift(const LiftReading& reading) {
+  const int read = reading.rose + reading.left + reading.stayed + reading.moved;
+  if (read < kMinLiftProbesRead) return LiftVerdict::kHolds;
+  return 2 * (reading.rose + reading.left) < read ? LiftVerdict::kPutBack : LiftVerdict::kHolds;
+}
+
+std::function<std::string(const mjData&, double lift)> MakeLiftCheck(std::vector<LiftProbe> probes,
+                                                                    LaserSensor* sensor) {
+  return [sensor, probes = std::move(probes)](const mjData&, double lift) -> std::string {
+    sensor->UpdateScene();  // the hand and what it holds have moved
+    const LiftReading reading =
+        ReadLift(probes, lift, [sensor](const Eigen::Vector2d& xy) -> std::optional<double> {
+          if (const auto p = sensor->Measure(xy)) return p->z();
+          return std::nullopt;
+        });
+    return JudgeLift(reading) == LiftVerdict::kPutBack ? LiftCheckReason(reading) : "";
+  };
+}
+
+std::string LiftCheckReason(const LiftReading& reading) {
+  return "lift check: " + std::to_string(reading.rose + reading.left) + " of the " +
+         std::to_string(reading.rose + reading.left + reading.stayed + reading.moved) +
+         " readings next to the origin rose with the hand or left (lifted " +
+         core::FormatNumber(reading.lift * 1e3, 3) + " mm); put back";
+}
+
+}  // namespace binpick::sim
