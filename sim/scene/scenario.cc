@@ -475,6 +475,11 @@ void CheckPartsFitBin(const Scenario& sc, const std::string& file) {
 core::BreakpointParams DefaultSilhouetteParams() {
   core::BreakpointParams b;
   b.follow_step = 0.01;
+  // Break points to within 1 mm (a 2 mm bracket) where the core bisects to 0.5 mm: the
+  // paper's 3 mm suffices (docs/sensor.md), the edges are fitted over many break points,
+  // and one bisection fewer per break point is a sixth of a pick's points
+  // (docs/silhouette.md, "Bisection accuracy in the cell").
+  b.bisection_accuracy = 0.002;
   return b;
 }
 
