@@ -40,8 +40,9 @@ std::vector<LiftProbe> SelectLiftProbes(const core::BreakpointResult& search,
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<LiftProbe> probes;
-  for (const auto& [distance, probe] : candidates) {
+  for (const auto& candidate : candidates) {
     if (static_cast<int>(probes.size()) >= options.count) break;
+    const LiftProbe& probe = candidate.second;  // a lambda cannot capture a binding in C++17
     // The readings round the origin are dense (the random point, the marches' starts):
     // probes that close would tell one thing several times.
     const bool near = std::any_of(probes.begin(), probes.end(), [&](const LiftProbe& p) {
