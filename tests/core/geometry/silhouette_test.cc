@@ -113,6 +113,24 @@ TEST(SilhouetteTest, CrossingCheckIsFastOnLargeContours) {
   EXPECT_EQ(NormalizeSilhouette(s).contours[0].points.size(), static_cast<size_t>(n));
 }
 
+TEST(SilhouetteTest, InsideAndDistanceToTheOutlineCountHolesAndOpenChains) {
+  Silhouette s = One({{0, 0}, {4, 0}, {4, 4}, {0, 4}});
+  s.contours.push_back({{{1, 1}, {1, 3}, {3, 3}, {3, 1}}, true});  // a hole
+  EXPECT_TRUE(HasClosedContour(s));
+  EXPECT_TRUE(SilhouetteContains(s, {0.5, 2.0}));
+  EXPECT_FALSE(SilhouetteContains(s, {2.0, 2.0}));  // in the hole
+  EXPECT_FALSE(SilhouetteContains(s, {5.0, 2.0}));
+  EXPECT_DOUBLE_EQ(DistanceToOutline(s, {0.5, 2.0}), 0.5);
+  EXPECT_DOUBLE_EQ(DistanceToOutline(s, {2.0, 2.0}), 1.0);  // the hole's edges count
+  EXPECT_DOUBLE_EQ(DistanceToOutline(s, {6.0, 2.0}), 2.0);
+  // An open chain bounds nothing, but its edges are outline.
+  const Silhouette open = One({{0, 0}, {4, 0}}, false);
+  EXPECT_FALSE(HasClosedContour(open));
+  EXPECT_FALSE(SilhouetteContains(open, {2.0, 0.0}));
+  EXPECT_DOUBLE_EQ(DistanceToOutline(open, {2.0, 3.0}), 3.0);
+  EXPECT_EQ(DistanceToOutline(Silhouette{}, {0.0, 0.0}), std::numeric_limits<double>::infinity());
+}
+
 TEST(SilhouetteTest, AreaMomentsOfARectangle) {
   // 4 x 2 rectangle centred at (3, 1): ixx = b h^3 / 12 = 4 * 8 / 12, iyy = 2 * 64 / 12.
   const Silhouette n = NormalizeSilhouette(One({{1, 0}, {5, 0}, {5, 2}, {1, 2}}));
