@@ -8,8 +8,17 @@
 #include "core/geometry/polyline_approximation.h"
 #include "sim/pick/execution.h"
 #include "sim/pick/gripper_model.h"
+#include "sim/sensor/laser_sensor.h"
 
 namespace binpick::sim {
+
+HeightReading LaserHeights(LaserSensor* sensor) {
+  return [sensor](const Eigen::Vector2d& xy) -> std::optional<double> {
+    if (const auto p = sensor->Measure(xy)) return p->z();
+    return std::nullopt;
+  };
+}
+
 namespace {
 
 std::string Mm(double metres) { return core::FormatNumber(metres * 1e3, 3) + " mm"; }

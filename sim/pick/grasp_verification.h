@@ -28,6 +28,10 @@ namespace binpick::sim {
 /// One laser reading at (x, y): the measured height, or nullopt for no return.
 using HeightReading = std::function<std::optional<double>(const Eigen::Vector2d&)>;
 
+class LaserSensor;
+/// `sensor`'s readings as heights (not owned; must outlive the function).
+HeightReading LaserHeights(LaserSensor* sensor);
+
 /// The laser readings taken while one part's grasps are checked, in the state they were
 /// taken in (nothing moves between the checks). A grid point with a reading already within
 /// `radius` of it takes that reading instead of a new one: the grasps of one part overlap,

@@ -54,7 +54,7 @@ std::vector<LiftProbe> SelectLiftProbes(const core::BreakpointResult& search,
 }
 
 LiftReading ReadLift(const std::vector<LiftProbe>& probes, double lift,
-                     const std::function<std::optional<double>(const Eigen::Vector2d&)>& height) {
+                     const HeightReading& height) {
   LiftReading reading;
   reading.lift = lift;
   for (const LiftProbe& probe : probes) {
@@ -76,7 +76,7 @@ LiftReading ReadLift(const std::vector<LiftProbe>& probes, double lift,
 }
 
 LiftVerdict JudgeLift(const LiftReading& reading) {
-  const int read = reading.rose + reading.left + reading.stayed + reading.moved;
+  const int read = reading.Read();
   if (read < kMinLiftProbesRead) return LiftVerdict::kHolds;
   return 2 * (reading.rose + reading.left) < read ? LiftVerdict::kPutBack : LiftVerdict::kHolds;
 }
@@ -85,18 +85,14 @@ std::function<std::string(const mjData&, double lift)> MakeLiftCheck(std::vector
                                                                     LaserSensor* sensor) {
   return [sensor, probes = std::move(probes)](const mjData&, double lift) -> std::string {
     sensor->UpdateScene();  // the hand and what it holds have moved
-    const LiftReading reading =
-        ReadLift(probes, lift, [sensor](const Eigen::Vector2d& xy) -> std::optional<double> {
-          if (const auto p = sensor->Measure(xy)) return p->z();
-          return std::nullopt;
-        });
+    const LiftReading reading = ReadLift(probes, lift, LaserHeights(sensor));
     return JudgeLift(reading) == LiftVerdict::kPutBack ? LiftCheckReason(reading) : "";
   };
 }
 
 std::string LiftCheckReason(const LiftReading& reading) {
   return "lift check: " + std::to_string(reading.rose + reading.left) + " of the " +
-         std::to_string(reading.rose + reading.left + reading.stayed + reading.moved) +
+         std::to_string(reading.Read()) +
          " readings next to the origin rose with the hand or left (lifted " +
          core::FormatNumber(reading.lift * 1e3, 3) + " mm); put back";
 }

@@ -22,6 +22,7 @@
 
 #include "core/geometry/silhouette.h"
 #include "core/silhouette/breakpoint_follower.h"
+#include "sim/pick/grasp_verification.h"
 #include "sim/sensor/laser_sensor.h"
 
 namespace binpick::sim {
@@ -78,12 +79,14 @@ struct LiftReading {
   int moved = 0;
   int unread = 0;
   double lift = 0.0;
+  /// The probes that gave a reading.
+  int Read() const { return rose + left + stayed + moved; }
 };
 inline constexpr double kRoseFraction = 0.5;
 inline constexpr double kStayedTolerance = 0.003;
 
 LiftReading ReadLift(const std::vector<LiftProbe>& probes, double lift,
-                     const std::function<std::optional<double>(const Eigen::Vector2d&)>& height);
+                     const HeightReading& height);
 
 /// At least this many probes must be read for the check to decide.
 inline constexpr int kMinLiftProbesRead = 2;

@@ -172,10 +172,7 @@ ReadingCache PickTrial::CheckReadings(const SensedPart& sensed, LaserSensor* che
   // taken for another point, which may lie on the other side of the edge.
   const core::Silhouette& outline = sensed.normalized;
   ReadingCache cache(
-      [checks](const Eigen::Vector2d& xy) -> std::optional<double> {
-        if (const auto p = checks->Measure(xy)) return p->z();
-        return std::nullopt;
-      },
+      LaserHeights(checks),
       [&outline](const Eigen::Vector2d& xy) {
         return core::DistanceToOutline(outline, xy) > kOutlineTolerance;
       });
