@@ -71,6 +71,28 @@ std::vector<Grasp> FindGrasps(const Silhouette& silhouette, const Grasper& grasp
 /// The same grasps by testing all pairs, O(n^2); the reference for tests and benchmarks.
 std::vector<Grasp> FindGraspsAllPairs(const Silhouette& silhouette, const Grasper& grasper);
 
+/// Whether GraspAtDelta can move `g` along its jaws: a trapezoid or a triangle, whose
+/// valley is flat in delta (theta and the aperture stay the same over delta_range).
+bool SlidesAlongJaws(const Grasp& g);
+
+/// `g` (a grasp of FindGrasps(silhouette, grasper) for which SlidesAlongJaws holds) with
+/// its jaws at lateral offset `delta` in g.delta_range, the frame of finger 1 at g.theta:
+/// the centre moved along u by delta - g.delta, the contacts those of the jaws there (an
+/// S primitive's contact is the part of the edge under the jaw, a V's its vertex), theta,
+/// the ranges, aperture and score kept. Every delta of delta_range is a stable position
+/// of the paper's section III.2 ("the possible positions of the grasper"), free of the
+/// part. `primitives` = SegmentPrimitives(silhouette, grasper), which g.primitives index.
+/// Throws InputError for another type, a primitive index out of range or a delta outside
+/// delta_range.
+Grasp GraspAtDelta(const Grasp& g, double delta, const std::vector<Primitive>& primitives,
+                   const Grasper& grasper);
+
+/// Offsets of `g`'s jaws to try when its representative position is ruled out by
+/// something outside the part: g.delta + k step for k = +-1, +-2, ... (nearest first, the
+/// + side first at equal distance), those within delta_range shrunk by `margin` on each
+/// side, at most `max_count`. Empty unless SlidesAlongJaws(g) and step > 0.
+std::vector<double> SlideOffsets(const Grasp& g, double step, double margin, int max_count);
+
 /// Reach of a grasp: two contacts of one grasp are never farther apart than
 /// hypot(max_opening, finger_length). Used to bucket primitives spatially.
 double GraspReach(const Grasper& grasper);

@@ -22,6 +22,7 @@ namespace binpick::core {
 namespace {
 
 using test_support::NormalizedPolygon;
+using test_support::RandomStar;
 
 Grasper Default(double L = 0.03) {
   Grasper g;
@@ -422,38 +423,6 @@ TEST(GraspTest, ButterflyBetweenTwoVNotches) {
 
 namespace binpick::core {
 namespace {
-
-// Seeded star polygons (with an optional hole), my own stream: splitmix64.
-uint64_t Mix(uint64_t* state) {
-  uint64_t z = (*state += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-double Unit(uint64_t* state) { return static_cast<double>(Mix(state) >> 11) * 0x1.0p-53; }
-
-Silhouette RandomStar(uint64_t seed, int n, double radius, double jitter, bool hole) {
-  uint64_t state = seed;
-  Silhouette s;
-  Contour outer;
-  for (int i = 0; i < n; ++i) {
-    const double a = 2.0 * M_PI * (i + 0.8 * Unit(&state)) / n;
-    const double r = radius * (1.0 - jitter + jitter * Unit(&state));
-    outer.points.push_back({r * std::cos(a), r * std::sin(a)});
-  }
-  s.contours.push_back(outer);
-  if (hole) {
-    Contour h;
-    const int m = 3 + static_cast<int>(Mix(&state) % 5);
-    const double r = radius * (1.0 - jitter) * 0.5;
-    for (int i = 0; i < m; ++i) {
-      const double a = 2.0 * M_PI * i / m;
-      h.points.push_back({r * std::cos(a), r * std::sin(a)});
-    }
-    s.contours.push_back(h);
-  }
-  return NormalizeSilhouette(s);
-}
 
 bool SameGrasps(const std::vector<Grasp>& a, const std::vector<Grasp>& b) {
   if (a.size() != b.size()) return false;
