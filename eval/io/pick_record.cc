@@ -15,8 +15,8 @@ constexpr const char* kDetailKeys[] = {"detail",         "pile_status",    "pile
                                        "attempts"};
 // The executed pick's keys ("execution") copied likewise.
 constexpr const char* kExecutionKeys[] = {"target_gripped", "steps", "asleep_fraction"};
-constexpr const char* kHoldKeys[] = {"hold_check_failed", "lift_check_failed", "hold_torque",
-                                     "hold_limit"};
+constexpr const char* kHoldKeys[] = {"hold_check_failed", "lift_check_failed",
+                                     "lift_check_looks", "hold_torque", "hold_limit"};
 
 std::optional<double> OptionalNumber(const OrderedJson& value) {
   return value.is_null() ? std::nullopt : std::optional<double>(value.get<double>());

@@ -61,6 +61,13 @@ enum class PickCheckpoint { kClosed, kLifted, kPlaced };
 /// "closed", "lifted", "placed".
 const char* PickCheckpointName(PickCheckpoint checkpoint);
 
+/// What one look of the lift check says (PickRequest::lift_check).
+enum class LiftVerdict { kHolds, kPutBack, kLookAgain };
+struct LiftAnswer {
+  LiftVerdict verdict = LiftVerdict::kHolds;
+  std::string reason;  ///< kPutBack: the record's detail.
+};
+
 /// A planned top-down grasp and the cell around it, in the world frame W.
 struct PickRequest {
   /// Grasp centre (midpoint between the two contact lines), xy.
@@ -102,12 +109,14 @@ struct PickRequest {
   /// the hand backs off above it and the pick ends as missed with
   /// PickResult::hold_check_failed set.
   bool hold_check = false;
-  /// Lift check, if set (sim/pick/lift_check.h): called once, with the state, when the
-  /// slow first guarded_height of the lift is done and the hold check has passed; `lift`
-  /// is how far the hand rose (m). A non-empty reason stops the lift there: the part is
-  /// lowered back and released as by the hold check, and the pick ends as missed with
-  /// PickResult::lift_check_failed set and the reason as its detail.
-  std::function<std::string(const mjData&, double lift)> lift_check;
+  /// Lift check, if set (sim/pick/lift_check.h): called with the state when the slow
+  /// first guarded_height of the lift is done and the hold check has passed; `lift` is how
+  /// far the hand rose (m). kPutBack stops the lift there: the part is lowered back and
+  /// released as by the hold check, and the pick ends as missed with
+  /// PickResult::lift_check_failed set and the reason as its detail. kLookAgain (only when
+  /// `last_look` is false) lifts slowly by another guarded_height, the hold check still
+  /// watching, and calls it again with `last_look` true.
+  std::function<LiftAnswer(const mjData&, double lift, bool last_look)> lift_check;
   /// Called, if set, at each checkpoint the pick reaches (snapshots, debugging); it must
   /// not change the state.
   std::function<void(PickCheckpoint, const mjData&)> on_checkpoint;
@@ -188,6 +197,7 @@ struct PickResult {
   bool grip_check_failed = false;   ///< the grip check released the part (outcome missed).
   bool hold_check_failed = false;   ///< the hold check put the part back (outcome missed).
   bool lift_check_failed = false;   ///< the lift check put the part back (outcome missed).
+  int lift_check_looks = 0;         ///< readings the lift check took: 0 (none), 1 or 2.
   /// The hold check's reading nearest to (or past) its limit: tilt torque and limit, N m
   /// (NaN: no hold check was made).
   double hold_torque = std::numeric_limits<double>::quiet_NaN();

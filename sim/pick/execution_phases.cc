@@ -318,11 +318,11 @@ bool PutBack(PickState& s, const Eigen::Vector3d& lift_start, const std::string&
   return ReleaseAndBackOff(s, reason);
 }
 
-// The lift check (when asked for) once the hand has risen over guarded_height: the reason
-// to put the part back, empty when it came up.
-std::string CheckLift(PickState& s, const Eigen::Vector3d& lift_start) {
-  if (!s.request.lift_check) return "";
-  return s.request.lift_check(*s.data, s.run.HandPosition().z() - lift_start.z());
+// One look of the lift check (when asked for) after the hand has risen from lift_start.
+LiftAnswer CheckLift(PickState& s, const Eigen::Vector3d& lift_start, bool last_look) {
+  if (!s.request.lift_check) return {};
+  ++s.result.lift_check_looks;
+  return s.request.lift_check(*s.data, s.run.HandPosition().z() - lift_start.z(), last_look);
 }
 
 // Reference poses after closing, for slip and for "moved with the hand".
@@ -347,17 +347,30 @@ bool Lift(PickState& s) {
   const GripperDef& def = s.def;
   const int target = s.request.target_body;
   const Eigen::Vector3d lift_start = run.cmd_pos();
-  if (lift_start.z() + def.guarded_height < s.above.z()) {
-    const MoveEnd end = GuardedLift(s, lift_start + Eigen::Vector3d(0.0, 0.0, def.guarded_height));
+  // The slow first guarded_height (k = 1), or a second one for another look of the lift
+  // check (k = 2): nullopt when the hand got there, else what Lift returns.
+  const auto guarded = [&](int k) -> std::optional<bool> {
+    const MoveEnd end =
+        GuardedLift(s, lift_start + Eigen::Vector3d(0.0, 0.0, k * def.guarded_height));
     if (end == MoveEnd::kFailed) return Failed(s);
     if (end == MoveEnd::kStopped) {
       s.result.hold_check_failed = true;
       return PutBack(s, lift_start, HoldCheckReason({s.result.hold_torque, s.result.hold_limit}));
     }
-    const std::string not_lifted = CheckLift(s, lift_start);
-    if (!not_lifted.empty()) {
+    return std::nullopt;
+  };
+  if (lift_start.z() + def.guarded_height < s.above.z()) {
+    if (const std::optional<bool> stop = guarded(1)) return *stop;
+    const bool room = def.lift_check_looks >= 2 &&
+                      lift_start.z() + 2.0 * def.guarded_height < s.above.z();
+    LiftAnswer look = CheckLift(s, lift_start, !room);
+    if (look.verdict == LiftVerdict::kLookAgain) {
+      if (const std::optional<bool> stop = guarded(2)) return *stop;
+      look = CheckLift(s, lift_start, true);
+    }
+    if (look.verdict == LiftVerdict::kPutBack) {
       s.result.lift_check_failed = true;
-      return PutBack(s, lift_start, not_lifted);
+      return PutBack(s, lift_start, look.reason);
     }
   }
   if (run.MoveHand(s.above, s.yaw, def.transport_speed) == MoveEnd::kFailed) return Failed(s);

@@ -167,6 +167,7 @@ void ReadMotion(SectionReader& r, const std::string& file, GripperDef* out) {
   r.Number("guarded_height", &def.guarded_height, 0.0, 1.0);
   r.Bool("hold_check", &def.hold_check);
   r.Bool("lift_check", &def.lift_check);
+  r.Integer("lift_check_looks", &def.lift_check_looks, 1, 2);
   r.Number("landing_clearance", &def.landing_clearance, 0.0, 0.1);
   r.Number("approach_margin", &def.approach_margin, 0.0, 0.1);
   r.Number("lift_height", &def.lift_height, 0.0, 5.0, true);
@@ -216,6 +217,7 @@ GripperDef ParseGripperDef(const nlohmann::json& j, const std::string& file,
                          "guarded_height",
                          "hold_check",
                          "lift_check",
+                         "lift_check_looks",
                          "landing_clearance",
                          "approach_margin",
                          "lift_height",
@@ -280,6 +282,7 @@ nlohmann::json GripperDefToJson(const GripperDef& def) {
       {"guarded_height", def.guarded_height},
       {"hold_check", def.hold_check},
       {"lift_check", def.lift_check},
+      {"lift_check_looks", def.lift_check_looks},
       {"landing_clearance", def.landing_clearance},
       {"approach_margin", def.approach_margin},
       {"lift_height", def.lift_height},

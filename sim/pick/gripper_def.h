@@ -108,6 +108,10 @@ struct GripperDef {
   /// origin with the laser and put back a part that did not rise with the hand
   /// (sim/pick/lift_check.h; when another part can still be tried).
   bool lift_check = true;
+  /// Looks the lift check may take: 2 lets a reading whose probes rose only part of the
+  /// way (a part pivoting on the pile) be taken again one guarded_height higher; 1 decides
+  /// on the first reading.
+  int lift_check_looks = 2;
   /// Fingertips stay this much above the heights measured in the landing zones.
   double landing_clearance = 0.003;
   /// Extra opening on each side beyond the planned aperture before descending.

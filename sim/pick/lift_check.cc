@@ -70,23 +70,28 @@ LiftReading ReadLift(const std::vector<LiftProbe>& probes, double lift,
       ++reading.stayed;
     } else {
       ++reading.moved;
+      if (change > 0.0) ++reading.moved_up;
     }
   }
   return reading;
 }
 
-LiftVerdict JudgeLift(const LiftReading& reading) {
+LiftVerdict JudgeLift(const LiftReading& reading, bool last_look) {
   const int read = reading.Read();
   if (read < kMinLiftProbesRead) return LiftVerdict::kHolds;
-  return 2 * (reading.rose + reading.left) < read ? LiftVerdict::kPutBack : LiftVerdict::kHolds;
+  if (2 * (reading.rose + reading.left) >= read) return LiftVerdict::kHolds;
+  return !last_look && reading.moved_up > 0 ? LiftVerdict::kLookAgain : LiftVerdict::kPutBack;
 }
 
-std::function<std::string(const mjData&, double lift)> MakeLiftCheck(std::vector<LiftProbe> probes,
-                                                                    LaserSensor* sensor) {
-  return [sensor, probes = std::move(probes)](const mjData&, double lift) -> std::string {
+std::function<LiftAnswer(const mjData&, double lift, bool last_look)> MakeLiftCheck(
+    std::vector<LiftProbe> probes, LaserSensor* sensor) {
+  return [sensor, probes = std::move(probes)](const mjData&, double lift,
+                                              bool last_look) -> LiftAnswer {
     sensor->UpdateScene();  // the hand and what it holds have moved
     const LiftReading reading = ReadLift(probes, lift, LaserHeights(sensor));
-    return JudgeLift(reading) == LiftVerdict::kPutBack ? LiftCheckReason(reading) : "";
+    LiftAnswer answer{JudgeLift(reading, last_look), ""};
+    if (answer.verdict == LiftVerdict::kPutBack) answer.reason = LiftCheckReason(reading);
+    return answer;
   };
 }
 

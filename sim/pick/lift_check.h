@@ -22,6 +22,7 @@
 
 #include "core/geometry/silhouette.h"
 #include "core/silhouette/breakpoint_follower.h"
+#include "sim/pick/execution.h"
 #include "sim/pick/grasp_verification.h"
 #include "sim/sensor/laser_sensor.h"
 
@@ -79,6 +80,7 @@ struct LiftReading {
   int moved = 0;
   int unread = 0;
   double lift = 0.0;
+  int moved_up = 0;  ///< of `moved`, those that rose (by more than kStayedTolerance).
   /// The probes that gave a reading.
   int Read() const { return rose + left + stayed + moved; }
 };
@@ -91,16 +93,19 @@ LiftReading ReadLift(const std::vector<LiftProbe>& probes, double lift,
 /// At least this many probes must be read for the check to decide.
 inline constexpr int kMinLiftProbesRead = 2;
 
-enum class LiftVerdict { kHolds, kPutBack };
-
 /// Put back when at least kMinLiftProbesRead probes were read and fewer than half of them
-/// rose or left: the part next to the origin did not come up with the hand.
-LiftVerdict JudgeLift(const LiftReading& reading);
+/// rose or left: the part next to the origin did not come up with the hand. Before the
+/// last look, a reading that would put back but has probes that rose part of the way
+/// asks for another look higher up (kLookAgain): a long part lifted at one end pivots on
+/// the pile over the first centimetres, and its readings next to the origin rise by less
+/// than half the lift until it hangs from the fingers.
+LiftVerdict JudgeLift(const LiftReading& reading, bool last_look = true);
 
 /// The check a pick runs (PickRequest::lift_check): `probes` measured again with `sensor`
-/// (built on the pick's mjData; not owned, must outlive the pick), judged by JudgeLift.
-std::function<std::string(const mjData&, double lift)> MakeLiftCheck(std::vector<LiftProbe> probes,
-                                                                    LaserSensor* sensor);
+/// (built on the pick's mjData; not owned, must outlive the pick) at each look, judged by
+/// JudgeLift.
+std::function<LiftAnswer(const mjData&, double lift, bool last_look)> MakeLiftCheck(
+    std::vector<LiftProbe> probes, LaserSensor* sensor);
 
 /// "lift check: 1 of the 5 readings next to the origin rose with the hand or left (lifted
 /// 50 mm); put back" for a record's detail.

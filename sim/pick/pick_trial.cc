@@ -242,10 +242,14 @@ CandidateEvaluation PickTrial::EvaluateAll(std::uint64_t seed, std::int64_t inde
   std::vector<SensedPart> parts;
   const auto stream = [&](std::uint64_t s) { return TrialStreamSeed(seed, index, s); };
   const SensedPart* chosen = nullptr;
-  for (int p = 0; p < kMaxPartsTried && chosen == nullptr; ++p) {
+  const int max_parts = scene_.scenario().planner.max_parts_tried;
+  for (int p = 0; p < max_parts && chosen == nullptr; ++p) {
     const SensedPart& sensed = SensePart(*pile.data, stream, p, &parts);
     Record(sensed, &common);
-    if (sensed.silhouette.status == core::BreakpointStatus::kNoWorkpiece) return finish();
+    if (sensed.silhouette.status == core::BreakpointStatus::kNoWorkpiece) {
+      if (SearchElsewhere(sensed)) continue;
+      return finish();
+    }
     if (sensed.grasps.empty()) continue;
     if (!OriginAboveFloor(sensed.origin)) {
       common.outcome = PickOutcome::kNoWorkpiece;

@@ -36,11 +36,6 @@
 
 namespace binpick::sim {
 
-/// Parts tried per pick: when the topmost part has no stable grasp whose landing zones
-/// are free, or the grip check released its grasp, the search runs again with it
-/// excluded, as a real cell would.
-inline constexpr int kMaxPartsTried = 5;
-
 /// One part tried during a pick, in order: what happened to it.
 struct PartAttempt {
   int target_part = -1;      ///< the scene part under the search's origin, -1 if none.
@@ -75,6 +70,8 @@ struct GraspVerification {
   int landing = 0;   ///< something high in a landing zone: too little of the part to grip.
   int palm = 0;      ///< something under the palm's footprint higher than its bottom.
   int contacts = 0;  ///< a gap between the search's origin and a contact: not the traced part.
+  int slid = 0;      ///< positions along the jaws measured after no representative one passed.
+  int slid_admitted = 0;  ///< of them, the one executed (0 or 1 per part).
 
   /// One grasp measured and rejected by `check`.
   void CountRejection(MeasuredCheck check) {
@@ -90,6 +87,8 @@ struct GraspVerification {
     landing += o.landing;
     palm += o.palm;
     contacts += o.contacts;
+    slid += o.slid;
+    slid_admitted += o.slid_admitted;
     return *this;
   }
 };
@@ -160,6 +159,13 @@ struct SensedPart {
   /// The scene part under the origin, -1 if none: ground truth, the records' label only.
   int target = -1;
 };
+
+/// Whether a search that found no workpiece is repeated elsewhere, the parts tried so far
+/// excluded: its origin lies measurably above the floor (OriginAboveFloor: a part thinner
+/// than dz lying on it, a wall's edge, chains that made no outline), so it says nothing of
+/// the rest of the bin. An origin at floor height, or no return at all, means the bin is
+/// empty as far as the laser can tell.
+bool SearchElsewhere(const SensedPart& sensed);
 
 /// Watches a trial as it happens (snapshots, debugging). Every call is optional; none may
 /// change the state it is shown.
@@ -282,6 +288,12 @@ class PickTrial {
   /// part (kContacts).
   std::optional<Admission> CheckLanding(const SensedPart& sensed, const core::Grasp& grasp,
                                         ReadingCache* cache, MeasuredCheck* rejected) const;
+  /// planner.slide_step: the `rejected` grasps (ruled out by the wall or a measured check
+  /// at their representative position), in turn, moved along their jaws; the first
+  /// position admitted (with its admission), counted in `checks`.
+  std::optional<std::pair<core::Grasp, Admission>> SlideAlongJaws(
+      const SensedPart& sensed, const std::vector<const core::Grasp*>& rejected,
+      ReadingCache* cache, GraspVerification* checks) const;
   /// Executes `grasp` on `data` and records it in `result`.
   /// With `grip_check`, the pick releases a grasp whose fingers close far inside the
   /// planned aperture (PickRequest::grip_check_tolerance), the hold check runs, and with
@@ -292,7 +304,7 @@ class PickTrial {
                LaserSensor* lift_sensor = nullptr);
 
   /// The lift check of `grasp` on `sensed` (sim/pick/lift_check.h), measuring with `sensor`.
-  std::function<std::string(const mjData&, double)> LiftCheck(const SensedPart& sensed,
+  std::function<LiftAnswer(const mjData&, double, bool)> LiftCheck(const SensedPart& sensed,
                                                               const core::Grasp& grasp,
                                                               LaserSensor* sensor) const;
 
@@ -310,7 +322,7 @@ class PickTrial {
   /// Adds one part's points and times; sets origin, target and the no_workpiece /
   /// no_grasp outcomes.
   void Record(const SensedPart& sensed, PickTrialResult* result) const;
-  /// Tries the parts sensed_at(0), sensed_at(1), ... (at most kMaxPartsTried) until a
+  /// Tries the parts sensed_at(0), sensed_at(1), ... (at most planner.max_parts_tried) until a
   /// grasp is executed on `data` (after prepare()); true if one was. Every part but the
   /// last gets the grip check; after a grasp it released, the next parts are sensed
   /// again from `data` (the state the attempt left), excluding the parts tried, and if

@@ -5,9 +5,13 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
+#include <utility>
+#include <vector>
 
 #include "core/geometry/polyline_approximation.h"
 #include "core/geometry/silhouette.h"
+#include "core/planner/grasp.h"
 #include "core/planner/ranking.h"
 #include "sim/pick/grasp_verification.h"
 #include "sim/pick/gripper_model.h"
@@ -45,6 +49,11 @@ constexpr double kContactSamples[] = {0.0, 0.15, 0.5, 0.85, 1.0};
 // Landing-zone readings this close to the silhouette (or inside it) would see the part
 // itself; they are not taken. About the silhouette's accuracy (README, "Silhouette").
 constexpr double kOutlineTolerance = 0.003;
+// A grasp moved along its jaws stays this far inside its Delta delta: a few times the
+// silhouette's error, so that the jaw's end does not come off the edge's end. At most
+// this many positions per grasp, nearest the representative one first.
+constexpr double kSlideMargin = 0.003;
+constexpr int kMaxSlidesPerGrasp = 4;
 
 // Whether the palm (the hand's widest part, far below the rim at any grasp depth) stays
 // inside the bin's inner walls, with a clearance, at the grasp's pose.
@@ -96,7 +105,8 @@ bool PickTrial::PickOnParts(const std::function<const SensedPart&(int)>& sensed_
   // were sensed in: the next parts are sensed again from `data` (what a cell would do),
   // excluding every part tried so far, and the state is not prepared again.
   std::vector<SensedPart> resensed;
-  resensed.reserve(kMaxPartsTried);
+  const int max_parts = scene_.scenario().planner.max_parts_tried;
+  resensed.reserve(static_cast<size_t>(max_parts));
   std::vector<core::SearchRegion::Disc> tried;
   // The record of the released attempt: it stands if no later grasp is executed.
   bool released = false;
@@ -105,7 +115,7 @@ bool PickTrial::PickOnParts(const std::function<const SensedPart&(int)>& sensed_
     if (released) CopyOutcomeAndTarget(released_record, r);
     return released;
   };
-  for (int k = 0; k < kMaxPartsTried; ++k) {
+  for (int k = 0; k < max_parts; ++k) {
     const SensedPart* part = nullptr;
     if (!released) {
       part = &sensed_at(k);
@@ -128,6 +138,7 @@ bool PickTrial::PickOnParts(const std::function<const SensedPart&(int)>& sensed_
         attempt("no_workpiece");
         r->attempts.back().detail = sensed.silhouette.reason;
       }
+      if (SearchElsewhere(sensed)) continue;
       return finish();
     }
     if (sensed.grasps.empty()) {
@@ -139,7 +150,7 @@ bool PickTrial::PickOnParts(const std::function<const SensedPart&(int)>& sensed_
     r->execution.reset();
     // Every part but the last one tried gets the grip and hold checks: a grasp released
     // by them leaves parts to try.
-    RankCheckExecute(sensed, k, criterion, check_seed(k), data, r, k + 1 < kMaxPartsTried);
+    RankCheckExecute(sensed, k, criterion, check_seed(k), data, r, k + 1 < max_parts);
     if (!r->execution) {
       attempt(nullptr);
       r->execution = std::move(previous);
@@ -266,6 +277,31 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
   return Admission{top, grip, landing};
 }
 
+std::optional<std::pair<core::Grasp, PickTrial::Admission>> PickTrial::SlideAlongJaws(
+    const SensedPart& sensed, const std::vector<const core::Grasp*>& rejected,
+    ReadingCache* cache, GraspVerification* checks) const {
+  const PlannerDef& planner = scene_.scenario().planner;
+  if (!(planner.slide_step > 0.0) || rejected.empty()) return std::nullopt;
+  const core::Grasper grasper = PlannerGrasper(scene_.scenario());
+  const std::vector<core::Primitive> primitives =
+      core::SegmentPrimitives(sensed.normalized, grasper);
+  for (const core::Grasp* grasp : rejected) {
+    for (const double delta :
+         core::SlideOffsets(*grasp, planner.slide_step, kSlideMargin, kMaxSlidesPerGrasp)) {
+      const core::Grasp moved = core::GraspAtDelta(*grasp, delta, primitives, grasper);
+      if (!RuledOutByGeometry(moved).empty()) continue;
+      ++checks->slid;
+      MeasuredCheck why = MeasuredCheck::kLanding;
+      if (const std::optional<Admission> admission = CheckLanding(sensed, moved, cache, &why)) {
+        ++checks->slid_admitted;
+        ++checks->checked;
+        return std::make_pair(moved, *admission);
+      }
+    }
+  }
+  return std::nullopt;
+}
+
 void PickTrial::Execute(const SensedPart& sensed, const core::Grasp& grasp,
                         const Admission& admission, mjData* data, PickTrialResult* r,
                         bool grip_check, LaserSensor* lift_sensor) {
@@ -321,11 +357,13 @@ void PickTrial::RankCheckExecute(const SensedPart& sensed, int k, const core::Cr
   // Known geometry rules grasps out for free; only the measured checks count as tries.
   GraspVerification part_checks;
   GraspVerification& c = part_checks;
+  std::vector<const core::Grasp*> rejected_here;  // by the wall or a measured check
   const int max_tried = scenario.planner.max_grasps_tried;
   for (size_t g = 0; g < order.size() && c.checked < max_tried && chosen == nullptr; ++g) {
     const std::string ruled_out = RuledOutByGeometry(order[g]);
     if (!ruled_out.empty()) {
       ++(ruled_out == "wall" ? c.wall : c.wide);
+      if (ruled_out == "wall") rejected_here.push_back(&order[g]);
       continue;
     }
     MeasuredCheck rejected = MeasuredCheck::kLanding;
@@ -335,7 +373,14 @@ void PickTrial::RankCheckExecute(const SensedPart& sensed, int k, const core::Cr
       ++c.checked;
     } else {
       c.CountRejection(rejected);
+      rejected_here.push_back(&order[g]);
     }
+  }
+  std::optional<std::pair<core::Grasp, Admission>> slid;
+  if (chosen == nullptr) slid = SlideAlongJaws(sensed, rejected_here, &readings, &c);
+  if (slid) {
+    chosen = &slid->first;
+    admission = slid->second;
   }
   r->grasps_skipped += c.wall + c.wide + c.landing + c.palm + c.contacts;
   *r->verification += c;
@@ -354,14 +399,16 @@ void PickTrial::RankCheckExecute(const SensedPart& sensed, int k, const core::Cr
                 std::to_string(c.palm) + " with the palm's footprint occupied, " +
                 std::to_string(c.contacts) + " with a contact off the traced part, " +
                 std::to_string(c.wall) + " too near the bin wall, " +
-                std::to_string(c.wide) + " too wide to open around";
+                std::to_string(c.wide) + " too wide to open around" +
+                (c.slid > 0 ? "; " + std::to_string(c.slid) + " positions slid along the jaws"
+                            : std::string());
     return;
   }
   Execute(sensed, *chosen, *admission, data, r, grip_check, &checks);
   count_points();
 }
 
-std::function<std::string(const mjData&, double)> PickTrial::LiftCheck(
+std::function<LiftAnswer(const mjData&, double, bool)> PickTrial::LiftCheck(
     const SensedPart& sensed, const core::Grasp& grasp, LaserSensor* sensor) const {
   const Scenario& scenario = scene_.scenario();
   const HandFootprint hand{grasp.center, grasp.theta, PalmHalfExtents(scenario.gripper)};

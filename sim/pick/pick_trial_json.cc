@@ -42,7 +42,8 @@ void AddSensingCounts(const PickTrialResult& r, nlohmann::ordered_json* j) {
                               {"wide", v->wide},
                               {"landing", v->landing},
                               {"palm", v->palm},
-                              {"contacts", v->contacts}}}};
+                              {"contacts", v->contacts}}},
+                            {"slid", {{"checked", v->slid}, {"admitted", v->slid_admitted}}}};
   }
 }
 
@@ -126,6 +127,7 @@ nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
                       {"grip_check_failed", e->grip_check_failed},
                       {"hold_check_failed", e->hold_check_failed},
                       {"lift_check_failed", e->lift_check_failed},
+                      {"lift_check_looks", e->lift_check_looks},
                       {"hold_torque", or_null(e->hold_torque)},
                       {"hold_limit", or_null(e->hold_limit)},
                       {"closing_push_mm", e->closing_push_mm},

@@ -38,6 +38,11 @@ OriginReading MeasuredOrigin(const LaserSensor& sensor, const core::Vec3& origin
 
 }  // namespace
 
+bool SearchElsewhere(const SensedPart& sensed) {
+  return sensed.silhouette.status == core::BreakpointStatus::kNoWorkpiece &&
+         sensed.points > 0 && OriginAboveFloor(sensed.origin);
+}
+
 std::vector<core::SearchRegion::Disc> PickTrial::Exclusions(const std::vector<SensedPart>& parts) {
   std::vector<core::SearchRegion::Disc> discs;
   for (const SensedPart& p : parts)
@@ -57,6 +62,7 @@ SensedPart PickTrial::Sense(const mjData& state, std::uint64_t sensor_seed,
       core::FollowBreakpoints(sensor, region, scenario.planner.silhouette, search_seed);
   out.points = sensor.stats().points;
   out.sensor_time = sensor.stats().sensor_time;
+  out.origin = MeasuredOrigin(sensor, out.silhouette.origin_W);
   if (out.silhouette.status == core::BreakpointStatus::kNoWorkpiece) return out;
 
   const auto plan_start = Clock::now();
@@ -68,7 +74,6 @@ SensedPart PickTrial::Sense(const mjData& state, std::uint64_t sensor_seed,
     out.plan_error = e.what();
   }
   out.plan_time = Seconds(plan_start);
-  out.origin = MeasuredOrigin(sensor, out.silhouette.origin_W);
   out.target = PartAtPoint(scene_, state, out.silhouette.origin_W, scenario.sensor.laser_pivot);
   return out;
 }

@@ -69,7 +69,7 @@ struct PileResult {
 /// through a hull by a coarse step, say) is a failure of the simulator, not a pile a
 /// cell could meet, so it is dropped again from the next seeded draw; the pile is
 /// `exploded` only when every draw blew up.
-inline constexpr int kMaxPileDraws = 3;
+inline constexpr int kMaxPileDraws = 6;
 
 /// The drop's random stream seed for trial `trial_index` of a run with master `seed`
 /// (splitmix64 of both).

@@ -285,7 +285,7 @@ PlannerDef ParsePlanner(const json& j, const std::string& file) {
   PlannerDef p;
   Section s(j, file, "planner",
             {"criterion", "min_jaw_overlap", "verify", "palm_check_spacing", "max_grasps_tried",
-             "silhouette"});
+             "slide_step", "max_parts_tried", "silhouette"});
   s.String("criterion", &p.criterion);
   if (p.criterion.empty()) s.Fail("criterion", "expected a criterion name");
   s.String("verify", &p.verify);
@@ -294,6 +294,8 @@ PlannerDef ParsePlanner(const json& j, const std::string& file) {
   }
   s.Number("palm_check_spacing", &p.palm_check_spacing, 0.002, 0.1);
   s.Integer("max_grasps_tried", &p.max_grasps_tried, 1, 1000);
+  s.Number("slide_step", &p.slide_step, 0.0, 0.1);
+  s.Integer("max_parts_tried", &p.max_parts_tried, 1, 100);
   // null = absent (the paper's rule), so that a sweep can compare it with overlaps.
   if (s.Has("min_jaw_overlap") && !s.At("min_jaw_overlap").is_null()) {
     s.Number("min_jaw_overlap", &p.min_jaw_overlap, 0.0, 1.0);
@@ -615,6 +617,10 @@ json PlannerToJson(const PlannerDef& planner) {
   }
   if (planner.max_grasps_tried != defaults.max_grasps_tried) {
     out["max_grasps_tried"] = planner.max_grasps_tried;
+  }
+  if (planner.slide_step != defaults.slide_step) out["slide_step"] = planner.slide_step;
+  if (planner.max_parts_tried != defaults.max_parts_tried) {
+    out["max_parts_tried"] = planner.max_parts_tried;
   }
   return out;
 }

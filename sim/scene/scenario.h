@@ -124,6 +124,16 @@ struct PlannerDef {
   /// `planner.max_grasps_tried`: grasps measured per part, best first, before the next part
   /// is traced (grasps ruled out by known geometry, e.g. the bin wall, do not count).
   int max_grasps_tried = 5;
+  /// `planner.slide_step` (m, 0 = off): when no grasp of a part is admitted at its
+  /// representative position, the trapezoids and triangles ruled out by the bin wall or a
+  /// measured check are tried again with their jaws moved along the edge, this far apart,
+  /// within their Delta delta (core::SlideOffsets; docs/pick.md, "Sliding along the jaws").
+  double slide_step = 0.0;
+  /// `planner.max_parts_tried`: parts traced per pick. When a part has no admissible grasp,
+  /// or a check released or put back its grip, the search runs again with the parts tried
+  /// so far excluded, up to this many parts (the last one gets no grip, hold or lift
+  /// check: a put-back would leave nothing to try).
+  int max_parts_tried = 10;
   /// `planner.silhouette`: same field names.
   core::BreakpointParams silhouette = DefaultSilhouetteParams();
 };

@@ -55,10 +55,12 @@ TEST(GripperDefTest, RoundTripsThroughJson) {
   def.shake.frequency = 3.5;
   def.table_size = Eigen::Vector2d(0.5, 0.25);
   def.hold_check = false;
+  def.lift_check_looks = 1;
   const json j = GripperDefToJson(def);
   const GripperDef back = ParseGripperDef(j, "cell.json", "gripper");
   EXPECT_EQ(GripperDefToJson(back), j);
   EXPECT_FALSE(back.hold_check);
+  EXPECT_EQ(back.lift_check_looks, 1);
   EXPECT_DOUBLE_EQ(back.max_opening, 0.09);
   EXPECT_DOUBLE_EQ(back.table_size.y(), 0.25);
 }
@@ -89,6 +91,8 @@ TEST(GripperDefTest, ErrorsNameFilePathAndValue) {
             std::string::npos);
   EXPECT_EQ(ErrorOf(json::parse(R"({"hold_check": 1})")),
             "cell.json: gripper.hold_check: expected true or false, got 1");
+  EXPECT_EQ(ErrorOf(json::parse(R"({"lift_check_looks": 3})")),
+            "cell.json: gripper.lift_check_looks: expected an integer in [1, 2], got 3");
   EXPECT_EQ(ErrorOf(json::parse(R"([1, 2])")), "cell.json: gripper: expected an object, got [1,2]");
 }
 

@@ -101,6 +101,7 @@ TEST(LiftCheckTest, AProbeRoseLeftStayedOrMoved) {
   EXPECT_EQ(reading.left, 1);
   EXPECT_EQ(reading.stayed, 1);
   EXPECT_EQ(reading.moved, 2);
+  EXPECT_EQ(reading.moved_up, 1);  // the pivoting one, not the dragged one
   EXPECT_EQ(reading.unread, 1);
   EXPECT_DOUBLE_EQ(reading.lift, 0.05);
 }
@@ -118,6 +119,23 @@ TEST(LiftCheckTest, FewerThanHalfRisenOrLeftPutsThePartBack) {
   EXPECT_EQ(LiftCheckReason({1, 0, 3, 1, 0, 0.05}),
             "lift check: 1 of the 5 readings next to the origin rose with the hand or left "
             "(lifted 50 mm); put back");
+}
+
+// Before the last look, probes that rose part of the way ask for another look higher up;
+// at the last look, or with none risen, the verdict is the put-back.
+TEST(LiftCheckTest, PartlyRisenProbesAskForAnotherLook) {
+  LiftReading pivoting{0, 0, 1, 3, 0, 0.05};
+  pivoting.moved_up = 3;
+  EXPECT_EQ(JudgeLift(pivoting, /*last_look=*/false), LiftVerdict::kLookAgain);
+  EXPECT_EQ(JudgeLift(pivoting, /*last_look=*/true), LiftVerdict::kPutBack);
+  EXPECT_EQ(JudgeLift(pivoting), LiftVerdict::kPutBack);
+  LiftReading dragged_down{0, 0, 1, 3, 0, 0.05};  // moved, none of them up
+  EXPECT_EQ(JudgeLift(dragged_down, false), LiftVerdict::kPutBack);
+  LiftReading stayed{0, 0, 4, 0, 0, 0.05};
+  EXPECT_EQ(JudgeLift(stayed, false), LiftVerdict::kPutBack);
+  LiftReading risen{3, 0, 0, 1, 0, 0.05};
+  risen.moved_up = 1;
+  EXPECT_EQ(JudgeLift(risen, false), LiftVerdict::kHolds);
 }
 
 TEST(LiftCheckTest, NoProbesWhenTheHandHidesTheOrigin) {

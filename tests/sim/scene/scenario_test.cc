@@ -166,6 +166,29 @@ TEST(ScenarioTest, VerificationBudgetKeys) {
   ExpectError({{"planner", {{"max_grasps_tried", 2.5}}}}, {"planner.max_grasps_tried", "2.5"});
 }
 
+// planner.slide_step and planner.max_parts_tried: the same round trip and range checks.
+TEST(ScenarioTest, SlideAndPartsKeys) {
+  const PlannerDef defaults;
+  const json plain = ScenarioToJson(ParseScenario(json::object(), "x.json"));
+  EXPECT_FALSE(plain["planner"].contains("slide_step"));
+  EXPECT_FALSE(plain["planner"].contains("max_parts_tried"));
+  const Scenario set = ParseScenario(
+      {{"planner", {{"slide_step", 0.007}, {"max_parts_tried", defaults.max_parts_tried + 4}}}},
+      "x.json");
+  EXPECT_EQ(set.planner.slide_step, 0.007);
+  EXPECT_EQ(set.planner.max_parts_tried, defaults.max_parts_tried + 4);
+  const json j = ScenarioToJson(set);
+  EXPECT_EQ(j["planner"]["slide_step"], 0.007);
+  EXPECT_EQ(j["planner"]["max_parts_tried"], defaults.max_parts_tried + 4);
+  EXPECT_EQ(ScenarioToJson(ParseScenario(j, "again.json")), j);
+  ExpectError({{"planner", {{"slide_step", -0.001}}}},
+              {"test.json", "planner.slide_step", "-0.001"});
+  ExpectError({{"planner", {{"slide_step", "wide"}}}}, {"planner.slide_step", "wide"});
+  ExpectError({{"planner", {{"max_parts_tried", 0}}}},
+              {"test.json", "planner.max_parts_tried", "0"});
+  ExpectError({{"planner", {{"max_parts_tried", 101}}}}, {"planner.max_parts_tried", "101"});
+}
+
 // The place table must clear the bin's walls: a bigger bin with the default table, or a
 // table moved over the bin, is an error naming the field and its value.
 TEST(ScenarioTest, TableOverTheBinIsAnError) {
