@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "core/errors.h"
@@ -17,23 +18,27 @@ using test_support::MakeGrasper;
 using test_support::NormalizedPolygon;
 using test_support::RandomStar;
 
-const Grasp* FindType(const std::vector<Grasp>& grasps, GraspType type, double aperture) {
-  for (const Grasp& g : grasps) {
-    if (g.type == type && std::abs(g.aperture - aperture) < 1e-9) return &g;
+// A 0.10 x 0.04 rectangle, L = 0.03, and its trapezoid across the long edges.
+struct Rectangle {
+  Grasper grasper = MakeGrasper(0.03, 0.01, 0.12);
+  Silhouette silhouette = NormalizedPolygon({{0, 0}, {0.1, 0}, {0.1, 0.04}, {0, 0.04}});
+  std::optional<Grasp> across;  // aperture 0.04
+  Rectangle() {
+    for (const Grasp& g : FindGrasps(silhouette, grasper)) {
+      if (g.type == GraspType::kTrapezoid && std::abs(g.aperture - 0.04) < 1e-9) across = g;
+    }
   }
-  return nullptr;
-}
+};
 
 TEST(GraspSlideTest, RectangleTrapezoidSlidesAlongItsEdges) {
   // 0.10 x 0.04, L = 0.03: the bottom/top trapezoid has delta in [0.015, 0.085], centre
   // (0.05, 0.02). At delta 0.07 the jaws cover x in [0.055, 0.085] on both edges.
-  const Grasper grasper = MakeGrasper(0.03, 0.01, 0.12);
-  const Silhouette s = NormalizedPolygon({{0, 0}, {0.1, 0}, {0.1, 0.04}, {0, 0.04}});
-  const auto grasps = FindGrasps(s, grasper);
-  const Grasp* g = FindType(grasps, GraspType::kTrapezoid, 0.04);
-  ASSERT_NE(g, nullptr);
+  const Rectangle r;
+  ASSERT_TRUE(r.across.has_value());
+  const Grasp* g = &*r.across;
   ASSERT_NEAR(g->delta, 0.05, 1e-12);
-  const Grasp slid = GraspAtDelta(*g, 0.07, SegmentPrimitives(s, grasper), grasper);
+  const Grasp slid =
+      GraspAtDelta(*g, 0.07, SegmentPrimitives(r.silhouette, r.grasper), r.grasper);
   EXPECT_NEAR(slid.center.x(), 0.07, 1e-12);
   EXPECT_NEAR(slid.center.y(), 0.02, 1e-12);
   EXPECT_DOUBLE_EQ(slid.aperture, g->aperture);
@@ -116,15 +121,13 @@ TEST(GraspSlideTest, OffsetsAreNearestFirstWithinTheShrunkRange) {
 }
 
 TEST(GraspSlideTest, RejectsADeltaOutsideItsRange) {
-  const Grasper grasper = MakeGrasper(0.03, 0.01, 0.12);
-  const Silhouette s = NormalizedPolygon({{0, 0}, {0.1, 0}, {0.1, 0.04}, {0, 0.04}});
-  const auto grasps = FindGrasps(s, grasper);
-  const Grasp* g = FindType(grasps, GraspType::kTrapezoid, 0.04);
-  ASSERT_NE(g, nullptr);
-  const auto primitives = SegmentPrimitives(s, grasper);
-  EXPECT_THROW(GraspAtDelta(*g, 0.09, primitives, grasper), InputError);
-  EXPECT_THROW(GraspAtDelta(*g, std::nan(""), primitives, grasper), InputError);
-  EXPECT_THROW(GraspAtDelta(*g, 0.05, {}, grasper), InputError);
+  const Rectangle r;
+  ASSERT_TRUE(r.across.has_value());
+  const Grasp& g = *r.across;
+  const auto primitives = SegmentPrimitives(r.silhouette, r.grasper);
+  EXPECT_THROW(GraspAtDelta(g, 0.09, primitives, r.grasper), InputError);
+  EXPECT_THROW(GraspAtDelta(g, std::nan(""), primitives, r.grasper), InputError);
+  EXPECT_THROW(GraspAtDelta(g, 0.05, {}, r.grasper), InputError);
 }
 
 }  // namespace
