@@ -98,6 +98,11 @@ struct PickRequest {
   /// the pick (approach_collision), whatever was touched; one lower is where the fingers
   /// meet the planned contacts, and they close from there (JudgeLanding).
   double landing_tolerance = kLandingHeightTolerance;
+  /// When the guarded descent aborts (the contact above): back off to guarded_height
+  /// above the part's top and end as approach_collision with PickResult::backed_off set,
+  /// so that the caller can try another grasp. The descent stops on the first contact
+  /// felt, at descent speed: nothing was gripped, and the hand can leave as it came.
+  bool back_off_on_abort = false;
   /// Grip check after closing (m; negative: none): if the fingers close to less than
   /// `aperture - grip_check_tolerance`, they are not on the planned contacts; the pick
   /// then releases, backs off above the part and ends as missed with
@@ -197,6 +202,8 @@ struct PickResult {
   bool grip_check_failed = false;   ///< the grip check released the part (outcome missed).
   bool hold_check_failed = false;   ///< the hold check put the part back (outcome missed).
   bool lift_check_failed = false;   ///< the lift check put the part back (outcome missed).
+  /// The descent aborted and the hand backed off (PickRequest::back_off_on_abort).
+  bool backed_off = false;
   int lift_check_looks = 0;         ///< readings the lift check took: 0 (none), 1 or 2.
   /// The hold check's reading nearest to (or past) its limit: tilt torque and limit, N m
   /// (NaN: no hold check was made).

@@ -214,11 +214,16 @@ bool Descend(PickState& s) {
     s.result.descent_contact_body = run.BodyAtHighestContact();  // the record's label only.
     const LandingPlan plan{s.request.part_top_z, s.request.landing_tolerance};
     if (JudgeLanding(hand, plan) == LandingVerdict::kAbort) {
-      return Finish(s, PickOutcome::kApproachCollision,
-                    "a finger landed " +
-                        Millimetres(s.result.descent_contact_z - plan.contact_top_z) +
-                        " above the part's measured top (on " +
-                        BodyName(s.request, s.result.descent_contact_body) + ")");
+      const std::string landed =
+          "a finger landed " + Millimetres(s.result.descent_contact_z - plan.contact_top_z) +
+          " above the part's measured top (on " +
+          BodyName(s.request, s.result.descent_contact_body) + ")";
+      if (!s.request.back_off_on_abort) return Finish(s, PickOutcome::kApproachCollision, landed);
+      const Eigen::Vector3d clear(s.above.x(), s.above.y(),
+                                  std::max(run.cmd_pos().z(), s.z_guard));
+      if (run.MoveHand(clear, s.yaw, s.def.lift_speed) == MoveEnd::kFailed) return Failed(s);
+      s.result.backed_off = true;
+      return Finish(s, PickOutcome::kApproachCollision, landed + "; backed off");
     }
   }
   if (run.Idle(0.05) == MoveEnd::kFailed) return Failed(s);  // let the weld catch up.

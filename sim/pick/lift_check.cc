@@ -64,6 +64,7 @@ LiftReading ReadLift(const std::vector<LiftProbe>& probes, double lift,
       ++reading.unread;
     } else if (change >= kRoseFraction * lift) {
       ++reading.rose;
+      if (change >= kFullRiseFraction * lift) ++reading.rose_fully;
     } else if (change <= -kRoseFraction * lift) {
       ++reading.left;
     } else if (std::abs(change) <= kStayedTolerance) {
@@ -79,7 +80,13 @@ LiftReading ReadLift(const std::vector<LiftProbe>& probes, double lift,
 LiftVerdict JudgeLift(const LiftReading& reading, bool last_look) {
   const int read = reading.Read();
   if (read < kMinLiftProbesRead) return LiftVerdict::kHolds;
-  if (2 * (reading.rose + reading.left) >= read) return LiftVerdict::kHolds;
+  if (2 * reading.rose >= read) {
+    // Risen, but most of them by less than kFullRiseFraction of the lift: a part that
+    // pivots in the fingers, or one riding on the neighbour the hand lifted from under it.
+    // The part in the hand goes on rising with it; another look higher up tells them apart.
+    const bool partly = 2 * reading.rose_fully < read;
+    return !last_look && partly ? LiftVerdict::kLookAgain : LiftVerdict::kHolds;
+  }
   return !last_look && reading.moved_up > 0 ? LiftVerdict::kLookAgain : LiftVerdict::kPutBack;
 }
 
@@ -96,10 +103,11 @@ std::function<LiftAnswer(const mjData&, double lift, bool last_look)> MakeLiftCh
 }
 
 std::string LiftCheckReason(const LiftReading& reading) {
-  return "lift check: " + std::to_string(reading.rose + reading.left) + " of the " +
-         std::to_string(reading.Read()) +
-         " readings next to the origin rose with the hand or left (lifted " +
-         core::FormatNumber(reading.lift * 1e3, 3) + " mm); put back";
+  const std::string fell =
+      reading.left > 0 ? ", " + std::to_string(reading.left) + " fell away" : std::string();
+  return "lift check: " + std::to_string(reading.rose) + " of the " +
+         std::to_string(reading.Read()) + " readings next to the origin rose with the hand" +
+         fell + " (lifted " + core::FormatNumber(reading.lift * 1e3, 3) + " mm); put back";
 }
 
 }  // namespace binpick::sim

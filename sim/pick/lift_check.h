@@ -67,8 +67,9 @@ std::vector<LiftProbe> SelectLiftProbes(const core::BreakpointResult& search,
 /// The probes measured again after the hand rose by `lift` (m). A probe
 ///  - rose: its new reading is at least kRoseFraction of the lift above its old one (the
 ///    part is in the hand);
-///  - left: as far below it (the part has gone from there: it swung in the fingers, and
-///    the beam now reaches what it lay on);
+///  - left: as far below it (the part has gone from there, and the beam now reaches what
+///    it lay on: it slid off a neighbour the hand lifted from under it, or swung in the
+///    fingers);
 ///  - stayed: within kStayedTolerance of it (a few times the sensor's sigma_z: nothing
 ///    there moved);
 ///  - moved otherwise (a part lifted at one end pivots on the pile; a neighbour dragged).
@@ -81,10 +82,12 @@ struct LiftReading {
   int unread = 0;
   double lift = 0.0;
   int moved_up = 0;  ///< of `moved`, those that rose (by more than kStayedTolerance).
+  int rose_fully = 0;  ///< of `rose`, those that rose by kFullRiseFraction of the lift.
   /// The probes that gave a reading.
   int Read() const { return rose + left + stayed + moved; }
 };
 inline constexpr double kRoseFraction = 0.5;
+inline constexpr double kFullRiseFraction = 0.8;
 inline constexpr double kStayedTolerance = 0.003;
 
 LiftReading ReadLift(const std::vector<LiftProbe>& probes, double lift,
@@ -94,11 +97,16 @@ LiftReading ReadLift(const std::vector<LiftProbe>& probes, double lift,
 inline constexpr int kMinLiftProbesRead = 2;
 
 /// Put back when at least kMinLiftProbesRead probes were read and fewer than half of them
-/// rose or left: the part next to the origin did not come up with the hand. Before the
-/// last look, a reading that would put back but has probes that rose part of the way
-/// asks for another look higher up (kLookAgain): a long part lifted at one end pivots on
-/// the pile over the first centimetres, and its readings next to the origin rise by less
-/// than half the lift until it hangs from the fingers.
+/// rose: the part next to the origin did not come up with the hand. A probe that left says
+/// only that the part has gone from there: it may hang from the fingers, or it slid off
+/// the neighbour the grasp lifted from under it. Only a rise says the hand has it (a part
+/// put back from the hand is tried again later; a wrong part ends the trial).
+/// Before the last look, two readings ask for another look higher up (kLookAgain): one
+/// that would put back but has probes that rose part of the way (a long part lifted at
+/// one end pivots on the pile, and its readings next to the origin rise by less than half
+/// the lift until it hangs from the fingers), and one that would hold but where fewer than
+/// half of the probes rose by kFullRiseFraction of the lift (a part riding on the
+/// neighbour the hand lifted rises part of the way, then slides off).
 LiftVerdict JudgeLift(const LiftReading& reading, bool last_look = true);
 
 /// The check a pick runs (PickRequest::lift_check): `probes` measured again with `sensor`

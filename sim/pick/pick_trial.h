@@ -42,7 +42,9 @@ struct PartAttempt {
   std::string target_model;  ///< its model's name, "" if none.
   int grasps_found = 0;
   /// "no_workpiece", "no_grasp" (none stable, or none admissible), "released" (the grip
-  /// check opened the fingers again), or the outcome of the pick executed on it.
+  /// check opened the fingers again), "put_back" (the hold or lift check lowered the part
+  /// back), "backed_off" (the guarded descent stopped above the part and the hand left),
+  /// or the outcome of the pick executed on it.
   std::string result;
   std::string detail;
   /// Finger opening after closing and the planned aperture (m), when a grasp was closed.

@@ -158,8 +158,12 @@ bool PickTrial::PickOnParts(const std::function<const SensedPart&(int)>& sensed_
     }
     const PickResult& e = *r->execution;
     const bool put_back = e.hold_check_failed || e.lift_check_failed;
-    attempt(e.grip_check_failed ? "released" : put_back ? "put_back" : nullptr, true);
-    if (!e.grip_check_failed && !put_back) return true;
+    attempt(e.grip_check_failed ? "released"
+            : put_back          ? "put_back"
+            : e.backed_off      ? "backed_off"
+                                : nullptr,
+            true);
+    if (!e.grip_check_failed && !put_back && !e.backed_off) return true;
     released = true;
     CopyOutcomeAndTarget(*r, &released_record);
   }
@@ -322,6 +326,7 @@ void PickTrial::Execute(const SensedPart& sensed, const core::Grasp& grasp,
       sensed.target >= 0 ? scene_.parts()[static_cast<size_t>(sensed.target)].body_id : -1;
   request.grip_check_tolerance = grip_check ? GripCheckTolerance(grasp.aperture) : -1.0;
   request.hold_check = grip_check && gripper.hold_check;
+  request.back_off_on_abort = grip_check;
   if (grip_check && gripper.lift_check && lift_sensor != nullptr) {
     request.lift_check = LiftCheck(sensed, grasp, lift_sensor);
   }

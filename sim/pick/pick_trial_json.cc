@@ -127,6 +127,7 @@ nlohmann::ordered_json PickTrialResultToJson(const PickTrialResult& r) {
                       {"grip_check_failed", e->grip_check_failed},
                       {"hold_check_failed", e->hold_check_failed},
                       {"lift_check_failed", e->lift_check_failed},
+                      {"backed_off", e->backed_off},
                       {"lift_check_looks", e->lift_check_looks},
                       {"hold_torque", or_null(e->hold_torque)},
                       {"hold_limit", or_null(e->hold_limit)},

@@ -21,13 +21,16 @@ using testing::TestPhysics;
 struct PickRun {
   PickResult result;
   int warnings = 0;
+  double hand_z_end = 0.0;         ///< the hand body's height when the pick returned.
+  double neighbour_moved_mm = 0.0;  ///< how far body "part1" moved, if there is one.
 };
 
 // Builds the scene, lets the parts settle, then picks `target` with a grasp at `center`,
 // `theta`, `aperture`; the part top and tip height come from the target's geometry.
 PickRun RunPick(const std::string& parts, const std::string& target, const Eigen::Vector2d& center,
                 double theta, double aperture, double part_top_z, const GripperDef& def = {},
-                const TestPhysics& physics = {}, double grip_check_tolerance = -1.0) {
+                const TestPhysics& physics = {}, double grip_check_tolerance = -1.0,
+                bool back_off_on_abort = false) {
   testing::LoadedScene scene = LoadScene(SceneXml(parts, def, physics));
   const mjModel& m = *scene.model;
   mjData* d = scene.data.get();
@@ -46,9 +49,18 @@ PickRun RunPick(const std::string& parts, const std::string& target, const Eigen
   }
   request.rim_z = 0.1;
   request.grip_check_tolerance = grip_check_tolerance;
+  request.back_off_on_abort = back_off_on_abort;
+  const int neighbour = mj_name2id(&m, mjOBJ_BODY, "part1");
+  const Eigen::Vector3d neighbour_before =
+      neighbour >= 0 ? Eigen::Vector3d(d->xpos + 3 * neighbour) : Eigen::Vector3d::Zero();
   PickRun run;
   run.result = ExecutePick(m, d, ids, def, request);
   run.warnings = testing::WarningCount(*d);
+  run.hand_z_end = d->xpos[3 * ids.hand_body + 2];
+  if (neighbour >= 0) {
+    run.neighbour_moved_mm =
+        (Eigen::Vector3d(d->xpos + 3 * neighbour) - neighbour_before).norm() * 1e3;
+  }
   return run;
 }
 
@@ -239,6 +251,28 @@ TEST(PickExecutionTest, FingerLandingOnAnotherPartIsApproachCollision) {
   EXPECT_TRUE(run.result.descent_stopped);
   EXPECT_EQ(run.result.descent_contact_body, 2);  // part1 (body 0 is the world).
   EXPECT_NEAR(run.result.descent_contact_z, 0.08, 0.002);
+}
+
+// Asked to, the hand leaves an aborted descent the way it came: up to guarded_height above
+// the part's top, the neighbour it touched left where it was, so that another grasp can
+// be tried.
+TEST(PickExecutionTest, AnAbortedDescentBacksOffWhenAsked) {
+  const std::string parts =
+      BoxPart("part0", kBoxHalf, 0.0, 0.0) + BoxPart("part1", {0.03, 0.02, 0.04}, 0.0, 0.065);
+  const GripperDef def;
+  const PickRun stays = RunPick(parts, "part0", {0.0, 0.0}, 0.0, 0.04, 0.03, def);
+  const PickRun leaves = RunPick(parts, "part0", {0.0, 0.0}, 0.0, 0.04, 0.03, def, {}, -1.0,
+                                 /*back_off_on_abort=*/true);
+  Print(leaves.result);
+  EXPECT_EQ(leaves.warnings, 0);
+  EXPECT_EQ(leaves.result.outcome, PickOutcome::kApproachCollision) << leaves.result.detail;
+  EXPECT_TRUE(leaves.result.backed_off);
+  EXPECT_FALSE(stays.result.backed_off);
+  EXPECT_NE(leaves.result.detail.find("; backed off"), std::string::npos);
+  EXPECT_EQ(stays.result.detail.find("backed off"), std::string::npos);
+  // The hand rose from where the finger landed (8 cm) to the guard above the part's top.
+  EXPECT_LT(stays.hand_z_end, leaves.hand_z_end - 0.02);
+  EXPECT_LT(leaves.neighbour_moved_mm, 2.0);
 }
 
 // The hand cannot tell which part it touched: a finger coming down on a neighbour at the

@@ -88,7 +88,8 @@ TEST(LiftCheckTest, AProbeRoseLeftStayedOrMoved) {
   std::vector<LiftProbe> probes;
   for (int i = 0; i < 7; ++i) probes.push_back({{0.01 * i, 0.0}, 0.10});
   const std::map<int, std::optional<double>> after = {
-      {0, 0.149}, {1, 0.126},  // at least half the 5 cm lift higher: rose
+      {0, 0.149},              // at least 0.8 of the 5 cm lift higher: rose fully
+      {1, 0.126},              // at least half of it: rose
       {2, 0.02},               // as far lower: the part has gone from there: left
       {3, 0.124},              // a part lifted at one end pivots: moved
       {4, 0.0985},             // within the sensor's few mm: stayed
@@ -98,6 +99,7 @@ TEST(LiftCheckTest, AProbeRoseLeftStayedOrMoved) {
     return after.at(static_cast<int>(std::lround(xy.x() * 100)));
   });
   EXPECT_EQ(reading.rose, 2);
+  EXPECT_EQ(reading.rose_fully, 1);
   EXPECT_EQ(reading.left, 1);
   EXPECT_EQ(reading.stayed, 1);
   EXPECT_EQ(reading.moved, 2);
@@ -106,19 +108,25 @@ TEST(LiftCheckTest, AProbeRoseLeftStayedOrMoved) {
   EXPECT_DOUBLE_EQ(reading.lift, 0.05);
 }
 
-TEST(LiftCheckTest, FewerThanHalfRisenOrLeftPutsThePartBack) {
+TEST(LiftCheckTest, FewerThanHalfRisenPutsThePartBack) {
   // {rose, left, stayed, moved, unread, lift}
   EXPECT_EQ(JudgeLift({0, 0, 3, 0, 0, 0.05}), LiftVerdict::kPutBack);
   EXPECT_EQ(JudgeLift({1, 0, 0, 2, 1, 0.05}), LiftVerdict::kPutBack);
   EXPECT_EQ(JudgeLift({1, 0, 1, 0, 0, 0.05}), LiftVerdict::kHolds);  // half: not fewer
-  EXPECT_EQ(JudgeLift({0, 2, 1, 1, 0, 0.05}), LiftVerdict::kHolds);  // gone from there
+  // Gone from there: the part slid off the neighbour the hand lifted from under it.
+  EXPECT_EQ(JudgeLift({0, 2, 1, 1, 0, 0.05}), LiftVerdict::kPutBack);
+  EXPECT_EQ(JudgeLift({2, 4, 0, 0, 0, 0.05}), LiftVerdict::kPutBack);
+  EXPECT_EQ(JudgeLift({3, 3, 0, 0, 0, 0.05}), LiftVerdict::kHolds);  // half rose
   EXPECT_EQ(JudgeLift({4, 0, 1, 1, 0, 0.05}), LiftVerdict::kHolds);
   // Too few readings to tell: the part is not put back.
   EXPECT_EQ(JudgeLift({0, 0, 1, 0, 5, 0.05}), LiftVerdict::kHolds);
   EXPECT_EQ(JudgeLift({0, 0, 0, 0, 0, 0.05}), LiftVerdict::kHolds);
   EXPECT_EQ(LiftCheckReason({1, 0, 3, 1, 0, 0.05}),
-            "lift check: 1 of the 5 readings next to the origin rose with the hand or left "
+            "lift check: 1 of the 5 readings next to the origin rose with the hand "
             "(lifted 50 mm); put back");
+  EXPECT_EQ(LiftCheckReason({1, 4, 0, 0, 0, 0.05}),
+            "lift check: 1 of the 5 readings next to the origin rose with the hand, 4 fell "
+            "away (lifted 50 mm); put back");
 }
 
 // Before the last look, probes that rose part of the way ask for another look higher up;
@@ -135,7 +143,19 @@ TEST(LiftCheckTest, PartlyRisenProbesAskForAnotherLook) {
   EXPECT_EQ(JudgeLift(stayed, false), LiftVerdict::kPutBack);
   LiftReading risen{3, 0, 0, 1, 0, 0.05};
   risen.moved_up = 1;
+  risen.rose_fully = 2;
   EXPECT_EQ(JudgeLift(risen, false), LiftVerdict::kHolds);
+}
+
+// Probes that rose, most of them by less than 0.8 of the lift, may be a part riding on the
+// neighbour the hand lifted: another look before the last, held at the last.
+TEST(LiftCheckTest, ProbesRisenOnlyPartOfTheWayAreReadAgain) {
+  LiftReading riding{4, 0, 0, 0, 0, 0.05};
+  riding.rose_fully = 1;
+  EXPECT_EQ(JudgeLift(riding, /*last_look=*/false), LiftVerdict::kLookAgain);
+  EXPECT_EQ(JudgeLift(riding, /*last_look=*/true), LiftVerdict::kHolds);
+  riding.rose_fully = 2;  // half rose fully
+  EXPECT_EQ(JudgeLift(riding, false), LiftVerdict::kHolds);
 }
 
 TEST(LiftCheckTest, NoProbesWhenTheHandHidesTheOrigin) {

@@ -1,6 +1,7 @@
 // The parts and positions a pick tries on the paper's bin: planner.max_parts_tried caps the
-// parts traced, and planner.slide_step moves a grasp along its jaws when no grasp of a part
-// is admitted at its representative position (sim/pick/pick_trial_attempts.cc). Piles of
+// parts traced, planner.slide_step moves a grasp along its jaws when no grasp of a part is
+// admitted at its representative position, and an aborted descent backs off to the next
+// part (sim/pick/pick_trial_attempts.cc). Piles of
 // scenarios/paper.json, seed 1, whose records show each case.
 #include <gtest/gtest.h>
 
@@ -95,6 +96,25 @@ TEST(PickTrialPartsTest, AnUnusableSearchIsRepeatedElsewhere) {
   ASSERT_GE(r.attempts.size(), 2u) << r.detail;
   EXPECT_EQ(r.attempts.front().result, "no_workpiece");
   EXPECT_EQ(r.outcome, PickOutcome::kSuccess) << r.detail;
+}
+
+// Pile 20: a finger of the first grasp comes down on the angle plate's neighbour, 15 mm above
+// the plate's measured top. The hand backs off and the next part is picked; with a single
+// part to try (no check on the last part) the descent's abort ends the pick.
+TEST(PickTrialPartsTest, AnAbortedDescentBacksOffAndTriesTheNextPart) {
+  Scenario scenario = Paper();
+  const PickTrialResult r = PickOnPile(scenario, 20);
+  ASSERT_GE(r.attempts.size(), 2u) << r.detail;
+  EXPECT_EQ(r.attempts.front().result, "backed_off");
+  EXPECT_NE(r.attempts.front().detail.find("; backed off"), std::string::npos);
+  EXPECT_EQ(r.outcome, PickOutcome::kSuccess) << r.detail;
+
+  scenario.planner.max_parts_tried = 1;
+  const PickTrialResult once = PickOnPile(scenario, 20);
+  EXPECT_EQ(once.outcome, PickOutcome::kApproachCollision) << once.detail;
+  ASSERT_TRUE(once.execution.has_value());
+  EXPECT_FALSE(once.execution->backed_off);
+  EXPECT_EQ(PickTrialResultToJson(once)["execution"]["backed_off"], false);
 }
 
 }  // namespace
