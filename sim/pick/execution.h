@@ -98,7 +98,7 @@ struct PickRequest {
   /// the pick (approach_collision), whatever was touched; one lower is where the fingers
   /// meet the planned contacts, and they close from there (JudgeLanding).
   double landing_tolerance = kLandingHeightTolerance;
-  /// When the guarded descent aborts (the contact above): back off to guarded_height
+  /// When the guarded descent aborts (landing_tolerance above): back off to guarded_height
   /// above the part's top and end as approach_collision with PickResult::backed_off set,
   /// so that the caller can try another grasp. The descent stops on the first contact
   /// felt, at descent speed: nothing was gripped, and the hand can leave as it came.

@@ -190,6 +190,14 @@ bool Approach(PickState& s) {
   return true;
 }
 
+// Up to guarded_height above the part's top (or stay, if higher), over the grasp: false
+// if the simulation failed on the way.
+bool BackOff(PickState& s) {
+  PickRunner& run = s.run;
+  const Eigen::Vector3d clear(s.above.x(), s.above.y(), std::max(run.cmd_pos().z(), s.z_guard));
+  return run.MoveHand(clear, s.yaw, s.def.lift_speed) != MoveEnd::kFailed;
+}
+
 // 2. Descent: fast to guarded_height above the part's top, then guarded; stop on the
 // first contact felt. Where it was felt decides (JudgeLanding): at the planned contacts'
 // height the fingers close from there; well above it the pick aborts, whatever was
@@ -219,9 +227,7 @@ bool Descend(PickState& s) {
           " above the part's measured top (on " +
           BodyName(s.request, s.result.descent_contact_body) + ")";
       if (!s.request.back_off_on_abort) return Finish(s, PickOutcome::kApproachCollision, landed);
-      const Eigen::Vector3d clear(s.above.x(), s.above.y(),
-                                  std::max(run.cmd_pos().z(), s.z_guard));
-      if (run.MoveHand(clear, s.yaw, s.def.lift_speed) == MoveEnd::kFailed) return Failed(s);
+      if (!BackOff(s)) return Failed(s);
       s.result.backed_off = true;
       return Finish(s, PickOutcome::kApproachCollision, landed + "; backed off");
     }
@@ -274,8 +280,7 @@ bool ReleaseAndBackOff(PickState& s, const std::string& detail) {
   PickRunner& run = s.run;
   run.SetClosing(s.open_closing, s.def.closing_speed);
   if (!StepUntilClosingReached(run)) return Failed(s);
-  const Eigen::Vector3d clear(s.above.x(), s.above.y(), std::max(run.cmd_pos().z(), s.z_guard));
-  if (run.MoveHand(clear, s.yaw, s.def.lift_speed) == MoveEnd::kFailed) return Failed(s);
+  if (!BackOff(s)) return Failed(s);
   return Finish(s, PickOutcome::kMissed, detail);
 }
 
