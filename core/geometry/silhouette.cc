@@ -147,6 +147,10 @@ bool HasClosedContour(const Silhouette& silhouette) {
                      [](const Contour& c) { return c.closed; });
 }
 
+bool OnPartSide(const Silhouette& silhouette, const Vec2& p, const Vec2& on_part) {
+  return SilhouetteContains(silhouette, p) == SilhouetteContains(silhouette, on_part);
+}
+
 double DistanceToOutline(const Silhouette& silhouette, const Vec2& p) {
   double nearest = std::numeric_limits<double>::infinity();
   for (const Contour& contour : silhouette.contours) {

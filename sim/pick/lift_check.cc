@@ -24,14 +24,13 @@ std::vector<LiftProbe> SelectLiftProbes(const core::BreakpointResult& search,
   const double top_z = search.origin_W.z();
   // Under the hand, the origin is hidden, and what lies round it may be another part.
   if (hand.Covers(origin, options.hand_margin)) return {};
-  const bool has_inside = core::HasClosedContour(outline);
   std::vector<std::pair<double, LiftProbe>> candidates;
   for (const core::MeasurementRecord& m : search.trace) {
     if (!m.p_WS) continue;
     const Eigen::Vector2d xy = m.target_W;
     const double distance = (xy - origin).norm();
     if (std::abs(m.p_WS->z() - top_z) > options.dz || distance > options.max_distance) continue;
-    if (has_inside && !core::SilhouetteContains(outline, xy)) continue;
+    if (!core::OnPartSide(outline, xy, origin)) continue;
     if (core::DistanceToOutline(outline, xy) <= options.outline_tolerance) continue;
     if (hand.Covers(xy, options.hand_margin)) continue;
     candidates.push_back({distance, LiftProbe{xy, m.p_WS->z()}});

@@ -131,6 +131,24 @@ TEST(SilhouetteTest, InsideAndDistanceToTheOutlineCountHolesAndOpenChains) {
   EXPECT_EQ(DistanceToOutline(Silhouette{}, {0.0, 0.0}), std::numeric_limits<double>::infinity());
 }
 
+TEST(SilhouetteTest, ThePartsSideIsTheOriginsRegion) {
+  // A closed outline with a hole: inside it, outside the hole.
+  Silhouette ring = One({{0, 0}, {4, 0}, {4, 4}, {0, 4}});
+  ring.contours.push_back({{{1, 1}, {1, 3}, {3, 3}, {3, 1}}, true});
+  EXPECT_TRUE(OnPartSide(ring, {0.5, 2.0}, {3.5, 3.5}));
+  EXPECT_FALSE(OnPartSide(ring, {2.0, 2.0}, {3.5, 3.5}));
+  EXPECT_FALSE(OnPartSide(ring, {5.0, 2.0}, {3.5, 3.5}));
+  // The outer boundary open (it ran into the bin wall), the hole closed: the part is
+  // everywhere but the hole, though SilhouetteContains says "outside" for all of it.
+  Silhouette open_ring = One({{0, 4}, {0, 0}, {4, 0}, {4, 4}}, false);
+  open_ring.contours.push_back({{{1, 1}, {1, 3}, {3, 3}, {3, 1}}, true});
+  EXPECT_FALSE(SilhouetteContains(open_ring, {0.5, 2.0}));
+  EXPECT_TRUE(OnPartSide(open_ring, {0.5, 2.0}, {3.5, 3.5}));
+  EXPECT_FALSE(OnPartSide(open_ring, {2.0, 2.0}, {3.5, 3.5}));
+  // Nothing closed: nothing to tell.
+  EXPECT_TRUE(OnPartSide(One({{0, 0}, {4, 0}}, false), {9.0, 9.0}, {1.0, 1.0}));
+}
+
 TEST(SilhouetteTest, AreaMomentsOfARectangle) {
   // 4 x 2 rectangle centred at (3, 1): ixx = b h^3 / 12 = 4 * 8 / 12, iyy = 2 * 64 / 12.
   const Silhouette n = NormalizeSilhouette(One({{1, 0}, {5, 0}, {5, 2}, {1, 2}}));
