@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "core/checks.h"
@@ -56,9 +57,11 @@ LiftReading ReadLift(const std::vector<LiftProbe>& probes, double lift,
                      const HeightReading& height) {
   LiftReading reading;
   reading.lift = lift;
+  std::vector<std::pair<double, double>> read;  // (old height, change) of each reading
   for (const LiftProbe& probe : probes) {
     const std::optional<double> z = height(probe.xy_W);
     const double change = z ? *z - probe.z_before : 0.0;
+    if (z) read.push_back({probe.z_before, change});
     if (!z) {
       ++reading.unread;
     } else if (change >= kRoseFraction * lift) {
@@ -73,12 +76,22 @@ LiftReading ReadLift(const std::vector<LiftProbe>& probes, double lift,
       if (change > 0.0) ++reading.moved_up;
     }
   }
+  double top = -std::numeric_limits<double>::infinity();
+  for (const auto& r : read) top = std::max(top, r.first);
+  for (const auto& r : read) {
+    if (r.first < top - kTopBand) continue;
+    ++reading.top_read;
+    if (r.second < -kStayedTolerance) ++reading.top_sank;
+  }
   return reading;
 }
 
 LiftVerdict JudgeLift(const LiftReading& reading, bool last_look) {
   const int read = reading.Read();
   if (read < kMinLiftProbesRead) return LiftVerdict::kHolds;
+  if (reading.top_read >= kMinLiftProbesRead && 2 * reading.top_sank >= reading.top_read) {
+    return LiftVerdict::kPutBack;
+  }
   if (2 * reading.rose >= read) {
     // Risen, but most of them by less than kFullRiseFraction of the lift: a part that
     // pivots in the fingers, or one riding on the neighbour the hand lifted from under it.
@@ -104,9 +117,14 @@ std::function<LiftAnswer(const mjData&, double lift, bool last_look)> MakeLiftCh
 std::string LiftCheckReason(const LiftReading& reading) {
   const std::string fell =
       reading.left > 0 ? ", " + std::to_string(reading.left) + " fell away" : std::string();
+  const std::string sank = reading.top_read >= kMinLiftProbesRead &&
+                                   2 * reading.top_sank >= reading.top_read
+                               ? ", " + std::to_string(reading.top_sank) + " of the " +
+                                     std::to_string(reading.top_read) + " highest sank"
+                               : std::string();
   return "lift check: " + std::to_string(reading.rose) + " of the " +
          std::to_string(reading.Read()) + " readings next to the origin rose with the hand" +
-         fell + " (lifted " + core::FormatNumber(reading.lift * 1e3, 3) + " mm); put back";
+         fell + sank + " (lifted " + core::FormatNumber(reading.lift * 1e3, 3) + " mm); put back";
 }
 
 }  // namespace binpick::sim

@@ -83,12 +83,18 @@ struct LiftReading {
   double lift = 0.0;
   int moved_up = 0;  ///< of `moved`, those that rose (by more than kStayedTolerance).
   int rose_fully = 0;  ///< of `rose`, those that rose by kFullRiseFraction of the lift.
+  /// Of the read probes within kTopBand of the highest one's old height (the top of the
+  /// part at the origin, beside lower readings that may lie on what it rests on), how
+  /// many were read, and how many sank by more than kStayedTolerance.
+  int top_read = 0;
+  int top_sank = 0;
   /// The probes that gave a reading.
   int Read() const { return rose + left + stayed + moved; }
 };
 inline constexpr double kRoseFraction = 0.5;
 inline constexpr double kFullRiseFraction = 0.8;
 inline constexpr double kStayedTolerance = 0.003;
+inline constexpr double kTopBand = 0.005;
 
 LiftReading ReadLift(const std::vector<LiftProbe>& probes, double lift,
                      const HeightReading& height);
@@ -107,6 +113,10 @@ inline constexpr int kMinLiftProbesRead = 2;
 /// the lift until it hangs from the fingers), and one that would hold but where fewer than
 /// half of the probes rose by kFullRiseFraction of the lift (a part riding on the
 /// neighbour the hand lifted rises part of the way, then slides off).
+/// Half or more of the probes read at the top (at least kMinLiftProbesRead of them) that
+/// sank also put back, however many others rose: a part in the hand cannot go down while
+/// the hand goes up. The hand lifted what the part at the origin lay on (the risen probes
+/// are lower readings on that), and the part slides off it.
 LiftVerdict JudgeLift(const LiftReading& reading, bool last_look = true);
 
 /// The check a pick runs (PickRequest::lift_check): `probes` measured again with `sensor`

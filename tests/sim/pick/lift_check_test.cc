@@ -158,6 +158,37 @@ TEST(LiftCheckTest, ProbesRisenOnlyPartOfTheWayAreReadAgain) {
   EXPECT_EQ(JudgeLift(riding, false), LiftVerdict::kHolds);
 }
 
+// The hand lifted what the part at the origin lay on: the lower probes, on that, rose;
+// the highest, on the part, sank as it slid off. Half of them sinking puts it back.
+TEST(LiftCheckTest, TheHighestProbesSinkingPutsThePartBack) {
+  const std::vector<LiftProbe> probes = {{{0.00, 0.0}, 0.033}, {{0.01, 0.0}, 0.037},
+                                         {{0.02, 0.0}, 0.031}, {{0.03, 0.0}, 0.017},
+                                         {{0.04, 0.0}, 0.015}, {{0.05, 0.0}, 0.019}};
+  const std::vector<double> change = {-0.016, -0.036, -0.012, 0.054, 0.052, 0.052};
+  const auto lifted = [&](const Eigen::Vector2d& xy) -> std::optional<double> {
+    const auto i = static_cast<size_t>(std::lround(xy.x() * 100));
+    return probes[i].z_before + change[i];
+  };
+  const LiftReading reading = ReadLift(probes, 0.05, lifted);
+  EXPECT_EQ(reading.rose, 3);  // half rose: the count alone would hold
+  EXPECT_EQ(reading.top_read, 2);  // 0.037 and 0.033 lie within 5 mm of the highest
+  EXPECT_EQ(reading.top_sank, 2);
+  EXPECT_EQ(JudgeLift(reading), LiftVerdict::kPutBack);
+  EXPECT_EQ(JudgeLift(reading, /*last_look=*/false), LiftVerdict::kPutBack);
+  EXPECT_EQ(LiftCheckReason(reading),
+            "lift check: 3 of the 6 readings next to the origin rose with the hand, 1 fell "
+            "away, 2 of the 2 highest sank (lifted 50 mm); put back");
+  // One of several top readings sinking (a neighbour's edge nudged) is not enough.
+  LiftReading nudged{5, 0, 0, 1, 0, 0.05};
+  nudged.rose_fully = 5;
+  nudged.top_read = 5;
+  nudged.top_sank = 1;
+  EXPECT_EQ(JudgeLift(nudged), LiftVerdict::kHolds);
+  // A single top reading tells nothing on its own.
+  nudged.top_read = 1;
+  EXPECT_EQ(JudgeLift(nudged), LiftVerdict::kHolds);
+}
+
 TEST(LiftCheckTest, NoProbesWhenTheHandHidesTheOrigin) {
   BreakpointResult search;
   search.origin_W = {0.05, 0.0, 0.10};  // under kHand
