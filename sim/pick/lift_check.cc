@@ -86,10 +86,19 @@ LiftReading ReadLift(const std::vector<LiftProbe>& probes, double lift,
   return reading;
 }
 
+namespace {
+
+// Most of the probes read at the top sank (a tie is no majority, as for the risen probes).
+bool TopSank(const LiftReading& reading) {
+  return reading.top_read >= kMinLiftProbesRead && 2 * reading.top_sank > reading.top_read;
+}
+
+}  // namespace
+
 LiftVerdict JudgeLift(const LiftReading& reading, bool last_look) {
   const int read = reading.Read();
   if (read < kMinLiftProbesRead) return LiftVerdict::kHolds;
-  if (reading.top_read >= kMinLiftProbesRead && 2 * reading.top_sank >= reading.top_read) {
+  if (TopSank(reading)) {
     return LiftVerdict::kPutBack;
   }
   if (2 * reading.rose >= read) {
@@ -117,8 +126,7 @@ std::function<LiftAnswer(const mjData&, double lift, bool last_look)> MakeLiftCh
 std::string LiftCheckReason(const LiftReading& reading) {
   const std::string fell =
       reading.left > 0 ? ", " + std::to_string(reading.left) + " fell away" : std::string();
-  const std::string sank = reading.top_read >= kMinLiftProbesRead &&
-                                   2 * reading.top_sank >= reading.top_read
+  const std::string sank = TopSank(reading)
                                ? ", " + std::to_string(reading.top_sank) + " of the " +
                                      std::to_string(reading.top_read) + " highest sank"
                                : std::string();

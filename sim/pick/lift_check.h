@@ -113,8 +113,8 @@ inline constexpr int kMinLiftProbesRead = 2;
 /// the lift until it hangs from the fingers), and one that would hold but where fewer than
 /// half of the probes rose by kFullRiseFraction of the lift (a part riding on the
 /// neighbour the hand lifted rises part of the way, then slides off).
-/// Half or more of the probes read at the top (at least kMinLiftProbesRead of them) that
-/// sank also put back, however many others rose: a part in the hand cannot go down while
+/// More than half of the probes read at the top (at least kMinLiftProbesRead of them)
+/// sunk also put back, however many others rose: a part in the hand cannot go down while
 /// the hand goes up. The hand lifted what the part at the origin lay on (the risen probes
 /// are lower readings on that), and the part slides off it.
 LiftVerdict JudgeLift(const LiftReading& reading, bool last_look = true);

@@ -159,7 +159,7 @@ TEST(LiftCheckTest, ProbesRisenOnlyPartOfTheWayAreReadAgain) {
 }
 
 // The hand lifted what the part at the origin lay on: the lower probes, on that, rose;
-// the highest, on the part, sank as it slid off. Half of them sinking puts it back.
+// the highest, on the part, sank as it slid off. Most of them sinking puts it back.
 TEST(LiftCheckTest, TheHighestProbesSinkingPutsThePartBack) {
   const std::vector<LiftProbe> probes = {{{0.00, 0.0}, 0.033}, {{0.01, 0.0}, 0.037},
                                          {{0.02, 0.0}, 0.031}, {{0.03, 0.0}, 0.017},
@@ -184,6 +184,12 @@ TEST(LiftCheckTest, TheHighestProbesSinkingPutsThePartBack) {
   nudged.top_read = 5;
   nudged.top_sank = 1;
   EXPECT_EQ(JudgeLift(nudged), LiftVerdict::kHolds);
+  // Half is no majority: one of two top readings sank while the other rose.
+  LiftReading split{1, 0, 0, 1, 0, 0.05};
+  split.rose_fully = 1;
+  split.top_read = 2;
+  split.top_sank = 1;
+  EXPECT_EQ(JudgeLift(split), LiftVerdict::kHolds);
   // A single top reading tells nothing on its own.
   nudged.top_read = 1;
   EXPECT_EQ(JudgeLift(nudged), LiftVerdict::kHolds);
