@@ -147,8 +147,10 @@ bool HasClosedContour(const Silhouette& silhouette) {
                      [](const Contour& c) { return c.closed; });
 }
 
-bool OnPartSide(const Silhouette& silhouette, const Vec2& p, const Vec2& on_part) {
-  return SilhouetteContains(silhouette, p) == SilhouetteContains(silhouette, on_part);
+bool OnPartSide(const Silhouette& traced, const Vec2& p) {
+  return std::all_of(traced.contours.begin(), traced.contours.end(), [&](const Contour& c) {
+    return !c.closed || ContourContains(c, p) == (SignedArea(c) > 0.0);
+  });
 }
 
 double DistanceToOutline(const Silhouette& silhouette, const Vec2& p) {

@@ -42,13 +42,14 @@ bool SilhouetteContains(const Silhouette& silhouette, const Vec2& p);
 /// Whether the silhouette bounds an area (has a closed contour).
 bool HasClosedContour(const Silhouette& silhouette);
 
-/// Whether `p` lies on the part's side of the closed contours: in the same even-odd region
-/// as `on_part`, a point known to be on the part (the search's origin). For a closed
-/// outline that is "inside it, outside its holes"; for one whose outer boundary stayed
-/// open (the trace ran into the bin wall or out of budget) but whose holes closed, it is
-/// "outside the holes", where SilhouetteContains would put the whole part outside.
-/// True when no contour is closed.
-bool OnPartSide(const Silhouette& silhouette, const Vec2& p, const Vec2& on_part);
+/// Whether `p` lies on the part's side of every closed contour of a traced silhouette,
+/// whose contours have the part on their left (the break-point follower's convention,
+/// before NormalizeSilhouette orients them by nesting): inside each counter-clockwise
+/// contour, outside each clockwise one. For a closed outline with holes that is "inside
+/// it, outside its holes"; for one whose outer boundary stayed open (the trace ran into
+/// the bin wall or out of budget) but whose holes closed, "outside the holes", where
+/// SilhouetteContains would put the whole part outside. True when no contour is closed.
+bool OnPartSide(const Silhouette& traced, const Vec2& p);
 
 /// Distance from `p` to the nearest edge of any contour (infinity when there is none).
 double DistanceToOutline(const Silhouette& silhouette, const Vec2& p);

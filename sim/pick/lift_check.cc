@@ -25,13 +25,16 @@ std::vector<LiftProbe> SelectLiftProbes(const core::BreakpointResult& search,
   const double top_z = search.origin_W.z();
   // Under the hand, the origin is hidden, and what lies round it may be another part.
   if (hand.Covers(origin, options.hand_margin)) return {};
+  // The origin's side of the closed contours: inside the outline, or outside them all when
+  // only its holes closed, or when the closed one is a neighbour traced beside the origin.
+  const bool origin_inside = core::SilhouetteContains(outline, origin);
   std::vector<std::pair<double, LiftProbe>> candidates;
   for (const core::MeasurementRecord& m : search.trace) {
     if (!m.p_WS) continue;
     const Eigen::Vector2d xy = m.target_W;
     const double distance = (xy - origin).norm();
     if (std::abs(m.p_WS->z() - top_z) > options.dz || distance > options.max_distance) continue;
-    if (!core::OnPartSide(outline, xy, origin)) continue;
+    if (core::SilhouetteContains(outline, xy) != origin_inside) continue;
     if (core::DistanceToOutline(outline, xy) <= options.outline_tolerance) continue;
     if (hand.Covers(xy, options.hand_margin)) continue;
     candidates.push_back({distance, LiftProbe{xy, m.p_WS->z()}});

@@ -46,9 +46,11 @@ struct LiftProbe {
 
 /// How the probes are chosen (none when the hand's footprint, grown by `hand_margin`,
 /// covers the origin: the check is about the part there): the search's readings within
-/// `dz` of the origin's height, farther than `outline_tolerance` from the outline and on
-/// the part's side of it (core::OnPartSide: an outline left open counts too); outside
-/// the hand's footprint grown by `hand_margin`; within `max_distance` of the origin; the `count` nearest the origin,
+/// `dz` of the origin's height; farther than `outline_tolerance` from the outline and on
+/// the origin's side of its closed contours (inside them, or outside them all when the
+/// outline's outer boundary stayed open round closed holes, or when the contour that
+/// closed is a neighbour's, traced beside the origin); outside the hand's footprint grown
+/// by `hand_margin`; within `max_distance` of the origin; the `count` nearest the origin,
 /// no two closer than `spacing`.
 struct LiftProbeOptions {
   double dz = 0.02;

@@ -207,7 +207,8 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
   const auto height = [cache](const core::Vec2& xy, double* max_z) {
     if (const auto z = cache->At(xy)) *max_z = std::max(*max_z, *z);
   };
-  const core::Vec2 on_part = sensed.silhouette.origin_W.head<2>();
+  // The trace's contours, part on their left (the normalized ones are oriented by nesting).
+  const core::Silhouette& traced = sensed.silhouette.silhouette;
   // The part's heights: at the centre and just inside each contact (along it, where
   // that is on the part). A tilted part is lower at one contact: the fingertips must
   // get below the lower one, so the descent is set from the lower contact's median
@@ -224,7 +225,7 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
       const core::Vec2 inset =
           length > kTopInset ? core::Vec2(at + to_center * (kTopInset / length)) : at;
       // A finger bridging a notch touches at its ends: its middle is over the notch.
-      if (!core::OnPartSide(sensed.normalized, inset, on_part)) continue;
+      if (!core::OnPartSide(traced, inset)) continue;
       double z = -std::numeric_limits<double>::infinity();
       height(inset, &z);
       if (std::isfinite(z)) readings.push_back(z);

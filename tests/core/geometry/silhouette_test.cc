@@ -131,22 +131,29 @@ TEST(SilhouetteTest, InsideAndDistanceToTheOutlineCountHolesAndOpenChains) {
   EXPECT_EQ(DistanceToOutline(Silhouette{}, {0.0, 0.0}), std::numeric_limits<double>::infinity());
 }
 
-TEST(SilhouetteTest, ThePartsSideIsTheOriginsRegion) {
-  // A closed outline with a hole: inside it, outside the hole.
+TEST(SilhouetteTest, ThePartsSideIsLeftOfEveryClosedContour) {
+  // A closed outline (counter-clockwise) with a hole (clockwise): inside it, outside the
+  // hole.
   Silhouette ring = One({{0, 0}, {4, 0}, {4, 4}, {0, 4}});
   ring.contours.push_back({{{1, 1}, {1, 3}, {3, 3}, {3, 1}}, true});
-  EXPECT_TRUE(OnPartSide(ring, {0.5, 2.0}, {3.5, 3.5}));
-  EXPECT_FALSE(OnPartSide(ring, {2.0, 2.0}, {3.5, 3.5}));
-  EXPECT_FALSE(OnPartSide(ring, {5.0, 2.0}, {3.5, 3.5}));
+  EXPECT_TRUE(OnPartSide(ring, {0.5, 2.0}));
+  EXPECT_FALSE(OnPartSide(ring, {2.0, 2.0}));
+  EXPECT_FALSE(OnPartSide(ring, {5.0, 2.0}));
   // The outer boundary open (it ran into the bin wall), the hole closed: the part is
   // everywhere but the hole, though SilhouetteContains says "outside" for all of it.
   Silhouette open_ring = One({{0, 4}, {0, 0}, {4, 0}, {4, 4}}, false);
   open_ring.contours.push_back({{{1, 1}, {1, 3}, {3, 3}, {3, 1}}, true});
   EXPECT_FALSE(SilhouetteContains(open_ring, {0.5, 2.0}));
-  EXPECT_TRUE(OnPartSide(open_ring, {0.5, 2.0}, {3.5, 3.5}));
-  EXPECT_FALSE(OnPartSide(open_ring, {2.0, 2.0}, {3.5, 3.5}));
+  EXPECT_TRUE(OnPartSide(open_ring, {0.5, 2.0}));
+  EXPECT_TRUE(OnPartSide(open_ring, {9.0, 2.0}));
+  EXPECT_FALSE(OnPartSide(open_ring, {2.0, 2.0}));
+  // A thin strip (a plate standing on edge): a point just outside it stays outside,
+  // whichever side the search's origin fell on.
+  const Silhouette strip = One({{0, 0}, {4, 0}, {4, 0.01}, {0, 0.01}});
+  EXPECT_TRUE(OnPartSide(strip, {2.0, 0.005}));
+  EXPECT_FALSE(OnPartSide(strip, {2.0, 0.02}));
   // Nothing closed: nothing to tell.
-  EXPECT_TRUE(OnPartSide(One({{0, 0}, {4, 0}}, false), {9.0, 9.0}, {1.0, 1.0}));
+  EXPECT_TRUE(OnPartSide(One({{0, 0}, {4, 0}}, false), {9.0, 9.0}));
 }
 
 TEST(SilhouetteTest, AreaMomentsOfARectangle) {

@@ -84,6 +84,32 @@ TEST(LiftCheckTest, TheProbesAreTheTopReadingsNearestTheOriginOutsideTheHand) {
   EXPECT_EQ(SelectLiftProbes(search, open, kHand, options).size(), 7u);
 }
 
+// The probes keep to the origin's side of the closed contours: outside them all when the
+// outline's outer boundary stayed open round a closed hole, or when the contour that closed
+// is a neighbour's traced beside the origin.
+TEST(LiftCheckTest, TheProbesKeepToTheOriginsSideOfTheClosedContours) {
+  BreakpointResult search;
+  search.origin_W = {0.0, 0.0, 0.10};
+  search.trace = {
+      Reading(-0.01, 0.0, 0.10),   // beside the origin
+      Reading(0.0, -0.02, 0.10),   // beside the origin
+      Reading(-0.02, 0.02, 0.10),  // in the closed contour
+  };
+  core::Contour closed;  // a bore, or a neighbour: around (-0.02, 0.02), not the origin
+  closed.closed = true;
+  closed.points = {{-0.03, 0.01}, {-0.01, 0.01}, {-0.01, 0.03}, {-0.03, 0.03}};
+  core::Contour open;  // the outer boundary, run into the bin wall
+  open.closed = false;
+  open.points = {{0.08, 0.08}, {-0.08, 0.08}, {-0.08, -0.08}, {0.08, -0.08}};
+  const core::Silhouette outline{{closed, open}};
+  ASSERT_FALSE(core::SilhouetteContains(outline, {-0.01, 0.0}));
+  const std::vector<LiftProbe> probes =
+      SelectLiftProbes(search, outline, kHand, LiftProbeOptions{});
+  ASSERT_EQ(probes.size(), 2u);
+  EXPECT_EQ(probes[0].xy_W, Eigen::Vector2d(-0.01, 0.0));
+  EXPECT_EQ(probes[1].xy_W, Eigen::Vector2d(0.0, -0.02));
+}
+
 TEST(LiftCheckTest, AProbeRoseLeftStayedOrMoved) {
   std::vector<LiftProbe> probes;
   for (int i = 0; i < 7; ++i) probes.push_back({{0.01 * i, 0.0}, 0.10});
