@@ -101,9 +101,7 @@ bool TopSank(const LiftReading& reading) {
 LiftVerdict JudgeLift(const LiftReading& reading, bool last_look) {
   const int read = reading.Read();
   if (read < kMinLiftProbesRead) return LiftVerdict::kHolds;
-  if (TopSank(reading)) {
-    return LiftVerdict::kPutBack;
-  }
+  if (TopSank(reading)) return LiftVerdict::kPutBack;  // a part in the hand cannot sink
   if (2 * reading.rose >= read) {
     // Risen, but most of them by less than kFullRiseFraction of the lift: a part that
     // pivots in the fingers, or one riding on the neighbour the hand lifted from under it.
