@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <vector>
 
 namespace binpick::core {
 
@@ -39,5 +40,10 @@ inline double Cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y()
 
 /// Angle wrapped to (-pi, pi].
 double WrapAngle(double angle);
+
+/// The points reordered so that each is the one farthest from all before it (the first
+/// stays first). Checked in this order, a grid meets an
+/// obstacle that covers part of it after a few points instead of a row-by-row sweep.
+std::vector<Vec2> FarthestFirst(std::vector<Vec2> points);
 
 }  // namespace binpick::core

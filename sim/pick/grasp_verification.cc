@@ -128,7 +128,7 @@ std::string PalmObstruction(const GripperDef& gripper, const core::Grasp& grasp,
   footprint.half_size = PalmHalfExtents(gripper) + Eigen::Vector2d::Constant(kPalmCheckMargin);
   footprint.spacing = spacing;
   const double limit = tip_z + gripper.finger_depth - kPalmCheckClearance;
-  for (const Eigen::Vector2d& p : footprint.SamplePoints()) {
+  for (const Eigen::Vector2d& p : core::FarthestFirst(footprint.SamplePoints())) {
     if (const std::optional<double> z = height(p); z && *z > limit) {
       return "something " + Mm(*z - limit) + " above the palm's bottom under its footprint";
     }

@@ -74,7 +74,8 @@ inline constexpr double kPalmCheckClearance = 0.002;
 
 /// Rejects the grasp when a reading over the palm's footprint at the grasp (grown by
 /// kPalmCheckMargin) is higher than the palm's bottom, finger_depth above `tip_z`, less
-/// kPalmCheckClearance. The readings form a grid at most `spacing` apart.
+/// kPalmCheckClearance. The readings form a grid at most `spacing` apart, taken farthest
+/// first (core::FarthestFirst) so that an obstruction ends the check early.
 std::string PalmObstruction(const GripperDef& gripper, const core::Grasp& grasp, double tip_z,
                             const HeightReading& height, double spacing = kPalmCheckSpacing);
 

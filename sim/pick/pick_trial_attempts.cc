@@ -2,6 +2,7 @@
 // grasps ranked, ruled out by known geometry or by the landing checks, and the one
 // admitted executed.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -246,16 +247,23 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
   const double min_grip =
       std::min(kMinInsertionFraction * gripper.insertion_depth, kMinGripHeight);
   const double blocking = grip - gripper.landing_clearance - min_grip;
-  double landing = -std::numeric_limits<double>::infinity();
-  for (const LandingZone& zone :
-       FingerLandingZones(gripper, grasp.center, grasp.theta, grasp.aperture)) {
+  // Both zones' points farthest first: a neighbour in either zone is met early.
+  const std::array<LandingZone, 2> zones =
+      FingerLandingZones(gripper, grasp.center, grasp.theta, grasp.aperture);
+  std::vector<core::Vec2> zone_points;
+  for (const LandingZone& zone : zones) {
     for (const Eigen::Vector2d& xy : zone.SamplePoints()) {
-      if (core::DistanceToOutline(sensed.normalized, xy) <= kOutlineTolerance) continue;
-      if (const auto z = cache->Near(xy, 0.5 * zone.spacing)) landing = std::max(landing, *z);
-      if (landing > blocking) {
-        *rejected = MeasuredCheck::kLanding;
-        return std::nullopt;
+      if (core::DistanceToOutline(sensed.normalized, xy) > kOutlineTolerance) {
+        zone_points.push_back(xy);
       }
+    }
+  }
+  double landing = -std::numeric_limits<double>::infinity();
+  for (const core::Vec2& xy : core::FarthestFirst(std::move(zone_points))) {
+    if (const auto z = cache->Near(xy, 0.5 * zones[0].spacing)) landing = std::max(landing, *z);
+    if (landing > blocking) {
+      *rejected = MeasuredCheck::kLanding;
+      return std::nullopt;
     }
   }
   if (!std::isfinite(landing)) landing = 0.0;  // no return at all: assume the floor.
@@ -264,18 +272,20 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
     *rejected = MeasuredCheck::kLanding;
     return std::nullopt;
   }
+  // The walks first: they cost a few readings and reject more grasps than the palm's
+  // grid, which then takes the walks' readings where they lie on it.
   if (scenario.planner.verify == "full") {
-    const double palm_spacing = scenario.planner.palm_check_spacing;
-    if (!PalmObstruction(gripper, grasp, tip, cache->Within(0.5 * palm_spacing), palm_spacing)
-             .empty()) {
-      *rejected = MeasuredCheck::kPalm;
-      return std::nullopt;
-    }
     if (!GapToContacts(sensed.normalized, sensed.silhouette.origin_W, grasp,
                        scenario.planner.silhouette.dz, kTopInset,
                        cache->Within(0.5 * kWalkStep))
              .empty()) {
       *rejected = MeasuredCheck::kContacts;
+      return std::nullopt;
+    }
+    const double palm_spacing = scenario.planner.palm_check_spacing;
+    if (!PalmObstruction(gripper, grasp, tip, cache->Within(0.5 * palm_spacing), palm_spacing)
+             .empty()) {
+      *rejected = MeasuredCheck::kPalm;
       return std::nullopt;
     }
   }
