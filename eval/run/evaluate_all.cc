@@ -134,6 +134,10 @@ TrialRecord CriterionChoice(const sim::CandidateEvaluation& e, size_t c,
     }
     passed_points += candidate.result.points - e.common.points;
     passed_checks.CountRejection(candidate.rejected_by);
+    if (candidate.result.verification && e.common.verification) {
+      passed_checks.points += candidate.result.verification->points;
+      passed_checks.points -= e.common.verification->points;
+    }
     passed_sensing += candidate.result.sensing_time_s - e.common.sensing_time_s;
     (*choice)["passed_over"] = (*choice)["passed_over"].get<int>() + 1;
   }

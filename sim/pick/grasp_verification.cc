@@ -99,8 +99,18 @@ void ReadingCache::Remember(const Eigen::Vector2d& xy, std::optional<double> z) 
 
 std::optional<double> ReadingCache::At(const Eigen::Vector2d& xy) {
   const std::optional<double> z = measure_(xy);
+  ++(charged_ == CheckReadings::kLanding    ? measured_.landing
+     : charged_ == CheckReadings::kContacts ? measured_.contacts
+     : charged_ == CheckReadings::kPalm     ? measured_.palm
+                                            : measured_.heights);
   Remember(xy, z);
   return z;
+}
+
+PointsByCheck ReadingsByCheck(const ReadingCache& cache, std::int64_t sensor_points) {
+  PointsByCheck points = cache.measured();
+  points.lift = sensor_points - points.Total();
+  return points;
 }
 
 std::optional<double> ReadingCache::Near(const Eigen::Vector2d& xy, double radius) {

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -31,6 +32,39 @@ using HeightReading = std::function<std::optional<double>(const Eigen::Vector2d&
 class LaserSensor;
 /// `sensor`'s readings as heights (not owned; must outlive the function).
 HeightReading LaserHeights(LaserSensor* sensor);
+
+/// The checks before a grasp, by what their readings are for.
+enum class CheckReadings { kHeights, kLanding, kContacts, kPalm };
+
+/// The verification readings of a pick by check (they sum to
+/// PointsByPhase::verification): the part's heights at the centre and along the contacts,
+/// the landing zones, the walks to the contacts, the palm's footprint, and the lift check's
+/// probes read again after the lift.
+struct PointsByCheck {
+  std::int64_t heights = 0;
+  std::int64_t landing = 0;
+  std::int64_t contacts = 0;
+  std::int64_t palm = 0;
+  std::int64_t lift = 0;
+
+  std::int64_t Total() const { return heights + landing + contacts + palm + lift; }
+  PointsByCheck& operator+=(const PointsByCheck& o) {
+    heights += o.heights;
+    landing += o.landing;
+    contacts += o.contacts;
+    palm += o.palm;
+    lift += o.lift;
+    return *this;
+  }
+  PointsByCheck& operator-=(const PointsByCheck& o) {
+    heights -= o.heights;
+    landing -= o.landing;
+    contacts -= o.contacts;
+    palm -= o.palm;
+    lift -= o.lift;
+    return *this;
+  }
+};
 
 /// The laser readings taken while one part's grasps are checked, in the state they were
 /// taken in (nothing moves between the checks). A grid point with a reading already within
@@ -54,6 +88,10 @@ class ReadingCache {
   std::optional<double> Near(const Eigen::Vector2d& xy, double radius);
   /// `Near` with a fixed radius, as a HeightReading.
   HeightReading Within(double radius);
+  /// The check the next new readings are for, and the new readings taken so far by check
+  /// (the remembered ones are not counted; `lift` stays 0).
+  void Charge(CheckReadings check) { charged_ = check; }
+  const PointsByCheck& measured() const { return measured_; }
 
  private:
   struct Reading {
@@ -63,7 +101,13 @@ class ReadingCache {
   HeightReading measure_;
   Reusable reusable_;
   std::vector<Reading> readings_;
+  CheckReadings charged_ = CheckReadings::kHeights;
+  PointsByCheck measured_;
 };
+
+/// A part's verification readings by check: the new readings of `cache`, and the rest of
+/// the `sensor_points` its sensor took (the lift check's probes, read during the pick).
+PointsByCheck ReadingsByCheck(const ReadingCache& cache, std::int64_t sensor_points);
 
 /// Default grid spacing of the palm check (`planner.palm_check_spacing`), the margin the
 /// footprint is grown by on every side, and how far above its bottom a reading must stay

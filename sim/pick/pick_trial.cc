@@ -316,6 +316,7 @@ void PickTrial::ExecuteCandidates(const SensedPart& chosen, const mjData& pile,
         CheckLanding(chosen, out->grasps[g], &readings, &rejected);
     r.points += checks.stats().points;
     r.points_by_phase->verification += checks.stats().points;
+    r.verification->points += ReadingsByCheck(readings, checks.stats().points);
     if (admission) {
       ++r.verification->checked;
     } else {

@@ -74,6 +74,7 @@ struct GraspVerification {
   int contacts = 0;  ///< a gap between the search's origin and a contact: not the traced part.
   int slid = 0;      ///< positions along the jaws measured after no representative one passed.
   int slid_admitted = 0;  ///< of them, the one executed (0 or 1 per part).
+  PointsByCheck points;   ///< the readings of these checks and of the lift check.
 
   /// One grasp measured and rejected by `check`.
   void CountRejection(MeasuredCheck check) {
@@ -91,6 +92,7 @@ struct GraspVerification {
     contacts += o.contacts;
     slid += o.slid;
     slid_admitted += o.slid_admitted;
+    points += o.points;
     return *this;
   }
 };

@@ -208,6 +208,7 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
   const auto height = [cache](const core::Vec2& xy, double* max_z) {
     if (const auto z = cache->At(xy)) *max_z = std::max(*max_z, *z);
   };
+  cache->Charge(CheckReadings::kHeights);
   // The trace's contours, part on their left (the normalized ones are oriented by nesting).
   const core::Silhouette& traced = sensed.silhouette.silhouette;
   // The part's heights: at the centre and just inside each contact (along it, where
@@ -259,6 +260,7 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
     }
   }
   double landing = -std::numeric_limits<double>::infinity();
+  cache->Charge(CheckReadings::kLanding);
   for (const core::Vec2& xy : core::FarthestFirst(std::move(zone_points))) {
     if (const auto z = cache->Near(xy, 0.5 * zones[0].spacing)) landing = std::max(landing, *z);
     if (landing > blocking) {
@@ -275,6 +277,7 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
   // The walks first: they cost a few readings and reject more grasps than the palm's
   // grid, which then takes the walks' readings where they lie on it.
   if (scenario.planner.verify == "full") {
+    cache->Charge(CheckReadings::kContacts);
     if (!GapToContacts(sensed.normalized, sensed.silhouette.origin_W, grasp,
                        scenario.planner.silhouette.dz, kTopInset,
                        cache->Within(0.5 * kWalkStep))
@@ -283,6 +286,7 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
       return std::nullopt;
     }
     const double palm_spacing = scenario.planner.palm_check_spacing;
+    cache->Charge(CheckReadings::kPalm);
     if (!PalmObstruction(gripper, grasp, tip, cache->Within(0.5 * palm_spacing), palm_spacing)
              .empty()) {
       *rejected = MeasuredCheck::kPalm;
@@ -402,6 +406,7 @@ void PickTrial::RankCheckExecute(const SensedPart& sensed, int k, const core::Cr
   *r->verification += c;
   // The checks' points, the lift check's among them, once the pick is over.
   const auto count_points = [&]() {
+    r->verification->points += ReadingsByCheck(readings, checks.stats().points);
     r->points += checks.stats().points;
     r->points_by_phase->verification += checks.stats().points;
     r->sensing_time_s += checks.stats().sensor_time;

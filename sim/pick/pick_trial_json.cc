@@ -43,7 +43,13 @@ void AddSensingCounts(const PickTrialResult& r, nlohmann::ordered_json* j) {
                               {"landing", v->landing},
                               {"palm", v->palm},
                               {"contacts", v->contacts}}},
-                            {"slid", {{"checked", v->slid}, {"admitted", v->slid_admitted}}}};
+                            {"slid", {{"checked", v->slid}, {"admitted", v->slid_admitted}}},
+                            {"points",
+                             {{"heights", v->points.heights},
+                              {"landing", v->points.landing},
+                              {"contacts", v->points.contacts},
+                              {"palm", v->points.palm},
+                              {"lift", v->points.lift}}}};
   }
 }
 

@@ -149,6 +149,28 @@ TEST(ReadingCacheTest, NearReusesAReadingWithinItsRadiusOnly) {
   EXPECT_EQ(measured, 4);
 }
 
+TEST(ReadingCacheTest, NewReadingsCountForTheCheckCharged) {
+  ReadingCache cache([](const Eigen::Vector2d& p) -> std::optional<double> { return p.x(); });
+  cache.Remember({0.0, 0.0}, 0.0);  // the trace's: not counted
+  cache.Charge(CheckReadings::kLanding);
+  cache.Near({0.001, 0.0}, 0.005);  // reuses the trace's reading
+  cache.Near({0.1, 0.0}, 0.005);
+  cache.Charge(CheckReadings::kPalm);
+  cache.Near({0.102, 0.0}, 0.005);  // reuses the landing reading
+  cache.Near({0.2, 0.0}, 0.005);
+  cache.Near({0.3, 0.0}, 0.005);
+  cache.Charge(CheckReadings::kContacts);
+  cache.At({0.3, 0.0});  // At always measures
+  EXPECT_EQ(cache.measured().heights, 0);
+  EXPECT_EQ(cache.measured().landing, 1);
+  EXPECT_EQ(cache.measured().palm, 2);
+  EXPECT_EQ(cache.measured().contacts, 1);
+  // The sensor's other readings are the lift check's.
+  const PointsByCheck points = ReadingsByCheck(cache, 10);
+  EXPECT_EQ(points.lift, 6);
+  EXPECT_EQ(points.Total(), 10);
+}
+
 TEST(ReadingCacheTest, ReadingsWhereNotReusableAreMeasuredButNotOffered) {
   int measured = 0;
   // Readings at x < 0 (say, next to an edge) may not stand for other points.

@@ -32,6 +32,17 @@ TEST(PickTrialPartsTest, MaxPartsTriedCapsTheSearch) {
   ASSERT_EQ(two.parts_tried, 2) << two.detail;
   EXPECT_EQ(two.outcome, PickOutcome::kSuccess) << two.detail;
   EXPECT_EQ(two.attempts.front().result, "no_grasp");
+  // The verification readings by check add up to the phase's, the executed pick's lift
+  // probes among them.
+  ASSERT_TRUE(two.verification.has_value() && two.points_by_phase.has_value());
+  const PointsByCheck& by_check = two.verification->points;
+  EXPECT_EQ(by_check.Total(), two.points_by_phase->verification);
+  EXPECT_GT(by_check.heights, 0);
+  EXPECT_GT(by_check.landing, 0);
+  EXPECT_GT(by_check.palm, 0);
+  EXPECT_GT(by_check.lift, 0);
+  EXPECT_GE(by_check.contacts, 0);
+  EXPECT_EQ(PickTrialResultToJson(two)["verification"]["points"]["lift"], by_check.lift);
 
   scenario.planner.max_parts_tried = 1;
   const PickTrialResult one = PickOnPile(scenario, 0);
