@@ -42,8 +42,8 @@ inline double Cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y()
 double WrapAngle(double angle);
 
 /// The points reordered so that each is the one farthest from all before it (the first
-/// stays first). Checked in this order, a grid meets an
-/// obstacle that covers part of it after a few points instead of a row-by-row sweep.
+/// stays first). Checked in this order, a grid meets an obstacle that covers part of it
+/// after a few points instead of a row-by-row sweep.
 std::vector<Vec2> FarthestFirst(std::vector<Vec2> points);
 
 }  // namespace binpick::core
