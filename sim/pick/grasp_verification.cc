@@ -99,9 +99,9 @@ void ReadingCache::Remember(const Eigen::Vector2d& xy, std::optional<double> z) 
 
 std::optional<double> ReadingCache::At(const Eigen::Vector2d& xy) {
   const std::optional<double> z = measure_(xy);
-  ++(charged_ == CheckReadings::kLanding    ? measured_.landing
-     : charged_ == CheckReadings::kContacts ? measured_.contacts
-     : charged_ == CheckReadings::kPalm     ? measured_.palm
+  ++(charged_ == ReadingPurpose::kLanding    ? measured_.landing
+     : charged_ == ReadingPurpose::kContacts ? measured_.contacts
+     : charged_ == ReadingPurpose::kPalm     ? measured_.palm
                                             : measured_.heights);
   Remember(xy, z);
   return z;

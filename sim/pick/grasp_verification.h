@@ -34,7 +34,7 @@ class LaserSensor;
 HeightReading LaserHeights(LaserSensor* sensor);
 
 /// The checks before a grasp, by what their readings are for.
-enum class CheckReadings { kHeights, kLanding, kContacts, kPalm };
+enum class ReadingPurpose { kHeights, kLanding, kContacts, kPalm };
 
 /// The verification readings of a pick by check (they sum to
 /// PointsByPhase::verification): the part's heights at the centre and along the contacts,
@@ -90,7 +90,7 @@ class ReadingCache {
   HeightReading Within(double radius);
   /// The check the next new readings are for, and the new readings taken so far by check
   /// (the remembered ones are not counted; `lift` stays 0).
-  void Charge(CheckReadings check) { charged_ = check; }
+  void Charge(ReadingPurpose check) { charged_ = check; }
   const PointsByCheck& measured() const { return measured_; }
 
  private:
@@ -101,7 +101,7 @@ class ReadingCache {
   HeightReading measure_;
   Reusable reusable_;
   std::vector<Reading> readings_;
-  CheckReadings charged_ = CheckReadings::kHeights;
+  ReadingPurpose charged_ = ReadingPurpose::kHeights;
   PointsByCheck measured_;
 };
 

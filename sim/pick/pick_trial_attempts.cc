@@ -208,7 +208,7 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
   const auto height = [cache](const core::Vec2& xy, double* max_z) {
     if (const auto z = cache->At(xy)) *max_z = std::max(*max_z, *z);
   };
-  cache->Charge(CheckReadings::kHeights);
+  cache->Charge(ReadingPurpose::kHeights);
   // The trace's contours, part on their left (the normalized ones are oriented by nesting).
   const core::Silhouette& traced = sensed.silhouette.silhouette;
   // The part's heights: at the centre and just inside each contact (along it, where
@@ -260,7 +260,7 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
     }
   }
   double landing = -std::numeric_limits<double>::infinity();
-  cache->Charge(CheckReadings::kLanding);
+  cache->Charge(ReadingPurpose::kLanding);
   for (const core::Vec2& xy : core::FarthestFirst(std::move(zone_points))) {
     if (const auto z = cache->Near(xy, 0.5 * zones[0].spacing)) landing = std::max(landing, *z);
     if (landing > blocking) {
@@ -277,7 +277,7 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
   // The walks first: they cost a few readings and reject more grasps than the palm's
   // grid, which then takes the walks' readings where they lie on it.
   if (scenario.planner.verify == "full") {
-    cache->Charge(CheckReadings::kContacts);
+    cache->Charge(ReadingPurpose::kContacts);
     if (!GapToContacts(sensed.normalized, sensed.silhouette.origin_W, grasp,
                        scenario.planner.silhouette.dz, kTopInset,
                        cache->Within(0.5 * kWalkStep))
@@ -286,7 +286,7 @@ std::optional<PickTrial::Admission> PickTrial::CheckLanding(const SensedPart& se
       return std::nullopt;
     }
     const double palm_spacing = scenario.planner.palm_check_spacing;
-    cache->Charge(CheckReadings::kPalm);
+    cache->Charge(ReadingPurpose::kPalm);
     if (!PalmObstruction(gripper, grasp, tip, cache->Within(0.5 * palm_spacing), palm_spacing)
              .empty()) {
       *rejected = MeasuredCheck::kPalm;

@@ -152,14 +152,14 @@ TEST(ReadingCacheTest, NearReusesAReadingWithinItsRadiusOnly) {
 TEST(ReadingCacheTest, NewReadingsCountForTheCheckCharged) {
   ReadingCache cache([](const Eigen::Vector2d& p) -> std::optional<double> { return p.x(); });
   cache.Remember({0.0, 0.0}, 0.0);  // the trace's: not counted
-  cache.Charge(CheckReadings::kLanding);
+  cache.Charge(ReadingPurpose::kLanding);
   cache.Near({0.001, 0.0}, 0.005);  // reuses the trace's reading
   cache.Near({0.1, 0.0}, 0.005);
-  cache.Charge(CheckReadings::kPalm);
+  cache.Charge(ReadingPurpose::kPalm);
   cache.Near({0.102, 0.0}, 0.005);  // reuses the landing reading
   cache.Near({0.2, 0.0}, 0.005);
   cache.Near({0.3, 0.0}, 0.005);
-  cache.Charge(CheckReadings::kContacts);
+  cache.Charge(ReadingPurpose::kContacts);
   cache.At({0.3, 0.0});  // At always measures
   EXPECT_EQ(cache.measured().heights, 0);
   EXPECT_EQ(cache.measured().landing, 1);
