@@ -64,9 +64,11 @@ struct BreakpointParams {
   /// Stopping rule (step vi): end when the largest unobserved sector, seen from the
   /// origin, is at most this (radians) ...
   double max_unobserved_sector = 0.5235987755982988;  // 30 degrees
-  /// ... and at least this many marches (step iii) were made. Marches beyond the first
-  /// closed chain look for holes and further chains; they stop at known chains.
-  int min_directions = 8;
+  /// ... and at least this many marches (step iii) were made. 1 is the paper's rule: a
+  /// closed chain around the origin observes every direction, and the search ends. More
+  /// marches go on past the first closed chain to look for holes and further chains (they
+  /// stop at known chains): a hole is found only where a march crosses it.
+  int min_directions = 1;
   /// When this many marches in a row (the first ones, 90 degrees apart) find no break
   /// within d, the origin is on a surface larger than any part: stop, no workpiece.
   int empty_directions = 4;

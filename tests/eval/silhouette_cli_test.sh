@@ -31,9 +31,15 @@ cmp -s "$tmp/box.json" "$tmp/box3.json" && fail "seed has no effect"
   | "$binpick" grasps --silhouette /dev/stdin > "$tmp/grasps.json" || fail "pipe to grasps"
 [ "$(json_get "$tmp/grasps.json" "len(j['grasps']) > 0")" = True ] || fail "no grasps"
 
-# 4. The ring: outer and hole.
-"$binpick" silhouette --heightmap "$EX/ring.json" --seed 2 > "$tmp/ring.json" || fail "ring run"
+# 4. The ring: outer and hole when the marches look past the outer contour; the paper's
+#    rule (the default) ends at the first closed contour round the origin, for fewer points.
+"$binpick" silhouette --heightmap "$EX/ring.json" --seed 2 --set min_directions=8 > "$tmp/ring.json" \
+  || fail "ring run"
 [ "$(json_get "$tmp/ring.json" "len(j['contours'])")" = 2 ] || fail "ring has no hole"
+"$binpick" silhouette --heightmap "$EX/ring.json" --seed 2 > "$tmp/ring1.json" || fail "ring paper rule"
+[ "$(json_get "$tmp/ring1.json" "j['status']")" = ok ] || fail "ring paper rule status"
+[ "$(json_get "$tmp/ring1.json" "j['measurements'] < $(json_get "$tmp/ring.json" "j['measurements']")")" = True ] \
+  || fail "the paper's rule took no fewer points"
 
 # 5. Empty floor: no workpiece is a result (exit 0), with a note on stderr.
 "$binpick" silhouette --heightmap "$EX/empty.json" > "$tmp/empty.json" 2> "$tmp/empty.err" \

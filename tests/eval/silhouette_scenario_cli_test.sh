@@ -9,11 +9,12 @@ SRC=$2
 
 # One flange in the bin. With the paper's dz = 20 mm a flange lying flat (12 mm) is not
 # told from the floor, so this scenario asks for dz = 8 mm (> 5 sigma of the difference
-# of two readings at 0.7 mm) and more random points (the flange covers 2% of the bin).
+# of two readings at 0.7 mm), more random points (the flange covers 2% of the bin) and
+# the marches that look for its bore past the outer contour (min_directions 8).
 cat > "$tmp/flange.json" <<'JSON'
 {"description": "one flange, dz below its thickness",
  "workpieces": [{"model": "flange", "count": 1}],
- "planner": {"silhouette": {"dz": 0.008, "num_random_points": 200}}}
+ "planner": {"silhouette": {"dz": 0.008, "num_random_points": 200, "min_directions": 8}}}
 JSON
 
 # 1. Seed 1: the flange's outline, scored against the truth. Thresholds from measured

@@ -172,12 +172,38 @@ TEST(BreakpointFollowerTest, LBracket) {
 
 TEST(BreakpointFollowerTest, Disc) { ExpectOneFlatPart({Circle({0.02, 0.01}, 0.07)}, 0.97); }
 
+// The paper's stopping rule (the default): the first closed contour around the origin
+// observes every direction and ends the search; further marches only look inside it.
+TEST(BreakpointFollowerTest, PaperRuleEndsAtTheFirstClosedContour) {
+  HeightMap map = Floor();
+  const Rings truth{Rectangle({0.01, 0.0}, 0.12, 0.07, 0.4)};
+  PaintRegion(map, truth, 0.03);
+  BreakpointParams looking;
+  looking.min_directions = 8;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const std::string what = "seed " + std::to_string(seed);
+    const BreakpointResult paper = Extract(map, seed);
+    const BreakpointResult more = Extract(map, seed, {}, looking);
+    ExpectGoodSilhouette(paper, truth, 0.95, 0.002, 300, what + " paper");
+    ExpectGoodSilhouette(more, truth, 0.95, 0.002, 300, what + " 8 directions");
+    ASSERT_EQ(paper.chains.size(), 1u) << what;
+    EXPECT_TRUE(paper.chains[0].closed) << what;
+    EXPECT_LT(CountMeasurements(paper.trace, MeasurementKind::kMarch),
+              CountMeasurements(more.trace, MeasurementKind::kMarch))
+        << what;
+    EXPECT_EQ(paper.chains[0].points, more.chains[0].points) << what;
+  }
+}
+
+// A hole is found by the marches past the outer contour (min_directions 8).
 TEST(BreakpointFollowerTest, RingHasHole) {
   HeightMap map = Floor();
   const Rings truth{Circle({0.0, 0.0}, 0.09), Circle({0.0, 0.0}, 0.04)};
   PaintRegion(map, truth, 0.03);
+  BreakpointParams params;
+  params.min_directions = 8;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    const BreakpointResult r = Extract(map, seed);
+    const BreakpointResult r = Extract(map, seed, {}, params);
     ExpectGoodSilhouette(r, truth, 0.95, 0.002, 500, "seed " + std::to_string(seed));
     ASSERT_EQ(r.silhouette.contours.size(), 2u) << "seed " << seed;
     // One CCW outer (area ~ pi 0.09^2), one CW hole (~ -pi 0.04^2), either order.
@@ -321,9 +347,11 @@ TEST(BreakpointFollowerTest, NoisyDiscAndRing) {
     HeightMap map = Floor();
     const Rings truth{Circle({0.0, 0.0}, 0.09), Circle({0.0, 0.0}, 0.04)};
     PaintRegion(map, truth, 0.03);
+    BreakpointParams params;
+    params.min_directions = 8;  // look for the hole
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       noisy.seed = seed;
-      ExpectGoodSilhouette(Extract(map, seed, noisy), truth, 0.93, 0.004, 500, "ring");
+      ExpectGoodSilhouette(Extract(map, seed, noisy, params), truth, 0.93, 0.004, 500, "ring");
     }
   }
 }
