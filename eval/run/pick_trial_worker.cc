@@ -92,9 +92,16 @@ TrialRecord ClearingResultToRecord(const sim::ClearingResult& result, int max_fa
     r.details = nlohmann::json::object();
   }
   r.wall_time_s = result.wall_time_s;
+  // Per attempt, in order: what happened, why, and the model the pick aimed at (null when
+  // it aimed at none), so that a run's failures can be told apart as the bin empties.
   nlohmann::json outcomes = nlohmann::json::array();
+  nlohmann::json details = nlohmann::json::array();
+  nlohmann::json targets = nlohmann::json::array();
   for (const sim::PickTrialResult& pick : result.picks) {
     outcomes.push_back(sim::PickOutcomeName(pick.outcome));
+    details.push_back(pick.detail);
+    targets.push_back(pick.target_model.empty() ? nlohmann::json(nullptr)
+                                                : nlohmann::json(pick.target_model));
   }
   r.details["clear"] = {{"k", max_failures},
                         {"end", sim::ClearingEndName(result.end)},
@@ -104,7 +111,9 @@ TrialRecord ClearingResultToRecord(const sim::ClearingResult& result, int max_fa
                         {"attempts", result.picks.size()},
                         {"simulated_time_s", result.simulated_time_s},
                         {"points", result.points},
-                        {"outcomes", outcomes}};
+                        {"outcomes", outcomes},
+                        {"details", details},
+                        {"targets", targets}};
   return r;
 }
 

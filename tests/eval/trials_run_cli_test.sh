@@ -88,6 +88,9 @@ c = line["details"]["clear"]
 assert c["k"] == 2 and c["parts"] == 2 and c["attempts"] == len(c["outcomes"]) >= 1, c
 assert c["outcomes"][0] == line["outcome"], (c, line["outcome"])
 assert c["picked"] == c["outcomes"].count("success"), c
+assert len(c["details"]) == len(c["targets"]) == c["attempts"], c
+assert c["details"][0] == line["details"]["detail"] and c["targets"][0] == line["details"]["target_model"], c
+assert all(isinstance(t, str) and t for t in c["details"]), c
 assert (c["end"] == "cleared") == (c["parts_left"] == 0), c
 if c["end"] == "failures":  # the last K = 2 attempts failed
     assert len(c["outcomes"]) >= 2 and "success" not in c["outcomes"][-2:], c
